@@ -1,0 +1,120 @@
+"""The twitching protocol and the sensor rows of the Jacobian (paper, section III-B.1-2).
+
+Row order of sdot and of the learnt Jacobian (Fig. 3): load cell 1 x, y, z, ..., load cell n
+x, y, z, then body speed x, y, z, then gyroscope roll, pitch, yaw: 3 n_load_cells + 6 rows.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from controller.errors import ControllerError, checked_array
+from controller.filters import cumulative_integral, derivative, moving_average
+
+
+@dataclass(frozen=True)
+class SensorLayout:
+    """Where each sensor channel sits among the rows of sdot and of the Jacobian."""
+
+    n_load_cells: int
+
+    def __post_init__(self) -> None:
+        if self.n_load_cells < 1:
+            raise ControllerError("n_load_cells", "must be at least 1", value=self.n_load_cells)
+
+    @property
+    def n_sensors(self) -> int:
+        return 3 * self.n_load_cells + 6
+
+    @property
+    def load_cell_rows(self) -> tuple[tuple[int, int, int], ...]:
+        """Rows (x, y, z) of each load cell, the ``load_cell_rows`` of eq. (7)."""
+        return tuple((3 * c, 3 * c + 1, 3 * c + 2) for c in range(self.n_load_cells))
+
+    @property
+    def load_cell_z_rows(self) -> tuple[int, ...]:
+        """The z row of each load cell, the LCz rows of eq. (8)."""
+        return tuple(3 * c + 2 for c in range(self.n_load_cells))
+
+    @property
+    def speed_rows(self) -> tuple[int, int, int]:
+        first = 3 * self.n_load_cells
+        return first, first + 1, first + 2
+
+    @property
+    def gyro_rows(self) -> tuple[int, int, int]:
+        first = 3 * self.n_load_cells + 3
+        return first, first + 1, first + 2
+
+
+@dataclass(frozen=True)
+class TwitchProtocol:
+    """Each motor ramps by +-``amplitude`` over ``ramp_duration``, then rests; ``cycles`` times.
+
+    Defaults are the paper's: 10 deg over 500 ms sampled at 20 ms (25 samples), 1 s of
+    recentring between twitches, 5 cycles of both directions.
+    """
+
+    amplitude: float = math.radians(10.0)
+    ramp_duration: float = 0.5
+    rest_duration: float = 1.0
+    dt: float = 0.02
+    cycles: int = 5
+
+    def __post_init__(self) -> None:
+        if not (self.amplitude > 0.0 and self.dt > 0.0 and self.ramp_duration >= self.dt):
+            raise ControllerError("TwitchProtocol", "needs amplitude > 0 and ramp_duration >= dt > 0",
+                                  value=(self.amplitude, self.ramp_duration, self.dt))
+        if self.rest_duration < 0.0 or self.cycles < 1:
+            raise ControllerError("TwitchProtocol", "needs rest_duration >= 0 and cycles >= 1",
+                                  value=(self.rest_duration, self.cycles))
+
+    @property
+    def ramp_samples(self) -> int:
+        return round(self.ramp_duration / self.dt)
+
+    @property
+    def rest_samples(self) -> int:
+        return round(self.rest_duration / self.dt)
+
+    def schedule(self, n_motors: int) -> tuple[tuple[int, int], ...]:
+        """The (motor, direction) of every twitch in order: each cycle twitches every motor -1 then +1."""
+        return tuple((j, d) for _ in range(self.cycles) for j in range(n_motors) for d in (-1, 1))
+
+    def ramp(self, direction: int) -> np.ndarray:
+        """Goal angles (rad) of the twitching motor, one per control period, ending at +-amplitude."""
+        if direction not in (-1, 1):
+            raise ControllerError("direction", "must be +1 or -1", value=direction)
+        steps = np.arange(1, self.ramp_samples + 1)
+        return direction * self.amplitude * steps / self.ramp_samples
+
+
+def twitch_rates(motor_positions: np.ndarray, load_forces: np.ndarray, accelerometer: np.ndarray,
+                 gyroscope: np.ndarray, dt: float, window: int = 5) -> tuple[np.ndarray, np.ndarray]:
+    """Turn one twitch recording into (mdot, sdot) for eq. (6), rows as in :class:`SensorLayout`.
+
+    Args:
+        motor_positions: (T, n_motors) servo angles read back, rad.
+        load_forces: (T, n_load_cells, 3) load-cell forces x, y, z, N.
+        accelerometer: (T, 3) body acceleration, m/s**2, gravity included.
+        gyroscope: (T, 3) roll, pitch, yaw rates, rad/s.
+        dt: sample time, s; window: size of the causal moving average (paper: 5).
+
+    Every signal is first smoothed by the causal moving average. Motor positions and load
+    forces are then differentiated; the gyroscope is a rate already; the accelerometer minus
+    its first (smoothed) sample, taken at rest so it holds gravity and bias, is integrated into
+    a speed. The recording must therefore start with the robot still.
+    """
+    m = checked_array("motor_positions", motor_positions, (None, None))
+    n_samples = len(m)
+    forces = checked_array("load_forces", load_forces, (n_samples, None, 3))
+    acc = checked_array("accelerometer", accelerometer, (n_samples, 3))
+    gyro = checked_array("gyroscope", gyroscope, (n_samples, 3))
+    mdot = derivative(moving_average(m, window), dt)
+    force_rate = derivative(moving_average(forces.reshape(n_samples, -1), window), dt)
+    acc_smooth = moving_average(acc, window)
+    speed = cumulative_integral(acc_smooth - acc_smooth[0], dt)
+    return mdot, np.hstack([force_rate, speed, moving_average(gyro, window)])

@@ -1,0 +1,58 @@
+# The paper's quadruped (Fig. 1a): four two-servo limbs on the central body,
+# each with a load cell above a rubber foot. 8 servos, 4 load cells.
+#
+# A limb is a hip servo on the body (its horn faces down) and a lower leg
+# hanging from the hip's horn. The knee's horn sticks 46 mm out along the knee
+# axis, so each foot sits 46 mm ahead of or behind its hip: the feet splay
+# fore and aft. 'lower_leg_mirrored' is the mirror image of 'lower_leg' (knee
+# mounted by its other side, shank on the other face of the ankle hub), so the
+# robot is mirror-symmetric about its forward axis.
+name: quadruped
+forward: +x
+root: body
+assemblies:
+  lower_leg:
+    parts: &lower_leg_parts
+      knee: ax12a
+      knee_hub: hub
+      femur: beam_80
+      ankle_hub: hub
+      cell: load_cell
+      foot: foot
+    connections:
+      - {from: knee.horn, to: knee_hub.nx}
+      - {from: knee_hub.pz, to: femur.end_a}
+      - {from: femur.end_b, to: ankle_hub.ny}
+      - {from: ankle_hub.px, to: cell.top}
+      - {from: cell.bottom, to: foot.mount}
+    ports:
+      mount: knee.left
+  lower_leg_mirrored:
+    parts: *lower_leg_parts
+    connections:
+      - {from: knee.horn, to: knee_hub.nx}
+      - {from: knee_hub.pz, to: femur.end_a}
+      - {from: femur.end_b, to: ankle_hub.ny}
+      - {from: ankle_hub.nx, to: cell.top}
+      - {from: cell.bottom, to: foot.mount}
+    ports:
+      mount: knee.right
+parts:
+  body: spine
+  hip_fl: ax12a
+  hip_fr: ax12a
+  hip_rl: ax12a
+  hip_rr: ax12a
+  leg_fl: lower_leg
+  leg_fr: lower_leg_mirrored
+  leg_rl: lower_leg_mirrored
+  leg_rr: lower_leg
+connections:
+  - {from: body.left_front, to: hip_fl.bottom, turn: 180}
+  - {from: body.right_front, to: hip_fr.bottom, turn: 180}
+  - {from: body.left_rear, to: hip_rl.bottom, turn: 180}
+  - {from: body.right_rear, to: hip_rr.bottom, turn: 180}
+  - {from: hip_fl.horn, to: leg_fl.mount, turn: 90}
+  - {from: hip_fr.horn, to: leg_fr.mount, turn: 270}
+  - {from: hip_rl.horn, to: leg_rl.mount, turn: 270}
+  - {from: hip_rr.horn, to: leg_rr.mount, turn: 90}

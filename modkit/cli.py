@@ -1,0 +1,213 @@
+"""The ``modkit`` command line. ``main(argv)`` returns the exit code.
+
+Exit codes: 0 success, 1 the design (or catalogue) has errors, 2 bad usage.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from . import __version__
+from .catalogue import PartKind, load_catalogue
+from .compiler import compile_design, validate
+from .errors import ModkitError, ProblemsFound
+from .shipped import resolve_design, shipped_designs
+
+
+class Console:
+    def __init__(self, verbosity: int):
+        self.verbosity = verbosity
+
+    def info(self, text: str = "") -> None:
+        if self.verbosity >= 0:
+            print(text)
+
+    def detail(self, text: str) -> None:
+        if self.verbosity > 0:
+            print(text)
+
+    @staticmethod
+    def error(text: str) -> None:
+        print(text, file=sys.stderr)
+
+
+def table(rows: list[list[str]], header: list[str]) -> str:
+    widths = [max(len(str(r[i])) for r in rows + [header]) for i in range(len(header))]
+    line = lambda r: "  ".join(str(c).ljust(w) for c, w in zip(r, widths)).rstrip()
+    return "\n".join([line(header), line(["-" * w for w in widths])] + [line(r) for r in rows])
+
+
+def cmd_parts(args, out: Console) -> int:
+    catalogue = load_catalogue(args.catalogue)
+    names = [n for n in catalogue.names if args.name in (None, n)]
+    if args.name and not names:
+        out.error(catalogue.unknown_type_message(args.name))
+        return 1
+    if args.json:
+        print(json.dumps({n: {"kind": catalogue[n].kind.value, "mass": catalogue[n].mass,
+                              "description": catalogue[n].description,
+                              "ports": {p.name: {"body": p.body, "pos": p.pos, "normal": p.normal,
+                                                 "ref": p.ref} for p in catalogue[n].ports}}
+                          for n in names}, indent=2))
+        return 0
+    if args.name is None:
+        out.info(table([[n, catalogue[n].kind.value, f"{catalogue[n].mass * 1000:.1f}",
+                         ", ".join(catalogue[n].port_names) or "-", catalogue[n].description]
+                        for n in names], ["part", "kind", "mass g", "ports", "description"]))
+        return 0
+    pt = catalogue[args.name]
+    out.info(f"{pt.name} ({pt.kind.value}): {pt.description}\nfile: {pt.file}")
+    for b in pt.bodies:
+        mp = b.mass_properties
+        out.info(f"body {b.name}: {b.mass.value * 1000:.1f} g ({b.mass.source}); centre of mass "
+                 f"{tuple(round(x * 1000, 1) for x in mp.com)} mm")
+    if pt.servo:
+        s = pt.servo
+        out.info(f"joint: axis {s.axis} through {s.point.value}, range {s.range.value} rad, "
+                 f"stall torque {s.stall_torque.value} N m, no-load speed {s.no_load_speed.value} rad/s")
+    if pt.ports:
+        out.info(table([[p.name, p.body, _vec(p.pos, 1000), _vec(p.normal), _vec(p.ref)]
+                        for p in pt.ports], ["port", "body", "position mm", "normal", "ref"]))
+    return 0
+
+
+def _vec(v, scale: float = 1.0) -> str:
+    return "(" + ", ".join(f"{round(x * scale, 1) + 0.0:g}" for x in v) + ")"
+
+
+def cmd_designs(args, out: Console) -> int:
+    designs = shipped_designs()
+    if args.json:
+        print(json.dumps({k: str(v) for k, v in designs.items()}, indent=2))
+    else:
+        out.info(table([[k, str(v)] for k, v in designs.items()], ["design", "file"]))
+    return 0
+
+
+def cmd_validate(args, out: Console) -> int:
+    status = 0
+    report = {}
+    for arg in args.designs:
+        path = resolve_design(arg)
+        problems = validate(path, load_catalogue(args.catalogue))
+        report[str(path)] = [{"code": p.code, "severity": p.severity.value, "message": p.message,
+                              "location": str(p.location) if p.location else None,
+                              "subject": p.subject, "valid": list(p.valid)} for p in problems]
+        errors = [p for p in problems if p.is_error]
+        if errors:
+            status = 1
+        if not args.json:
+            for p in problems:
+                (out.error if p.is_error else out.info)(str(p))
+            if not problems:
+                out.info(f"{path}: ok")
+            elif errors:
+                out.error(f"{path}: {len(errors)} error(s), {len(problems) - len(errors)} warning(s)")
+    if args.json:
+        print(json.dumps(report, indent=2))
+    return status
+
+
+def limb_rows(limb_map) -> list[list[str]]:
+    rows = []
+    for limb in limb_map.limbs:
+        for s in limb.servos:
+            r = limb_map.servo(s)
+            cell = limb.load_cell
+            rows.append([limb.label, str(limb.ccw_index), s, r.role.value, f"{r.sign:+d}",
+                         "yes" if r.overridden else "",
+                         _vec(r.foot_velocity, 1000),
+                         cell.sensor if cell else "-",
+                         str(limb_map.addresses.sensors.get(cell.sensor, ("-",))[0]) if cell else "-"])
+    return rows
+
+
+def cmd_show(args, out: Console) -> int:
+    compiled = compile_design(resolve_design(args.design), load_catalogue(args.catalogue))
+    m = compiled.limb_map
+    if args.json:
+        print(json.dumps(compiled.maps_document(), indent=2))
+        return 0
+    for w in compiled.warnings:
+        out.error(str(w))
+    out.info(f"{m.robot}: {len(m.limbs)} limbs, {len(m.servos)} servos, mass {m.mass:.3f} kg "
+             f"(weight {m.weight:.2f} N), forward {m.forward}, labels by {m.labelling}")
+    out.info(table(limb_rows(m), ["limb", "ccw", "servo", "role", "sign", "override",
+                                  "foot mm/rad (up, fwd, lat)", "load cell", "sensor adr"]))
+    imu = [f"{k} @ {v[0]}" for k, v in m.addresses.sensors.items() if k.startswith(m.imu_site.split(".")[0] + ".")]
+    out.info("IMU: " + ", ".join(imu))
+    return 0
+
+
+def cmd_compile(args, out: Console) -> int:
+    path = resolve_design(args.design)
+    compiled = compile_design(path, load_catalogue(args.catalogue))
+    out_dir = Path(args.output or Path("build") / compiled.name)
+    paths = compiled.write(out_dir)
+    for w in compiled.warnings:
+        out.error(str(w))
+    if args.json:
+        print(json.dumps({k: str(v) for k, v in paths.items()}, indent=2))
+        return 0
+    m = compiled.limb_map
+    out.info(f"compiled {path} -> {out_dir}/: {compiled.model.nbody - 1} bodies, "
+             f"{compiled.model.nu} servos, {len(m.limbs)} limbs, mass {m.mass:.3f} kg")
+    for kind, p in paths.items():
+        out.detail(f"  {kind}: {p}")
+    return 0
+
+
+def parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="modkit", description="Author, compile and simulate modular "
+                                "legged robots built from the Robotis Bioloid kit.")
+    p.add_argument("--version", action="version", version=f"modkit {__version__}")
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument("-v", "--verbose", action="count", default=0, help="say more")
+    common.add_argument("-q", "--quiet", action="store_true", help="print only errors")
+    common.add_argument("--catalogue", metavar="DIR", help="part catalogue folder (default: "
+                        "the shipped parts/)")
+    common.add_argument("--json", action="store_true", help="machine-readable output")
+    sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    s = sub.add_parser("compile", parents=[common], help="compile a design to URDF, MJCF, "
+                       "meshes and maps.json", description="Validate DESIGN and write "
+                       "<name>.urdf, <name>.xml (MuJoCo), meshes/ and maps.json into one folder.")
+    s.add_argument("design", help="design file, or the name of a shipped design")
+    s.add_argument("-o", "--output", metavar="DIR", help="output folder (default build/<name>)")
+    s.set_defaults(func=cmd_compile)
+    s = sub.add_parser("validate", parents=[common], help="report every problem of designs",
+                       description="Check designs completely, report every problem with its "
+                       "location, and exit 1 if any has an error.")
+    s.add_argument("designs", nargs="+", metavar="DESIGN")
+    s.set_defaults(func=cmd_validate)
+    s = sub.add_parser("show", parents=[common], help="the limb/sensor map of a design as a table",
+                       description="Compile DESIGN in memory and print its derived limb map.")
+    s.add_argument("design")
+    s.set_defaults(func=cmd_show)
+    s = sub.add_parser("parts", parents=[common], help="the part catalogue and each part's ports",
+                       description="List the part catalogue, or describe one part type.")
+    s.add_argument("name", nargs="?", help="a part type to describe")
+    s.set_defaults(func=cmd_parts)
+    s = sub.add_parser("designs", parents=[common], help="the shipped designs")
+    s.set_defaults(func=cmd_designs)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parser().parse_args(argv)
+    out = Console(-1 if args.quiet else args.verbose)
+    try:
+        return args.func(args, out)
+    except ProblemsFound as exc:
+        for p in exc.problems:
+            out.error(str(p))
+        return 1
+    except ModkitError as exc:
+        out.error(str(exc))
+        return 1
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

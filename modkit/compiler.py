@@ -1,0 +1,137 @@
+"""The compiler pipeline: design -> validated, assembled robot -> URDF, MJCF, meshes, maps.
+
+Everything is checked and built in memory first (MuJoCo compiles the scene
+from the spec with its meshes as in-memory assets); only then is the output
+folder written, through a temporary folder that is renamed into place, so a
+failed compile leaves nothing half-written behind.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import mujoco
+
+from . import __version__
+from .assembly import Robot, assemble
+from .catalogue import Catalogue, load_catalogue
+from .design import Design
+from .dsl import load_design
+from .errors import DesignError, Problem, SourceLocation, raise_if_errors
+from .limbs import Addresses, LimbMap, derive_limb_map, with_addresses
+from .meshes import robot_meshes
+from .mjcf import build_spec
+from .overlap import find_overlaps
+from .urdf import build_urdf, urdf_xml
+
+MESH_DIR = "meshes"
+
+
+@dataclass(frozen=True, eq=False)
+class CompiledRobot:
+    robot: Robot
+    limb_map: LimbMap
+    spec: mujoco.MjSpec
+    model: mujoco.MjModel
+    urdf_bytes: bytes
+    meshes: dict
+    warnings: tuple[Problem, ...] = field(default=())
+
+    @property
+    def name(self) -> str:
+        return self.robot.design.name
+
+    def mjcf_xml(self) -> str:
+        return self.spec.to_xml()
+
+    def write(self, out_dir: str | Path) -> dict[str, Path]:
+        """Write every output into ``out_dir`` (replaced whole); return the paths."""
+        out = Path(out_dir)
+        out.parent.mkdir(parents=True, exist_ok=True)
+        tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
+        try:
+            (tmp / MESH_DIR).mkdir()
+            for name, data in self.meshes.items():
+                (tmp / MESH_DIR / f"{name}.stl").write_bytes(data)
+            (tmp / f"{self.name}.xml").write_text(self.mjcf_xml())
+            (tmp / f"{self.name}.urdf").write_bytes(self.urdf_bytes)
+            (tmp / "maps.json").write_text(json.dumps(self.maps_document(), indent=2) + "\n")
+            if out.exists():
+                old = out.with_name(f".{out.name}.old")
+                shutil.rmtree(old, ignore_errors=True)
+                os.replace(out, old)
+                os.replace(tmp, out)
+                shutil.rmtree(old, ignore_errors=True)
+            else:
+                os.replace(tmp, out)
+        except BaseException:
+            shutil.rmtree(tmp, ignore_errors=True)
+            raise
+        return {"mjcf": out / f"{self.name}.xml", "urdf": out / f"{self.name}.urdf",
+                "maps": out / "maps.json", "meshes": out / MESH_DIR}
+
+    def maps_document(self) -> dict:
+        return {
+            "format": "modkit-maps/1",
+            "generator": {"modkit": __version__, "mujoco": mujoco.__version__},
+            "design": self.robot.design.file,
+            "mjcf": f"{self.name}.xml",
+            "urdf": f"{self.name}.urdf",
+            **self.limb_map.to_dict(),
+            "warnings": [str(w) for w in self.warnings],
+        }
+
+
+def _addresses(model: mujoco.MjModel, robot: Robot) -> Addresses:
+    actuators = {j.name: model.actuator(j.name).id for j in robot.revolute_joints}
+    qpos = {j.name: int(model.jnt_qposadr[model.joint(j.name).id]) for j in robot.revolute_joints}
+    sensors = {model.sensor(i).name: (int(model.sensor_adr[i]), int(model.sensor_dim[i]))
+               for i in range(model.nsensor)}
+    return Addresses(actuators, qpos, sensors)
+
+
+def compile_design(design: Design | str | Path, catalogue: Catalogue | None = None) -> CompiledRobot:
+    """Validate and compile; raise DesignError with every problem found."""
+    if not isinstance(design, Design):
+        design = load_design(design)
+    catalogue = catalogue or load_catalogue()
+    robot = assemble(design, catalogue)
+    limb_map, problems = derive_limb_map(robot)
+    problems += find_overlaps(robot)
+    raise_if_errors(problems)
+    meshes = robot_meshes(robot)
+    spec = build_spec(robot, meshes)
+    try:
+        model = spec.compile()
+    except ValueError as exc:  # MuJoCo's compiler names the element; its info is our location
+        raise DesignError((Problem("mujoco-compile", f"MuJoCo cannot compile the robot: {exc}",
+                                   design.location or SourceLocation(design.file)),)) from None
+    limb_map = with_addresses(limb_map, _addresses(model, robot))
+    urdf = urdf_xml(build_urdf(robot, MESH_DIR), MESH_DIR)
+    return CompiledRobot(robot, limb_map, spec, model, urdf, meshes,
+                         tuple(p for p in problems if not p.is_error))
+
+
+def validate(path: str | Path, catalogue: Catalogue | None = None) -> list[Problem]:
+    """Every problem of a design file (errors and warnings), without raising."""
+    try:
+        compiled = compile_design(path, catalogue)
+    except DesignError as exc:
+        return _dedupe(exc.problems)
+    return list(compiled.warnings)
+
+
+def _dedupe(problems) -> list[Problem]:
+    """One problem per (location, code): a sub-assembly used six times errs once."""
+    out, seen = [], set()
+    for p in problems:
+        key = (str(p.location), p.code)
+        if key not in seen:
+            seen.add(key)
+            out.append(p)
+    return out

@@ -1,0 +1,213 @@
+"""The YAML design language.
+
+A design file::
+
+    name: quadruped
+    forward: +x            # the walking direction, in the root part's frame
+    root: body             # the central body; it must be one of `parts`
+    assemblies:            # reusable sub-assemblies, e.g. a leg
+      leg:
+        parts: {hip: ax12a, knee: ax12a, cell: load_cell, foot: foot}
+        connections:
+          - {from: hip.horn, to: knee.left, turn: 90}
+          ...
+        ports: {mount: hip.bottom}   # names for its outer ports
+    parts:                 # part types or sub-assemblies, by instance name
+      body: spine
+      leg_r1: leg
+    connections:
+      - {from: body.right_front, to: leg_r1.mount, turn: 90}
+    servos:                # optional overrides of the derived roles and signs
+      leg_r1.hip: {role: lift, sign: -1}
+
+Turns are degrees counter-clockwise about the outward normal of the ``from``
+port: 0, 90, 180 or 270. Structural errors are collected with their
+locations; meaning (part types, ports, geometry) is checked by
+:mod:`modkit.validate`.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import yaml
+
+from .design import (AXES, AssemblyConnection, Design, DesignBuilder, PartInstance, Role,
+                     ServoOverride, SubAssembly)
+from .errors import DesignError, Problem, SourceLocation, raise_if_errors
+from .schema import Reader
+from .yamlsource import SourceMap, YamlSyntaxError, load_yaml
+
+TOP_KEYS = ("modkit", "name", "description", "forward", "root", "assemblies", "parts",
+            "connections", "servos")
+ASSEMBLY_KEYS = ("parts", "connections", "ports", "servos")
+
+
+def load_design(path: str | Path) -> Design:
+    """Read a design file; raise DesignError with every structural problem."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise DesignError((Problem("unreadable", f"cannot read design: {exc.strerror}",
+                                   SourceLocation(str(path))),)) from None
+    return parse_design(text, str(path))
+
+
+def parse_design(text: str, file: str = "<string>") -> Design:
+    try:
+        data, source = load_yaml(text, file)
+    except YamlSyntaxError as exc:
+        raise DesignError((exc.problem,)) from None
+    problems: list[Problem] = []
+    design = _read(data, source, Reader(source, problems), file)
+    raise_if_errors(problems)
+    assert design is not None
+    return design
+
+
+def _connections(r: Reader, raw, path: tuple) -> list[AssemblyConnection]:
+    out = []
+    for i, c in enumerate(raw or []):
+        cpath = path + (i,)
+        if not r.check_type(c, "mapping", cpath, "a connection"):
+            continue
+        r.only_keys(c, cpath, ("from", "to", "turn"), "a connection")
+        a = r.field(c, cpath, "from", "str", what="'from' (part.port)")
+        b = r.field(c, cpath, "to", "str", what="'to' (part.port)")
+        turn = r.field(c, cpath, "turn", "int", default=0, what="'turn' (degrees)")
+        for key, ref in (("from", a), ("to", b)):
+            if ref is not None and "." not in ref:
+                r.problem("bad-port-ref", f"'{key}' must name a port as part.port, not '{ref}'",
+                          cpath + (key,), subject=ref)
+        if None in (a, b, turn) or "." not in a or "." not in b:
+            continue
+        out.append(AssemblyConnection(a, b, turn, r.source.at(*cpath)))
+    return out
+
+
+def _servos(r: Reader, raw, path: tuple) -> list[ServoOverride]:
+    out = []
+    for name, o in (raw or {}).items():
+        opath = path + (name,)
+        if not r.check_type(o, "mapping", opath, f"servo override '{name}'"):
+            continue
+        r.only_keys(o, opath, ("role", "sign"), "a servo override")
+        role = r.field(o, opath, "role", "str", default=None, choices=[x.value for x in Role])
+        sign = o.get("sign")
+        if sign is not None and sign not in (1, -1):
+            r.problem("bad-sign", f"'sign' must be 1 or -1, not {sign!r}", opath + ("sign",))
+            sign = None
+        out.append(ServoOverride(str(name), Role(role) if role else None, sign,
+                                 r.source.at(*opath)))
+    return out
+
+
+def _parts(r: Reader, raw, path: tuple) -> list[PartInstance]:
+    out = []
+    for name, kind in (raw or {}).items():
+        if not isinstance(name, str) or "." in name or not name:
+            r.problem("bad-name", f"instance name {name!r} must be a non-empty string without dots",
+                      path + (name,))
+            continue
+        if r.check_type(kind, "str", path + (name,), f"the type of part '{name}'"):
+            out.append(PartInstance(name, kind, r.source.at(*path + (name,))))
+    return out
+
+
+def _read(data, source: SourceMap, r: Reader, file: str) -> Design | None:
+    if not r.check_type(data, "mapping", (), "a design file"):
+        return None
+    r.only_keys(data, (), TOP_KEYS, "a design file")
+    name = r.field(data, (), "name", "str")
+    forward = r.field(data, (), "forward", "str", default="+x", choices=tuple(AXES))
+    root = r.field(data, (), "root", "str")
+    raw_parts = r.field(data, (), "parts", "mapping") or {}
+    assemblies: dict[str, SubAssembly] = {}
+    for aname, raw in (r.field(data, (), "assemblies", "mapping", default={}) or {}).items():
+        apath = ("assemblies", aname)
+        if not r.check_type(raw, "mapping", apath, f"assembly '{aname}'"):
+            continue
+        r.only_keys(raw, apath, ASSEMBLY_KEYS, f"assembly '{aname}'")
+        ports = []
+        for alias, target in (r.field(raw, apath, "ports", "mapping", default={}) or {}).items():
+            if r.check_type(target, "str", apath + ("ports", alias), f"port alias '{alias}'"):
+                ports.append((str(alias), target))
+        assemblies[str(aname)] = SubAssembly(
+            str(aname),
+            tuple(_parts(r, r.field(raw, apath, "parts", "mapping"), apath + ("parts",))),
+            tuple(_connections(r, r.field(raw, apath, "connections", "list", default=[]),
+                               apath + ("connections",))),
+            tuple(ports),
+            tuple(_servos(r, r.field(raw, apath, "servos", "mapping", default={}),
+                          apath + ("servos",))),
+        )
+    _check_assembly_cycles(r, assemblies)
+    if name is None or root is None:
+        return None
+    parts = _parts(r, raw_parts, ("parts",))
+    root_part = next((p for p in parts if p.name == root), None)
+    if root_part is None:
+        r.problem("unknown-root", f"root '{root}' is not one of the parts: "
+                  f"{', '.join(p.name for p in parts) or '(none)'}", ("root",), subject=root)
+        return None
+    if root_part.part_type in assemblies:
+        r.problem("bad-root", f"root '{root}' must be a single part (the body), not the "
+                  f"assembly '{root_part.part_type}'", ("parts", root), subject=root)
+        return None
+    b = DesignBuilder(name, root, root_part.part_type, forward or "+x", file)
+    b.location = source.at()
+    b._parts[0] = root_part
+    if any(problem.is_error for problem in r.problems):
+        return None
+    for p in parts:
+        if p.name == root:
+            continue
+        if p.part_type in assemblies:
+            b.use(p.name, assemblies[p.part_type], assemblies, p.location)
+        else:
+            b.add(p.name, p.part_type, p.location)
+    for c in _connections(r, r.field(data, (), "connections", "list", default=[]),
+                          ("connections",)):
+        b.connect(c.a, c.b, c.turn, c.location)
+    for o in _servos(r, r.field(data, (), "servos", "mapping", default={}), ("servos",)):
+        b.override(o.servo, o.role, o.sign, o.location)
+    return b.build()
+
+
+def _check_assembly_cycles(r: Reader, assemblies: dict[str, SubAssembly]) -> None:
+    def visit(name, stack):
+        for p in assemblies[name].parts:
+            if p.part_type in assemblies:
+                if p.part_type in stack:
+                    r.problem("assembly-cycle", f"assembly '{name}' contains itself through "
+                              f"'{p.part_type}'", ("assemblies", name, "parts", p.name))
+                    return True
+                if visit(p.part_type, stack | {p.part_type}):
+                    return True
+        return False
+
+    for name in list(assemblies):
+        if visit(name, {name}):
+            assemblies.pop(name)
+
+
+def design_to_yaml(design: Design) -> str:
+    """A flat YAML text of ``design`` (sub-assemblies expanded) that loads back equal."""
+    data = {
+        "name": design.name,
+        "forward": design.forward,
+        "root": design.root,
+        "parts": {p.name: p.part_type for p in design.parts},
+        "connections": [
+            {"from": str(c.a), "to": str(c.b), **({"turn": c.turn} if c.turn else {})}
+            for c in design.connections
+        ],
+    }
+    if design.overrides:
+        data["servos"] = {
+            o.servo: {k: v for k, v in (("role", o.role.value if o.role else None),
+                                        ("sign", o.sign)) if v is not None}
+            for o in design.overrides
+        }
+    return yaml.safe_dump(data, sort_keys=False, default_flow_style=None, width=100)

@@ -1,0 +1,113 @@
+"""Primitive shapes of the part catalogue, as meshes and as mass properties.
+
+A part body is a union of non-overlapping primitives (boxes, cylinders,
+spheres, half-spheres). Meshes are made with trimesh; mass properties come from
+trimesh's integration over the closed mesh, scaled to the body's mass.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from enum import Enum
+from functools import lru_cache
+
+import numpy as np
+import trimesh
+
+_AXIS_ROTATIONS = {
+    "x": trimesh.transformations.rotation_matrix(np.pi / 2, [0, 1, 0]),
+    "y": trimesh.transformations.rotation_matrix(-np.pi / 2, [1, 0, 0]),
+    "z": np.eye(4),
+}
+
+
+class ShapeKind(str, Enum):
+    BOX = "box"
+    CYLINDER = "cylinder"
+    SPHERE = "sphere"
+    HEMISPHERE = "hemisphere"  # flat face at z = 0, dome towards -z
+
+
+@dataclass(frozen=True)
+class Shape:
+    """One primitive, placed in its part's frame.
+
+    ``size``: box full extents (x, y, z); cylinder (radius, length); sphere and
+    hemisphere (radius,). ``axis`` is the cylinder axis.
+    """
+
+    kind: ShapeKind
+    size: tuple[float, ...]
+    pos: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    axis: str = "z"
+
+    def axis_rotation(self) -> np.ndarray:
+        return _AXIS_ROTATIONS[self.axis][:3, :3]
+
+    def mesh(self) -> trimesh.Trimesh:
+        if self.kind is ShapeKind.BOX:
+            m = trimesh.creation.box(extents=self.size)
+        elif self.kind is ShapeKind.CYLINDER:
+            m = trimesh.creation.cylinder(radius=self.size[0], height=self.size[1], sections=32)
+            m.apply_transform(_AXIS_ROTATIONS[self.axis])
+        else:
+            m = trimesh.creation.icosphere(subdivisions=3, radius=self.size[0])
+            if self.kind is ShapeKind.HEMISPHERE:
+                v = m.vertices.copy()
+                v[:, 2] = np.minimum(v[:, 2], 0.0)  # flatten the upper half onto z = 0
+                m = trimesh.Trimesh(v, m.faces, process=True)
+        m.apply_translation(self.pos)
+        return m
+
+    def lowest_point(self, T: np.ndarray) -> float:
+        """Lowest world z of this shape when its part sits at pose ``T``."""
+        R, p = T[:3, :3], T[:3, 3]
+        centre = R @ np.asarray(self.pos) + p
+        if self.kind is ShapeKind.BOX:
+            half = np.asarray(self.size) / 2
+            return float(centre[2] - np.abs(R[2, :]) @ half)
+        if self.kind is ShapeKind.CYLINDER:
+            r, h = self.size
+            a = R @ self.axis_rotation()[:, 2]
+            return float(centre[2] - abs(a[2]) * h / 2 - r * np.sqrt(max(0.0, 1 - a[2] ** 2)))
+        if self.kind is ShapeKind.SPHERE:
+            return float(centre[2] - self.size[0])
+        # hemisphere: the dome (towards -z of the part) reaches r below its centre
+        # whenever it faces down at all; otherwise the rim circle is lowest
+        r = self.size[0]
+        a_z = R[2, 2]
+        if a_z >= 0.0:
+            return float(centre[2] - r)
+        return float(centre[2] - r * np.sqrt(max(0.0, 1 - a_z**2)))
+
+
+@dataclass(frozen=True)
+class MassProperties:
+    """Mass, centre of mass and inertia about the centre of mass (part frame)."""
+
+    mass: float
+    com: tuple[float, float, float]
+    inertia: tuple[tuple[float, float, float], ...]
+
+    @property
+    def inertia_matrix(self) -> np.ndarray:
+        return np.array(self.inertia)
+
+
+def union_mesh(shapes: tuple[Shape, ...]) -> trimesh.Trimesh:
+    return trimesh.util.concatenate([s.mesh() for s in shapes])
+
+
+@lru_cache(maxsize=None)
+def mass_properties(shapes: tuple[Shape, ...], mass: float) -> MassProperties:
+    """Mass properties of the union of ``shapes`` at total ``mass`` (uniform density)."""
+    mesh = union_mesh(shapes)
+    volume = float(mesh.volume)
+    if volume <= 0:
+        raise ValueError("shapes enclose no volume")
+    mesh.density = mass / volume
+    com = np.asarray(mesh.center_mass, dtype=float)
+    inertia = np.asarray(mesh.moment_inertia, dtype=float)  # about the centre of mass
+    inertia = (inertia + inertia.T) / 2
+    return MassProperties(float(mass), tuple(float(x) for x in com),
+                          tuple(tuple(float(x) for x in row) for row in inertia))

@@ -1,0 +1,144 @@
+"""Gait analysis: classification, convergence time, path shape, speed and stance."""
+
+import math
+
+import numpy as np
+import pytest
+
+from controller import (
+    ControllerError,
+    bipod_offsets,
+    classify_gait,
+    convergence_time,
+    duty_factors,
+    fit_circle,
+    limb_pairs,
+    path_curvature_radius,
+    phase_differences,
+    speed_along,
+    stance_mask,
+    tripod_offsets,
+    trot_offsets,
+)
+
+QUADRUPED = ["R2", "R1", "L1", "L2"]  # the paper's limb numbering
+HEXAPOD = ["R3", "R2", "R1", "L1", "L2", "L3"]
+RNG = np.random.default_rng(99)
+
+
+def noisy(offsets, rng):
+    """The offsets rotated by a random angle (groups may straddle 0 / 2 pi) plus phase noise."""
+    return offsets + rng.uniform(0, 2 * math.pi) + rng.normal(0, 0.05, len(offsets))
+
+
+@pytest.mark.parametrize("offsets, labels, notation", [
+    (trot_offsets, QUADRUPED, "(R1L2)(R2L1)"),
+    (tripod_offsets, HEXAPOD, "(R1R3L2)(R2L1L3)"),
+    (bipod_offsets, HEXAPOD, "(R1L3)(R2L2)(R3L1)"),
+])
+def test_classify_noisy_gaits(offsets, labels, notation):
+    for _ in range(25):
+        gait = classify_gait(noisy(offsets(labels), RNG), labels)
+        assert gait.notation == notation
+        assert gait.unsynchronized == ()
+
+
+def test_trot_lag_and_group_phases():
+    gait = classify_gait([math.pi + 0.1, 0.1, math.pi + 0.1, 0.1], QUADRUPED)  # R1, L2 at 0.1
+    assert gait.group_phases == pytest.approx((0.1, math.pi + 0.1))
+    assert gait.lags == pytest.approx((math.pi,))
+
+
+def test_non_synchronized_limb_is_its_own_group():
+    # Table II, load cell 3 kept: (R1L3)(R2R3L1), L2 not sync
+    phases = {"R1": 0.0, "L3": 0.1, "R2": 2.1, "R3": 2.0, "L1": 2.2, "L2": 4.2}
+    gait = classify_gait([phases[label] for label in HEXAPOD], HEXAPOD)
+    assert gait.notation == "(R1L3)(R2R3L1)(L2)"
+    assert gait.unsynchronized == ("L2",)
+
+
+def test_grouping_is_transitive():
+    gait = classify_gait([0.0, 0.4, 0.8, math.pi], ["R1", "R2", "L1", "L2"], tolerance=0.5)
+    assert gait.groups == (("R1", "R2", "L1"), ("L2",))
+
+
+def test_phase_differences_are_wrapped_pairs():
+    diffs = phase_differences(np.array([[0.1, 6.2, 3.0]]))
+    assert limb_pairs(3) == ((0, 1), (0, 2), (1, 2))
+    np.testing.assert_allclose(diffs[0], [0.1 - 6.2 + 2 * math.pi, 0.1 - 3.0, 6.2 - 3.0 - 2 * math.pi])
+    assert np.all((diffs > -math.pi) & (diffs <= math.pi))
+
+
+def trot_with_error(times, error):
+    """Two trot pairs, off the trot by ``error`` (limbs 1 and 2 end up 1.5 * error apart)."""
+    base = math.pi * times
+    return np.column_stack([base, base + math.pi + error, base + math.pi - 0.5 * error, base + error])
+
+
+def test_convergence_time_of_exponential_decay():
+    dt = 0.02
+    times = np.arange(0.0, 60.0, dt)
+    phases = trot_with_error(times, 2.0 * np.exp(-times / 3.0))
+    # the largest pairwise error, 1.5 * 2 exp(-t / 3), drops below the tolerance at t = 3 ln(3 / tolerance);
+    # the answer is the first sample at or after that instant
+    for tolerance in (0.3, 0.1):
+        crossing = 3.0 * math.log(3.0 / tolerance)
+        assert convergence_time(times, phases, omega=math.pi, tolerance=tolerance) == pytest.approx(
+            math.ceil(crossing / dt) * dt, abs=dt / 2)
+
+
+def test_convergence_needs_hold_cycles_after_it():
+    dt = 0.02
+    times = np.arange(0.0, 12.2, dt)
+    phases = trot_with_error(times, 2.0 * np.clip(1.0 - times / 8.0, 0.0, None))
+    expected = 8.0 * (1.0 - 0.3 / 3.0)  # 7.2 s, leaving 5 s = 2.5 cycles of record
+    assert convergence_time(times, phases, omega=math.pi, hold_cycles=3) is None
+    assert convergence_time(times, phases, omega=math.pi, hold_cycles=2) == pytest.approx(expected, abs=dt)
+
+
+def test_drifting_record_never_converges():
+    times = np.arange(0.0, 60.0, 0.02)
+    phases = np.column_stack([math.pi * times, (math.pi + 0.5) * times])
+    assert convergence_time(times, phases, omega=math.pi) is None
+    with pytest.raises(ControllerError, match="shorter than one cycle"):
+        convergence_time(times[:50], phases[:50], omega=math.pi)
+
+
+def test_circle_fit_recovers_noisy_circles():
+    for _ in range(20):
+        radius = RNG.uniform(0.5, 40.0)
+        centre = RNG.uniform(-10, 10, 2)
+        start = RNG.uniform(0, 2 * math.pi)
+        angles = start + np.linspace(0, RNG.uniform(math.pi, 2 * math.pi), 200)
+        points = centre + radius * np.column_stack([np.cos(angles), np.sin(angles)])
+        points += RNG.normal(0, 0.002 * radius, points.shape)
+        circle = fit_circle(points)
+        assert circle.radius == pytest.approx(radius, rel=0.01)
+        assert np.linalg.norm(np.array(circle.centre) - centre) < 0.01 * radius
+
+
+def test_straight_line_has_infinite_radius():
+    t = np.linspace(0, 3, 50)
+    line = np.column_stack([1.0 + 0.7 * t, -2.0 + 0.2 * t])
+    assert fit_circle(line).radius == math.inf
+    assert path_curvature_radius(np.column_stack([line, np.sin(t)])) == math.inf  # z is ignored
+    with pytest.raises(ControllerError, match="coincide"):
+        fit_circle(np.ones((5, 2)))
+
+
+def test_speed_along_forward_axis():
+    times = np.arange(0.0, 20.0, 0.02)
+    forward = np.array([math.cos(0.4), math.sin(0.4), 0.0])
+    side = np.array([-math.sin(0.4), math.cos(0.4), 0.0])
+    path = 0.046 * times[:, None] * forward + 0.01 * np.sin(2 * math.pi * times)[:, None] * side
+    path[:, 2] = 0.1 + 0.005 * np.sin(math.pi * times)
+    assert speed_along(path, times, 3.0 * forward) == pytest.approx(0.046, rel=1e-3)
+    assert speed_along(path, times, side) == pytest.approx(0.0, abs=1e-3)
+
+
+def test_stance_and_duty_factors():
+    times = np.arange(0.0, 10.0, 0.02)
+    phase = np.mod(math.pi * times, 2 * math.pi)
+    forces = np.column_stack([np.where(phase > 0.8 * math.pi, 3.0, 0.1), np.full_like(times, 5.0)])
+    assert stance_mask(forces, 1.0)[:, 1].all()
+    np.testing.assert_allclose(duty_factors(forces, 1.0), [0.6, 1.0], atol=0.01)

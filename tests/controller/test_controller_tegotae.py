@@ -1,0 +1,206 @@
+"""Eqs. (3)-(5), (7), (8) and the sigma rule of section IV."""
+
+import math
+
+import numpy as np
+import pytest
+
+from controller import (
+    BIPOD,
+    ControllerError,
+    FixedGait,
+    LimbDrive,
+    MotorMap,
+    SensorLayout,
+    ShapeError,
+    TegotaeConfig,
+    bipod_offsets,
+    classify_gait,
+    limb_assignment,
+    limb_targets,
+    motor_targets,
+    sigma_from_k,
+    simple_tegotae,
+    tegotae_coefficients,
+    tripod_offsets,
+    trot_offsets,
+    wrap_difference,
+    wrap_phase,
+)
+
+# Load-cell rows of the paper's Fig. 3 (quadruped), columns M1-, M1+, ..., M8-, M8+.
+FIG3_LOAD_ROWS = np.array([
+    [22, 10, -44, 45, 24, 16, 22, -24, -72, -78, -32, -29, 67, 80, -26, -32],
+    [24, 15, -45, -58, 34, 22, 51, 38, -17, -27, -75, -76, -24, -21, -29, -40],
+    [37, 33, 53, 38, 31, 27, 32, 30, -45, -34, 22, 32, -21, -26, 38, 38],
+    [73, 64, 45, 39, -90, -91, 26, 30, 15, 19, 36, 38, 23, 18, 34, 37],
+    [14, 16, -45, -31, 19, 22, -91, -82, -17, -13, 36, 45, -26, -15, -50, -40],
+    [-34, -32, -52, -42, -43, -40, -54, -34, 32, 29, -35, -29, 30, 30, -38, -40],
+    [-82, -76, 33, 36, 68, 82, 28, 29, 16, 17, 33, 26, 20, 11, 37, 31],
+    [-22, -9, 81, 100, -30, -16, 17, 40, 15, 24, 30, 50, 12, 13, -36, -27],
+    [37, 36, 35, 51, 36, 29, 41, 41, -28, -26, 46, 38, -27, -28, 40, 35],
+    [16, 17, -27, -30, 19, 18, -34, -35, 67, 72, -32, -27, -90, -92, -34, -30],
+    [-23, -25, -38, -47, -19, -19, 49, 31, 17, 10, 42, 23, 30, 18, 90, 72],
+    [-34, -33, -42, -41, -28, -28, -38, -43, 35, 27, -43, -39, 30, 37, -46, -26],
+], dtype=float)
+FIG4A = np.array([[43, 82, 45, 59, 88, 86, 80, 59], [78, 73, 102, 101, 38, 63, 12, 70],
+                  [88, 106, 85, 57, 37, 65, 34, 60], [44, 66, 39, 67, 78, 60, 100, 94]], dtype=float)
+
+
+def test_limb_assignment_on_the_paper_quadruped():
+    """Eq. (7) on the averaged Fig. 3 reproduces Fig. 4a's assignment and its consistent entries.
+
+    M2 and M4 are left out of the value check: their two directions disagree in sign in
+    Fig. 3, and Fig. 4a does not follow from their average; Fig. 4a's LC2/M7 entry (12)
+    contradicts Fig. 3 (which gives about 42).
+    """
+    jacobian = 0.5 * (FIG3_LOAD_ROWS[:, 0::2] + FIG3_LOAD_ROWS[:, 1::2])
+    result = limb_assignment(jacobian, SensorLayout(4).load_cell_rows)
+    assert result.impact[0, 0] == pytest.approx(math.sqrt(16**2 + 19.5**2 + 35**2))  # the paper's example: 43
+    assert result.load_cell_of_motor == tuple(int(c) for c in np.argmax(FIG4A, axis=0)) == (2, 2, 1, 1, 0, 0, 3, 3)
+    consistent = [0, 2, 4, 5, 7]
+    np.testing.assert_allclose(result.impact[:, consistent], FIG4A[:, consistent], atol=1.5)
+
+
+def test_limb_assignment_on_a_constructed_jacobian():
+    rng = np.random.default_rng(5)
+    jacobian = rng.uniform(-1, 1, size=(12, 6))
+    owner = [2, 0, 3, 1, 0, 2]
+    for motor, cell in enumerate(owner):
+        jacobian[3 * cell:3 * cell + 3, motor] = [3.0, -4.0, 12.0]  # |w| = 13 on its own load cell
+    result = limb_assignment(jacobian, SensorLayout(4).load_cell_rows)
+    assert result.load_cell_of_motor == tuple(owner)
+    assert result.impact[2, 0] == pytest.approx(13.0)
+    with pytest.raises(ControllerError, match="outside"):
+        limb_assignment(jacobian, [(10, 11, 12)])
+
+
+def test_tegotae_coefficients_hand_computed():
+    # effect[j][i] = w[LCz(j), m_lift(i)]; own effects -4 (limb 0), +3 (limb 1), -8 (limb 2)
+    effect = np.array([[-4.0, 1.0, 0.5], [2.0, 3.0, -1.0], [0.0, -2.0, -8.0]])
+    lc_z_rows, lift = (2, 5, 8), (0, 2, 4)
+    jacobian = np.full((9, 6), 99.0)  # every other entry must be ignored
+    jacobian[np.ix_(lc_z_rows, lift)] = effect
+    # k_ij = -sign(effect[i][i]) * effect[j][i]:
+    # row 0: factor +1 -> (-4, 2, 0); row 1: factor -1 -> (-1, -3, 2); row 2: factor +1 -> (0.5, -1, -8)
+    expected = np.array([[-4.0, 2.0, 0.0], [-1.0, -3.0, 2.0], [0.5, -1.0, -8.0]])
+    result = tegotae_coefficients(jacobian, lc_z_rows, lift)
+    np.testing.assert_array_equal(result.raw, expected)
+    np.testing.assert_array_equal(result.normalized, expected / 8.0)
+
+
+def test_normalized_coefficients_lie_in_unit_range_with_negative_diagonal():
+    rng = np.random.default_rng(8)
+    for _ in range(50):
+        n = int(rng.integers(2, 7))
+        jacobian = rng.normal(size=(3 * n + 6, 2 * n)) * rng.uniform(0.1, 100)
+        k = tegotae_coefficients(jacobian, SensorLayout(n).load_cell_z_rows, range(0, 2 * n, 2)).normalized
+        assert np.abs(k).max() == pytest.approx(1.0)
+        assert np.all(np.diag(k) < 0.0)
+        # flipping the load cells' z sign convention leaves K unchanged
+        flipped = jacobian.copy()
+        flipped[SensorLayout(n).load_cell_z_rows, :] *= -1
+        np.testing.assert_allclose(
+            tegotae_coefficients(flipped, SensorLayout(n).load_cell_z_rows, range(0, 2 * n, 2)).normalized, k)
+
+
+def test_zero_own_effect_raises():
+    jacobian = np.ones((6, 2))
+    jacobian[5, 1] = 0.0
+    with pytest.raises(ControllerError, match="own limb"):
+        tegotae_coefficients(jacobian, (2, 5), (0, 1))
+
+
+def test_sigma_formula():
+    k = np.array([[-1.0, 0.3], [0.2, -0.5]])
+    sigma = sigma_from_k(k, math.pi, robot_weight=12.0)
+    assert sigma * abs(np.trace(k)) / 2 * 12.0 == pytest.approx(math.pi / 2)
+    assert sigma_from_k(simple_tegotae(4), math.pi, 12.0) == pytest.approx(math.pi / 24.0)
+    with pytest.raises(ControllerError, match="zero trace"):
+        sigma_from_k([[0.0, 1.0], [1.0, 0.0]], math.pi, 12.0)
+
+
+def test_uncoupled_oscillators_advance_at_exactly_omega():
+    rng = np.random.default_rng(1)
+    start = rng.uniform(0, 2 * math.pi, 4)
+    oscillators = TegotaeConfig(K=np.zeros((4, 4)), sigma=1.0).make_instance(start)
+    steps = 20_000
+    for _ in range(steps):
+        phases = oscillators.step(rng.uniform(0, 20, 4))
+    expected = wrap_phase(start + math.pi * steps * 0.02)
+    assert np.max(np.abs(wrap_difference(phases - expected))) < 1e-9
+    assert oscillators.time == pytest.approx(steps * 0.02)
+
+
+def test_one_euler_step_of_eq3():
+    k = [[-1.0, 0.5], [0.25, -1.0]]
+    oscillators = TegotaeConfig(K=k, sigma=0.1, dt=0.02).make_instance([0.3, 2.0])
+    forces = np.array([4.0, 8.0])
+    feedback = np.array([-4.0 + 4.0, 1.0 - 8.0])  # K @ N
+    expected = np.array([0.3, 2.0]) + 0.02 * (math.pi + 0.1 * feedback * np.cos([0.3, 2.0]))
+    np.testing.assert_allclose(oscillators.step(forces), expected)
+
+
+def test_simple_tegotae_slows_a_loaded_limb_at_lift_off():
+    oscillators = TegotaeConfig(K=simple_tegotae(2), sigma=0.1).make_instance()
+    phases = oscillators.step([10.0, 0.0])
+    assert phases[0] == pytest.approx(0.02 * (math.pi - 1.0))
+    assert phases[1] == pytest.approx(0.02 * math.pi)
+
+
+def test_phases_stay_wrapped_under_large_forces():
+    rng = np.random.default_rng(42)
+    for _ in range(20):
+        n = int(rng.integers(1, 7))
+        config = TegotaeConfig(K=rng.uniform(-1, 1, (n, n)), sigma=float(rng.uniform(0, 5)))
+        oscillators = config.make_instance(rng.uniform(-10, 10, n))
+        for _ in range(200):
+            phases = oscillators.step(rng.uniform(-1e4, 1e4, n))
+            assert np.all((phases >= 0.0) & (phases < 2 * math.pi))
+    assert wrap_phase(-1e-20) == 0.0  # np.mod alone returns 2 pi here
+
+
+def test_shape_validation():
+    with pytest.raises(ControllerError, match="square"):
+        TegotaeConfig(K=np.zeros((2, 3)), sigma=1.0)
+    oscillators = TegotaeConfig(K=np.eye(3), sigma=1.0).make_instance()
+    with pytest.raises(ShapeError) as info:
+        oscillators.step([1.0, 2.0])
+    assert info.value.expected_shape == (3,)
+    with pytest.raises(ShapeError):
+        TegotaeConfig(K=np.eye(3), sigma=1.0).make_instance([0.0])
+
+
+def test_limb_targets_switch_to_stance_amplitude():
+    config = TegotaeConfig(K=np.eye(4), sigma=0.0)
+    swing, lift = limb_targets([0.0, math.pi / 2, math.pi, 3 * math.pi / 2], config)
+    np.testing.assert_allclose(swing, [math.radians(20), 0.0, -math.radians(20), 0.0], atol=1e-12)
+    np.testing.assert_allclose(lift, [0.0, math.radians(20), 0.0, -math.radians(4)], atol=1e-12)
+
+
+def test_motor_targets_apply_signs_and_hold_idle_servos():
+    config = TegotaeConfig(K=np.eye(2), sigma=0.0)
+    motor_map = MotorMap.from_labels({"R1": LimbDrive(0, 1), "L1": LimbDrive(3, 2, lift_sign=-1, swing_sign=-1)},
+                                     n_motors=5)
+    targets = motor_targets([math.pi / 2, math.pi / 2], config, motor_map)
+    np.testing.assert_allclose(targets, [math.radians(20), 0.0, 0.0, -math.radians(20), 0.0], atol=1e-12)
+    assert motor_map.lift_motors == (0, 3) and motor_map.labels == ("R1", "L1")
+    with pytest.raises(ControllerError, match="one role"):
+        MotorMap((LimbDrive(0, 1), LimbDrive(1, 2)), n_motors=3)
+
+
+def test_fixed_gaits():
+    quadruped = ["R2", "R1", "L1", "L2"]
+    gait = FixedGait(trot_offsets(quadruped), omega=math.pi, dt=0.02)
+    for _ in range(37):
+        phases = gait.step([0.0] * 4)
+    np.testing.assert_allclose(wrap_difference(phases - trot_offsets(quadruped) - math.pi * 37 * 0.02), 0.0,
+                               atol=1e-12)
+    assert classify_gait(phases, quadruped).notation == "(R1L2)(R2L1)"
+    hexapod = ["R3", "R2", "R1", "L1", "L2", "L3"]
+    assert classify_gait(tripod_offsets(hexapod), hexapod).notation == "(R1R3L2)(R2L1L3)"
+    bipod = classify_gait(bipod_offsets(hexapod), hexapod)
+    assert bipod.groups == BIPOD
+    np.testing.assert_allclose(bipod.lags, [2 * math.pi / 3] * 2)
+    with pytest.raises(ControllerError, match="exactly once"):
+        trot_offsets(["R1", "R2", "L1"])
