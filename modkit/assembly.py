@@ -202,7 +202,8 @@ def check_references(design: Design, catalogue: Catalogue) -> list[Problem]:
         if o.servo not in types or types[o.servo].kind is not PartKind.SERVO:
             servos = [n for n, t in types.items() if t.kind is PartKind.SERVO]
             problems.append(Problem("unknown-servo", f"servo override names '{o.servo}', which is "
-                                    f"not a servo of the design{did_you_mean(o.servo, servos)}",
+                                    f"not a servo of the design{did_you_mean(o.servo, servos)}; valid servos: "
+                                    f"{choices_text(servos)}",
                                     o.location, subject=o.servo, valid=tuple(sorted(servos))))
     return problems
 

@@ -207,7 +207,10 @@ def _sourced(r: Reader, m: dict, path: tuple, key: str, n: int | None, problems)
         return None
     r.only_keys(raw, path + (key,), ("value", "source"), f"'{key}'")
     source = r.field(raw, path + (key,), "source", "str")
-    value = raw.get("value")
+    if "value" not in raw:
+        r.problem("missing-field", f"'{key}' needs a 'value'", path + (key,))
+        return None
+    value = raw["value"]
     vpath = path + (key, "value")
     if n is None:
         if not r.check_type(value, "number", vpath, f"'{key}' value"):

@@ -99,16 +99,16 @@ def _servos(r: Reader, raw, path: tuple) -> list[ServoOverride]:
             r.problem("bad-sign", f"'sign' must be 1 or -1, not {sign!r}", opath + ("sign",))
             sign = None
         out.append(ServoOverride(str(name), Role(role) if role else None, sign,
-                                 r.source.at(*opath)))
+                                 r.source.key_at(*opath)))
     return out
 
 
 def _parts(r: Reader, raw, path: tuple) -> list[PartInstance]:
     out = []
     for name, kind in (raw or {}).items():
-        if not isinstance(name, str) or "." in name or not name:
-            r.problem("bad-name", f"instance name {name!r} must be a non-empty string without dots",
-                      path + (name,))
+        if not isinstance(name, str) or not all(name.split(".")):
+            r.problem("bad-name", f"instance name {name!r} must be a non-empty string whose "
+                      "dot-separated pieces are non-empty", path + (name,))
             continue
         if r.check_type(kind, "str", path + (name,), f"the type of part '{name}'"):
             out.append(PartInstance(name, kind, r.source.at(*path + (name,))))

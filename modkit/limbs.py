@@ -10,7 +10,11 @@ split into its vertical, forward and lateral parts. The servo with the largest
 vertical part among those whose vertical part dominates is the limb's
 **lift** servo, its sign the sign of that part (positive lift raises the
 foot); likewise the **swing** servo for the forward part (positive swing moves
-the foot forward). Everything else is **other**.
+the foot forward). A limb that points along the forward axis (front and rear
+limbs of radial designs) has no servo whose motion is mostly forward; there the
+other servo with the largest forward part becomes the swing servo, provided
+that part is at least ``SWING_MIN_SHARE`` of its motion. Everything else is
+**other**.
 
 Labels: with the forward axis f and up z, left is z x f. When every foot lies
 clearly on one side (|lateral| > 1 cm) and both sides have as many feet,
@@ -33,6 +37,7 @@ from .design import Role
 from .errors import Problem, Severity
 
 SIDE_TOLERANCE = 0.01  # m: a foot closer than this to the forward axis is on neither side
+SWING_MIN_SHARE = 0.25  # fraction of a servo's foot motion that must be forward to swing
 UP = np.array([0.0, 0.0, 1.0])
 
 
@@ -48,11 +53,20 @@ class ServoRole:
 
 @dataclass(frozen=True)
 class LoadCellMap:
+    """A limb's load cell. Its MuJoCo ``force`` sensor reads, in the site frame,
+    the force between the two halves; the ground's normal reaction on the foot
+    at rest is ``-up_sign * reading[up_axis] + mass_below * g`` (the sensor
+    does not carry the half-cell and foot hanging below it)."""
+
     part: str
     sensor: str  # name of the force sensor in the MJCF
     site: str
     up_axis: int  # which axis of the sensor site points most nearly up at the neutral pose
     up_sign: int
+    mass_below: float  # kg of robot below the sensing plane
+
+    def normal_force(self, reading, g: float = 9.81) -> float:
+        return float(-self.up_sign * reading[self.up_axis] + self.mass_below * g)
 
 
 @dataclass(frozen=True)
@@ -185,6 +199,11 @@ def derive_limb_map(robot: Robot) -> tuple[LimbMap, list[Problem]]:
                         if np.argmax(np.abs(velocity[s])) == component and abs(velocity[s][component]) > 1e-6]
             return max(dominant, key=lambda s: abs(velocity[s][component]), default=None)
         lift, swing = pick(0), pick(1)
+        if swing is None:
+            share = {s: abs(velocity[s][1]) / max(np.linalg.norm(velocity[s]), 1e-12)
+                     for s in own if s != lift}
+            swing = max((s for s in share if share[s] >= SWING_MIN_SHARE),
+                        key=lambda s: share[s], default=None)
         for s in servos:
             if len(owners[s]) > 1:
                 continue
@@ -216,7 +235,11 @@ def derive_limb_map(robot: Robot) -> tuple[LimbMap, list[Problem]]:
             site_rot = robot.link(f"{cell}.sensor").world[:3, :3]
             up = site_rot.T @ UP
             axis = int(np.argmax(np.abs(up)))
-            load = LoadCellMap(cell, f"{cell}.force", f"{cell}.site", axis, 1 if up[axis] > 0 else -1)
+            below = _subtree(robot, f"{cell}.sensor")
+            mass_below = sum(float(b.body.mass.value) for b in robot.bodies + robot.connectors
+                             if b.link in below)
+            load = LoadCellMap(cell, f"{cell}.force", f"{cell}.site", axis,
+                               1 if up[axis] > 0 else -1, mass_below)
         limbs.append(Limb(label, ccw[foot], foot, tuple(float(x) for x in contact), tuple(servos),
                           lift, swing, load))
     for s in robot.servos:
@@ -233,6 +256,14 @@ def derive_limb_map(robot: Robot) -> tuple[LimbMap, list[Problem]]:
                        tuple(roles[s] for s in robot.servos), mass, mass * 9.81,
                        f"{robot.root_part}.imu")
     return limb_map, problems
+
+
+def _subtree(robot: Robot, link: str) -> set[str]:
+    links = {link}
+    for j in robot.joints:  # parents come before children
+        if j.parent in links:
+            links.add(j.child)
+    return links
 
 
 def with_addresses(limb_map: LimbMap, addresses: Addresses) -> LimbMap:

@@ -43,10 +43,10 @@ class Reader:
         self.source = source
         self.problems = problems
 
-    def problem(self, code: str, message: str, path: tuple, subject=None, valid=()) -> None:
-        self.problems.append(
-            Problem(code, message, self.source.at(*path), subject=subject, valid=tuple(valid))
-        )
+    def problem(self, code: str, message: str, path: tuple, subject=None, valid=(),
+                at_key: bool = False) -> None:
+        where = self.source.key_at(*path) if at_key else self.source.at(*path)
+        self.problems.append(Problem(code, message, where, subject=subject, valid=tuple(valid)))
 
     def check_type(self, value: Any, kind: str, path: tuple, what: str) -> bool:
         ok = {
@@ -91,4 +91,4 @@ class Reader:
                 self.problem("unknown-field",
                              f"{what} has no field '{key}'{did_you_mean(key, allowed)}; valid: "
                              f"{choices_text(allowed)}", path + (key,), subject=str(key),
-                             valid=tuple(sorted(allowed)))
+                             valid=tuple(sorted(allowed)), at_key=True)

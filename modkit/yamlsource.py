@@ -20,7 +20,8 @@ Path = tuple
 @dataclass(frozen=True)
 class SourceMap:
     file: str
-    marks: dict  # Path -> (line, column), both from 1
+    marks: dict  # Path -> (line, column) of the value, both from 1
+    key_marks: dict = None  # Path -> (line, column) of the mapping key naming it
 
     def at(self, *path) -> SourceLocation:
         """Location of the value at ``path``, or of its nearest ancestor."""
@@ -29,6 +30,12 @@ class SourceMap:
             p = p[:-1]
         line, col = self.marks.get(p, (None, None))
         return SourceLocation(self.file, line, col)
+
+    def key_at(self, *path) -> SourceLocation:
+        """Location of the key that names the value at ``path`` (else of the value)."""
+        if self.key_marks and tuple(path) in self.key_marks:
+            return SourceLocation(self.file, *self.key_marks[tuple(path)])
+        return self.at(*path)
 
 
 class YamlSyntaxError(Exception):
@@ -41,7 +48,7 @@ def _mark(node) -> tuple[int, int]:
     return node.start_mark.line + 1, node.start_mark.column + 1
 
 
-def _convert(node, path: Path, marks: dict, file: str) -> Any:
+def _convert(node, path: Path, marks: dict, file: str, key_marks: dict) -> Any:
     marks[path] = _mark(node)
     if isinstance(node, yaml.MappingNode):
         out = {}
@@ -52,19 +59,22 @@ def _convert(node, path: Path, marks: dict, file: str) -> Any:
                             SourceLocation(file, *_mark(key_node)))
                 )
             key = _scalar(key_node)
+            key_marks[path + (key,)] = _mark(key_node)
             if key in out:
                 raise YamlSyntaxError(
                     Problem("duplicate-key", f"key '{key}' appears twice in this mapping",
                             SourceLocation(file, *_mark(key_node)), subject=str(key))
                 )
-            out[key] = _convert(value_node, path + (key,), marks, file)
+            out[key] = _convert(value_node, path + (key,), marks, file, key_marks)
         return out
     if isinstance(node, yaml.SequenceNode):
-        return [_convert(v, path + (i,), marks, file) for i, v in enumerate(node.value)]
+        return [_convert(v, path + (i,), marks, file, key_marks) for i, v in enumerate(node.value)]
     return _scalar(node)
 
 
 _RESOLVER_LOADER = yaml.SafeLoader("")
+# libyaml's parser (when PyYAML was built with it) is several times faster and keeps marks
+_COMPOSER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 
 def _scalar(node: yaml.ScalarNode) -> Any:
@@ -74,7 +84,7 @@ def _scalar(node: yaml.ScalarNode) -> Any:
 def load_yaml(text: str, file: str) -> tuple[Any, SourceMap]:
     """Parse ``text``; raise :class:`YamlSyntaxError` with a located problem."""
     try:
-        node = yaml.compose(text, Loader=yaml.SafeLoader)
+        node = yaml.compose(text, Loader=_COMPOSER)
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         loc = SourceLocation(file, mark.line + 1, mark.column + 1) if mark else SourceLocation(file)
@@ -83,12 +93,13 @@ def load_yaml(text: str, file: str) -> tuple[Any, SourceMap]:
     except yaml.YAMLError as exc:
         raise YamlSyntaxError(Problem("yaml-syntax", f"YAML error: {exc}", SourceLocation(file))) from None
     marks: dict = {}
+    key_marks: dict = {}
     if node is None:
-        return None, SourceMap(file, marks)
+        return None, SourceMap(file, marks, key_marks)
     try:
-        data = _convert(node, (), marks, file)
+        data = _convert(node, (), marks, file, key_marks)
     except yaml.constructor.ConstructorError as exc:
         mark = exc.problem_mark
         loc = SourceLocation(file, mark.line + 1, mark.column + 1) if mark else SourceLocation(file)
         raise YamlSyntaxError(Problem("yaml-syntax", f"YAML error: {exc.problem}", loc)) from None
-    return data, SourceMap(file, marks)
+    return data, SourceMap(file, marks, key_marks)

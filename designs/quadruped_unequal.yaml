@@ -1,0 +1,57 @@
+name: quadruped_unequal
+forward: +x
+root: body
+assemblies:
+  front_leg:
+    parts: &front_leg_parts
+      hip: ax12a
+      knee: ax12a
+      knee_hub: hub
+      femur: beam_40
+      ankle_hub: hub
+      cell: load_cell
+      foot: foot
+    connections: &leg_connections
+      - {from: hip.horn, to: knee.left, turn: 90}
+      - {from: knee.horn, to: knee_hub.nx}
+      - {from: knee_hub.pz, to: femur.end_a}
+      - {from: femur.end_b, to: ankle_hub.ny}
+      - {from: ankle_hub.px, to: cell.top}
+      - {from: cell.bottom, to: foot.mount}
+    ports: {mount: hip.bottom}
+  front_leg_mirrored:
+    parts: *front_leg_parts
+    connections: &leg_mirrored_connections
+      - {from: hip.horn, to: knee.right, turn: 270}
+      - {from: knee.horn, to: knee_hub.nx}
+      - {from: knee_hub.pz, to: femur.end_a}
+      - {from: femur.end_b, to: ankle_hub.ny}
+      - {from: ankle_hub.nx, to: cell.top}
+      - {from: cell.bottom, to: foot.mount}
+    ports: {mount: hip.bottom}
+  hind_leg:
+    parts: &hind_leg_parts
+      hip: ax12a
+      knee: ax12a
+      knee_hub: hub
+      femur: beam_80
+      ankle_hub: hub
+      cell: load_cell
+      foot: foot
+    connections: *leg_connections
+    ports: {mount: hip.bottom}
+  hind_leg_mirrored:
+    parts: *hind_leg_parts
+    connections: *leg_mirrored_connections
+    ports: {mount: hip.bottom}
+parts:
+  body: spine
+  leg_fl: front_leg
+  leg_fr: front_leg_mirrored
+  leg_rl: hind_leg_mirrored
+  leg_rr: hind_leg
+connections:
+  - {from: body.left_front, to: leg_fl.mount, turn: 180}
+  - {from: body.right_front, to: leg_fr.mount, turn: 180}
+  - {from: body.left_rear, to: leg_rl.mount, turn: 180}
+  - {from: body.right_rear, to: leg_rr.mount, turn: 180}

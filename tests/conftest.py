@@ -1,0 +1,29 @@
+"""Shared fixtures: the catalogue and every shipped design, compiled once per session."""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from pathlib import Path
+
+import pytest
+
+import modkit
+from modkit.shipped import shipped_designs
+
+REPO = Path(__file__).resolve().parent.parent
+DESIGNS = sorted(shipped_designs())
+
+
+@lru_cache(maxsize=None)
+def compiled(name: str) -> modkit.CompiledRobot:
+    return modkit.compile_design(shipped_designs()[name])
+
+
+@pytest.fixture(scope="session")
+def catalogue() -> modkit.Catalogue:
+    return modkit.load_catalogue()
+
+
+@pytest.fixture(params=DESIGNS)
+def design_name(request) -> str:
+    return request.param

@@ -1,0 +1,101 @@
+"""Every shipped design compiles to a URDF and an MJCF that describe the same robot
+and that their consumers accept; compiled, the robot stands."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+
+import mujoco
+import numpy as np
+import pytest
+import yourdfpy
+
+from conftest import compiled
+
+
+@pytest.fixture
+def outputs(design_name, tmp_path):
+    c = compiled(design_name)
+    return c, c.write(tmp_path / design_name)
+
+
+def test_outputs_are_written_together(outputs):
+    c, paths = outputs
+    folder = paths["mjcf"].parent
+    assert sorted(p.name for p in folder.iterdir()) == sorted(
+        [f"{c.name}.xml", f"{c.name}.urdf", "maps.json", "meshes"])
+    meshes = {p.stem for p in paths["meshes"].iterdir()}
+    assert meshes == {b.mesh_name for b in c.robot.bodies + c.robot.connectors}
+    assert not [p for p in folder.parent.iterdir() if p.name.startswith(".")]
+
+
+def test_check_urdf_accepts_the_urdf(outputs):
+    _, paths = outputs
+    tool = shutil.which("check_urdf")
+    if tool is None:
+        if os.environ.get("CI"):
+            pytest.fail("check_urdf (Debian liburdfdom-tools) is not installed")
+        pytest.skip("check_urdf (Debian liburdfdom-tools) is not installed")
+    result = subprocess.run([tool, str(paths["urdf"])], capture_output=True, text=True)
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert "Successfully Parsed XML" in result.stdout
+
+
+def test_yourdfpy_and_mujoco_accept_both_exports(outputs):
+    c, paths = outputs
+    urdf = yourdfpy.URDF.load(str(paths["urdf"]), build_scene_graph=True, load_meshes=True)
+    assert set(urdf.link_map) == {l.name for l in c.robot.links}
+    assert all(urdf.scene.geometry), "meshes did not load"
+    from_urdf = mujoco.MjModel.from_xml_path(str(paths["urdf"]))
+    from_mjcf = mujoco.MjModel.from_xml_path(str(paths["mjcf"]))
+    n_joints = len(c.robot.revolute_joints)
+    assert from_urdf.njnt == n_joints and from_mjcf.nu == n_joints
+    mass = c.robot.total_mass
+    urdf_mass = sum(l.inertial.mass for l in urdf.robot.links)
+    assert urdf_mass == pytest.approx(mass, rel=1e-3)
+    assert from_mjcf.body_subtreemass[0] == pytest.approx(mass, rel=1e-3)
+    assert from_urdf.body_subtreemass[0] == pytest.approx(mass, rel=1e-3)
+
+
+def test_urdf_and_mjcf_have_the_same_link_poses(outputs):
+    """Forward kinematics of yourdfpy (URDF) and MuJoCo (MJCF) at seeded random
+    configurations agree to a micrometre and a microradian (the files keep ~6 digits)."""
+    c, paths = outputs
+    urdf = yourdfpy.URDF.load(str(paths["urdf"]), build_scene_graph=True, load_meshes=False)
+    model = mujoco.MjModel.from_xml_path(str(paths["mjcf"]))
+    data = mujoco.MjData(model)
+    root = c.robot.links[0].name
+    rng = np.random.default_rng(7)
+    names = [j.name for j in c.robot.revolute_joints]
+    for _ in range(5):
+        q = rng.uniform(-1.0, 1.0, len(names))
+        urdf.update_cfg(dict(zip(names, q)))
+        data.qpos[:7] = [0, 0, 0, 1, 0, 0, 0]
+        for name, angle in zip(names, q):
+            data.qpos[model.jnt_qposadr[model.joint(name).id]] = angle
+        mujoco.mj_kinematics(model, data)
+        for link in c.robot.links:
+            T = urdf.get_transform(frame_to=link.name, frame_from=root)
+            b = model.body(link.name).id
+            assert np.allclose(T[:3, 3], data.xpos[b], atol=1e-6), link.name
+            assert np.allclose(T[:3, :3], data.xmat[b].reshape(3, 3), atol=1e-6), link.name
+
+
+def test_robot_stands_for_five_seconds(design_name):
+    c = compiled(design_name)
+    model, data = c.model, mujoco.MjData(c.model)
+    mujoco.mj_resetDataKeyframe(model, data, model.key("neutral").id)
+    z0 = data.qpos[2]
+    mujoco.mj_step(model, data, nstep=int(5.0 / model.opt.timestep))
+    assert np.all(np.isfinite(data.qpos))
+    assert z0 - data.qpos[2] < 0.005, "the body sank by 5 mm or more"
+    up = data.xmat[model.body(c.robot.links[0].name).id].reshape(3, 3)[:, 2]
+    assert up[2] > 0.99, "the robot is not upright"
+    m = c.limb_map
+    total = 0.0
+    for limb in m.limbs:
+        adr, dim = m.addresses.sensors[limb.load_cell.sensor]
+        total += limb.load_cell.normal_force(data.sensordata[adr:adr + dim])
+    assert total == pytest.approx(m.weight, rel=0.03)
