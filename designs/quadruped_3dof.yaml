@@ -1,3 +1,16 @@
+# A quadruped with three-servo limbs: the paper's quadruped (Fig. 1a) with an
+# ankle servo added to each leg. 12 servos, 4 load cells.
+#
+# A limb is a hip servo on the body (its horn faces down: it swings the foot
+# fore and aft), a knee servo hanging from the hip's horn (it lifts the foot)
+# with an 80 mm femur pointing straight out, and an ankle servo mounted by its
+# side on the end of the femur, its axis parallel to the knee's. The ankle's
+# horn carries a hub, the shank, with the load cell and foot straight below it,
+# so the ankle moves the foot sideways: its role is 'other' and it is held at 0
+# while walking. Knee and ankle horns both point away from the body's middle,
+# so each foot sits 92 mm ahead of or behind its hip: the feet splay fore and
+# aft. 'leg_mirrored' is the mirror image of 'leg' (knee and ankle mounted by
+# their other sides), so the robot is mirror-symmetric about its forward axis.
 name: quadruped_3dof
 forward: +x
 root: body

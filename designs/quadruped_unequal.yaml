@@ -1,3 +1,18 @@
+# A quadruped with legs of unequal length: the paper's quadruped (Fig. 1a) with
+# a 40 mm femur on the front legs and an 80 mm femur on the hind legs. 8 servos,
+# 4 load cells.
+#
+# A limb is a hip servo on the body (its horn faces down) and a lower leg
+# hanging from the hip's horn: a knee servo, a femur pointing straight out and
+# an ankle hub with a load cell above a rubber foot. The femurs are level, so
+# the front feet reach 40 mm less far out to the side (186 mm from the middle
+# against 226 mm) while all four feet stand at the same height; the front knees
+# carry their load on a 84 mm lever instead of 124 mm. The knee's horn sticks
+# 46 mm out along the knee axis, so each foot sits 46 mm ahead of or behind its
+# hip. The '_mirrored' legs are the mirror images (knee mounted by its other
+# side, foot on the other face of the ankle hub), so the robot is
+# mirror-symmetric about its forward axis; front and hind legs share their
+# connections and differ only in the femur.
 name: quadruped_unequal
 forward: +x
 root: body

@@ -160,6 +160,39 @@ def cmd_compile(args, out: Console) -> int:
     return 0
 
 
+def _limb_table(result) -> str:
+    rows = [[m, str(s or "-"), a, "yes" if s == a else "no"]
+            for m, s, a in zip(result.motors, result.structural_limb, result.assigned_limb)]
+    return table(rows, ["motor", "limb (map)", "limb (eq. 7)", "agree"])
+
+
+def cmd_learn(args, out: Console) -> int:
+    import math
+
+    from controller.twitch import TwitchProtocol
+
+    from .learning import learn
+
+    compiled = compile_design(resolve_design(args.design), load_catalogue(args.catalogue))
+    protocol = TwitchProtocol(cycles=args.cycles)
+    result = learn(compiled, seed=args.seed, protocol=protocol, progress=not args.quiet,
+                   compliance_margin=math.radians(args.margin))
+    out_dir = Path(args.output or Path("runs") / f"{compiled.name}-learn")
+    paths = result.write(out_dir, figures=not args.no_figures)
+    if args.json:
+        print(json.dumps(result.to_dict(), indent=1))
+        return 0
+    out.info(f"{compiled.name}: twitched {len(result.motors)} servos for {result.simulated_time:.0f} s "
+             f"simulated in {result.wall_time:.1f} s; eta {result.eta:.3g}, sigma {result.sigma:.3g}")
+    out.info(_limb_table(result))
+    out.info(f"{sum(result.agreement)}/{len(result.motors)} motors assigned to their own limb by eq. (7)")
+    out.info("K (rows and columns: " + " ".join(result.limbs) + "):")
+    for label, row in zip(result.limbs, result.k):
+        out.info(f"  {label:>3} " + " ".join(f"{x:+.2f}" for x in row))
+    out.info(f"written: {out_dir}/ ({', '.join(p.name for p in paths)})")
+    return 0
+
+
 def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="modkit", description="Author, compile and simulate modular "
                                 "legged robots built from the Robotis Bioloid kit.")
@@ -186,6 +219,18 @@ def parser() -> argparse.ArgumentParser:
                        description="Compile DESIGN in memory and print its derived limb map.")
     s.add_argument("design")
     s.set_defaults(func=cmd_show)
+    s = sub.add_parser("learn", parents=[common], help="twitch in simulation and learn the "
+                       "Jacobian, the limb assignment and the Tegotae matrix",
+                       description="Compile DESIGN, twitch every servo in MuJoCo (paper III-B) and "
+                       "write learning.json and figures.")
+    s.add_argument("design")
+    s.add_argument("-o", "--output", metavar="DIR", help="output folder (default runs/<name>-learn)")
+    s.add_argument("--seed", type=int, default=0, help="fixes the sensor noise (default 0)")
+    s.add_argument("--cycles", type=int, default=5, help="twitch cycles per direction (default 5)")
+    s.add_argument("--margin", type=float, default=5.0, metavar="DEG",
+                   help="compliance margin of the servos that are not twitching (default 5)")
+    s.add_argument("--no-figures", action="store_true", help="skip the figures")
+    s.set_defaults(func=cmd_learn)
     s = sub.add_parser("parts", parents=[common], help="the part catalogue and each part's ports",
                        description="List the part catalogue, or describe one part type.")
     s.add_argument("name", nargs="?", help="a part type to describe")

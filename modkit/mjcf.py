@@ -93,8 +93,7 @@ def _add_geoms(body_spec, placed: PlacedBody, meshes: set[str], visual: bool = T
             g.friction = pt.contact.friction.value
             g.solref = pt.contact.solref.value
             g.solimp = [*pt.contact.solimp.value, 0.5, 2]
-            g.condim = 3
-            g.priority = 1  # the foot's rubber sets the contact parameters
+            g.condim = 3  # friction: the larger of foot and floor (MuJoCo's default mixing)
 
 
 def build_spec(robot: Robot, mesh_files: dict[str, bytes]) -> mujoco.MjSpec:

@@ -1,0 +1,148 @@
+"""Morphological probing: the twitching routine as a controller (paper, section III-B.1).
+
+:class:`TwitchRoutine` is driven like any controller: each control tick it gets
+a :class:`~controller.frame.SensorFrame` and returns the motor targets. It holds
+the neutral pose, then twitches each motor in turn: a ramp of +-amplitude over
+``ramp_duration``, then back to 0 and a rest of ``rest_duration`` to settle,
+``cycles`` times in both directions. It records every twitch with a few
+samples of the still robot before it, so that the causal filter and the
+accelerometer's gravity offset start from rest; eq. (6) then learns on the ramp
+samples only.
+
+Compliance (section III-B.1): the servos hold the structure but must not
+block the movement a twitch induces, so every servo but the twitching one
+works with the compliance margin (a dead band around its goal); the twitching
+servo itself (margin 0) follows its ramp, which lies inside the margin. A
+servo turns stiff at the start of the rest before its ramp, so that it has
+settled at its neutral angle when the ramp starts, and stays stiff through the
+rest after it, while it is re-centred. :attr:`TwitchRoutine.compliance` gives
+the margins for the current period.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from controller.frame import SensorFrame
+from controller.hebbian import (HebbianConfig, TwitchJacobian, TwitchRecord, eta_for_convergence,
+                                learn_twitch_jacobian)
+from controller.twitch import TwitchProtocol, twitch_rates
+
+PRE_SAMPLES = 5  # still samples recorded before each ramp: the moving average's length
+
+
+@dataclass(frozen=True, eq=False)
+class TwitchRecording:
+    """The raw sensor samples of one twitch: PRE_SAMPLES at rest, then the ramp."""
+
+    motor: int
+    direction: int
+    time: np.ndarray  # (T,)
+    servo_positions: np.ndarray  # (T, n_motors)
+    load_forces: np.ndarray  # (T, n_load_cells, 3)
+    accelerometer: np.ndarray  # (T, 3)
+    gyro: np.ndarray  # (T, 3)
+
+
+@dataclass(frozen=True, eq=False)
+class TwitchLearning:
+    jacobian: TwitchJacobian
+    eta: float
+    records: tuple[TwitchRecord, ...]
+
+
+class TwitchRoutine:
+    """The twitching protocol for ``n_motors`` servos, one control tick at a time."""
+
+    def __init__(self, protocol: TwitchProtocol, n_motors: int, compliance_margin: float = 0.0,
+                 settle_duration: float = 1.0):
+        self.protocol = protocol
+        self.n_motors = n_motors
+        self.compliance_margin = compliance_margin
+        self.compliance = np.full(n_motors, compliance_margin)
+        self._schedule = protocol.schedule(n_motors)
+        self._settle = max(PRE_SAMPLES, round(settle_duration / protocol.dt))
+        self._period = protocol.ramp_samples + protocol.rest_samples
+        self._tick = 0
+        self._buffer: list[SensorFrame] = []
+        self.recordings: list[TwitchRecording] = []
+
+    @property
+    def total_ticks(self) -> int:
+        return self._settle + len(self._schedule) * self._period
+
+    @property
+    def duration(self) -> float:
+        return self.total_ticks * self.protocol.dt
+
+    @property
+    def done(self) -> bool:
+        return self._tick >= self.total_ticks
+
+    def _where(self, tick: int) -> tuple[int, int] | None:
+        """(twitch index, sample within its ramp) for a tick inside a ramp, else None."""
+        if tick < self._settle:
+            return None
+        k, i = divmod(tick - self._settle, self._period)
+        if k >= len(self._schedule) or i >= self.protocol.ramp_samples:
+            return None
+        return k, i
+
+    def step(self, frame: SensorFrame) -> np.ndarray:
+        """Record ``frame`` and return the targets for the next control period."""
+        self._buffer.append(frame)
+        self._buffer = self._buffer[-(PRE_SAMPLES + self.protocol.ramp_samples + 1):]
+        tick = self._tick
+        previous = self._where(tick - 1)
+        if previous is not None and previous[1] == self.protocol.ramp_samples - 1:
+            self._close(previous[0])
+        targets = np.zeros(self.n_motors)
+        self.compliance = np.full(self.n_motors, self.compliance_margin)
+        if tick < self._settle:
+            self.compliance[self._schedule[0][0]] = 0.0
+        elif not self.done:
+            k, i = divmod(tick - self._settle, self._period)
+            motor, direction = self._schedule[k]
+            self.compliance[motor] = 0.0  # stiff through its ramp and the re-centring
+            if i < self.protocol.ramp_samples:
+                targets[motor] = self.protocol.ramp(direction)[i]
+            elif k + 1 < len(self._schedule):
+                self.compliance[self._schedule[k + 1][0]] = 0.0  # settles before its ramp
+        self._tick += 1
+        return targets
+
+    def _close(self, k: int) -> None:
+        """The frame just received ends twitch ``k``: keep it and the samples before it."""
+        n = PRE_SAMPLES + self.protocol.ramp_samples + 1
+        frames = self._buffer[-n:]
+        motor, direction = self._schedule[k]
+        self.recordings.append(TwitchRecording(
+            motor, direction,
+            np.array([f.time for f in frames]),
+            np.array([f.servo_positions for f in frames]),
+            np.array([f.load_forces for f in frames]),
+            np.array([f.accelerometer for f in frames]),
+            np.array([f.gyro for f in frames])))
+
+    def learn(self, eta: float | None = None, tolerance: float = 0.01,
+              record_history: bool = False) -> TwitchLearning:
+        """Eq. (6) over every recorded ramp; ``eta`` by default converges within the cycles.
+
+        Rates come from :func:`~controller.twitch.twitch_rates` over each whole
+        recording (filter, then differentiate or integrate); the learning uses
+        the ramp samples only, the still ones before them are dropped.
+        """
+        dt = self.protocol.dt
+        records = []
+        for r in self.recordings:
+            mdot, sdot = twitch_rates(r.servo_positions, r.load_forces, r.accelerometer, r.gyro, dt)
+            records.append(TwitchRecord(r.motor, r.direction, mdot[PRE_SAMPLES + 1:],
+                                        sdot[PRE_SAMPLES + 1:]))
+        if eta is None:
+            mdot_sq = float(np.mean([np.mean(rec.mdot[:, rec.motor] ** 2) for rec in records]))
+            eta = eta_for_convergence(mdot_sq, self.protocol.ramp_samples, self.protocol.cycles,
+                                      tolerance)
+        jacobian = learn_twitch_jacobian(records, HebbianConfig(eta), record_history=record_history)
+        return TwitchLearning(jacobian, eta, tuple(records))

@@ -1,0 +1,166 @@
+"""Twitch learning in simulation: the paper's morphological probing (section III-B).
+
+``learn(compiled)`` runs :class:`controller.probing.TwitchRoutine` on the
+simulated robot, on a high-friction floor (the paper's rubber mats) with the
+servos' 15 degree compliance margin, then learns the Jacobian with eq. (6),
+assigns motors to limbs with eq. (7) and computes the Tegotae matrix with
+eq. (8) and sigma (section IV).
+"""
+
+from __future__ import annotations
+
+import math
+import platform
+import time
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+
+import controller
+from controller.probing import TwitchLearning, TwitchRoutine
+from controller.twitch import SensorLayout, TwitchProtocol
+
+from . import __version__
+from .compiler import CompiledRobot
+from .progress import Progress
+from .runtime import RuntimeSettings, Simulation
+
+LEARNING_FLOOR_FRICTION = 2.0  # estimate: rubber feet on anti-slip rubber mats
+# The paper (III-B.1) twitches with a 15 degree compliance margin: the real servos then still
+# hold the robot, thanks to gearbox friction this model does not have (0.03 N m). Simulated
+# with a pure 15 degree dead band the knees sag to its edge (16 degrees) while twitching, so
+# the twitches no longer happen around the neutral pose; 5 degrees keeps the robot within a
+# few degrees of it and leaves every other servo free inside the band (a modelling choice).
+TWITCH_COMPLIANCE_MARGIN = math.radians(5.0)
+OMEGA = math.pi  # rad/s, the paper's descending drive (0.5 Hz)
+
+
+@dataclass(frozen=True, eq=False)
+class LearningResult:
+    """Everything the twitching learned, and what it was learned with.
+
+    Matrix rows follow :class:`controller.twitch.SensorLayout` (load cells in
+    limb order, each x, y, z; then body speed x, y, z; then gyro roll, pitch,
+    yaw); columns are the motors in actuator order. Limbs are in the paper's
+    counter-clockwise order (``ccw_index`` 1..n), so K's rows read like
+    Fig. 5 and 6.
+    """
+
+    design: str
+    motors: tuple[str, ...]
+    limbs: tuple[str, ...]
+    sensors: tuple[str, ...]
+    w_negative: np.ndarray
+    w_positive: np.ndarray
+    jacobian: np.ndarray
+    impact: np.ndarray  # eq. (7), (n_load_cells, n_motors)
+    assigned_limb: tuple[str, ...]  # per motor, the limb of its highest-impact load cell
+    structural_limb: tuple[str | None, ...]  # per motor, its limb in the compiled map
+    lift_motors: tuple[str, ...]  # per limb
+    k_raw: np.ndarray
+    k: np.ndarray  # normalised to [-1, 1]
+    sigma: float
+    omega: float
+    eta: float
+    weight: float
+    parameters: dict
+    seed: int
+    versions: dict
+    simulated_time: float
+    wall_time: float
+    learning: TwitchLearning = field(repr=False)
+    routine: TwitchRoutine = field(repr=False)
+
+    @property
+    def agreement(self) -> tuple[bool, ...]:
+        return tuple(a == s for a, s in zip(self.assigned_limb, self.structural_limb))
+
+    def write(self, folder, figures: bool = True) -> list:
+        """``learning.json`` (and the figures) into ``folder``; returns the paths."""
+        import json
+        from pathlib import Path
+
+        folder = Path(folder)
+        folder.mkdir(parents=True, exist_ok=True)
+        path = folder / "learning.json"
+        path.write_text(json.dumps(self.to_dict(), indent=1) + "\n")
+        paths = [path]
+        if figures:
+            from .figures import learning_figures
+
+            paths += learning_figures(self, folder)
+        return paths
+
+    def to_dict(self) -> dict:
+        return {
+            "format": "modkit-learning/1",
+            "design": self.design, "motors": list(self.motors), "limbs": list(self.limbs),
+            "sensors": list(self.sensors),
+            "jacobian": self.jacobian.tolist(), "w_negative": self.w_negative.tolist(),
+            "w_positive": self.w_positive.tolist(), "impact": self.impact.tolist(),
+            "assigned_limb": list(self.assigned_limb), "structural_limb": list(self.structural_limb),
+            "agreement": list(self.agreement), "lift_motors": list(self.lift_motors),
+            "k_raw": self.k_raw.tolist(), "k": self.k.tolist(), "sigma": self.sigma,
+            "omega": self.omega, "eta": self.eta, "weight": self.weight,
+            "parameters": self.parameters, "seed": self.seed, "versions": self.versions,
+            "simulated_time": self.simulated_time, "wall_time": self.wall_time,
+        }
+
+
+def sensor_names(limbs: list[str]) -> tuple[str, ...]:
+    names = [f"LC {l} {a}" for l in limbs for a in "xyz"]
+    return tuple(names + ["speed x", "speed y", "speed z", "gyro roll", "gyro pitch", "gyro yaw"])
+
+
+def versions() -> dict:
+    return {"modkit": __version__, "mujoco": mujoco.__version__, "numpy": np.__version__,
+            "python": platform.python_version()}
+
+
+def learn(compiled: CompiledRobot, seed: int = 0, protocol: TwitchProtocol = TwitchProtocol(),
+          settings: RuntimeSettings | None = None, progress: bool = False,
+          record_history: bool = True,
+          compliance_margin: float = TWITCH_COMPLIANCE_MARGIN) -> LearningResult:
+    """Twitch every servo of ``compiled`` in simulation and learn from it."""
+    settings = settings or RuntimeSettings(control_dt=protocol.dt,
+                                           floor_friction=LEARNING_FLOOR_FRICTION, seed=seed)
+    start = time.perf_counter()
+    sim = Simulation(compiled, settings)
+    m = compiled.limb_map
+    routine = TwitchRoutine(protocol, sim.n_motors, compliance_margin)
+    bar = Progress(routine.total_ticks, "twitching", progress)
+    frame = sim.reset()
+    tick = 0
+    while not routine.done:
+        targets = routine.step(frame)
+        frame = sim.step(targets, routine.compliance)
+        tick += 1
+        if tick % 25 == 0:
+            bar.update(tick)
+    bar.update(routine.total_ticks)
+    learning = routine.learn(record_history=record_history)
+    W = learning.jacobian.jacobian
+    layout = SensorLayout(len(m.limbs))
+    limbs = [l.label for l in m.limbs]
+    motors = [s.name for s in m.servos]
+    assignment = controller.limb_assignment(W, layout.load_cell_rows)  # eq. (7)
+    lift = [motors.index(l.lift) for l in m.limbs]
+    coefficients = controller.tegotae_coefficients(W, layout.load_cell_z_rows, lift)  # eq. (8)
+    sigma = controller.sigma_from_k(coefficients.normalized, OMEGA, m.weight)
+    return LearningResult(
+        design=m.robot, motors=tuple(motors), limbs=tuple(limbs), sensors=sensor_names(limbs),
+        w_negative=learning.jacobian.w_negative, w_positive=learning.jacobian.w_positive,
+        jacobian=W, impact=assignment.impact,
+        assigned_limb=tuple(limbs[i] for i in assignment.load_cell_of_motor),
+        structural_limb=tuple(s.limb for s in m.servos),
+        lift_motors=tuple(motors[i] for i in lift), k_raw=coefficients.raw, k=coefficients.normalized,
+        sigma=sigma, omega=OMEGA, eta=learning.eta, weight=m.weight,
+        parameters={"protocol": {"amplitude": protocol.amplitude, "ramp_duration": protocol.ramp_duration,
+                                 "rest_duration": protocol.rest_duration, "dt": protocol.dt,
+                                 "cycles": protocol.cycles},
+                    "runtime": {k: getattr(settings, k) for k in settings.__dataclass_fields__},
+                    "twitch_compliance_margin": compliance_margin,
+                    "physics_timestep": float(sim.model.opt.timestep)},
+        seed=seed, versions=versions(), simulated_time=sim.time,
+        wall_time=time.perf_counter() - start, learning=learning, routine=routine)

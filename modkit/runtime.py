@@ -1,0 +1,202 @@
+"""The simulation runtime: a compiled robot in MuJoCo, run at the 50 Hz control rate.
+
+The one module of the project (with the MJCF writer) that drives MuJoCo. Each
+tick it applies the controller's motor targets, advances the physics by
+``control_dt`` in steps of the model's timestep (2 ms: 10 steps a tick), and
+returns a :class:`controller.SensorFrame` as the real robot's sensors would
+report it:
+
+* load cells: the force sensor between the cell's halves, **averaged over the
+  control period** (a 50 Hz read of a sensor averages what happened since the
+  last one; instantaneous samples carry the foot's impact spikes), turned into
+  the force on the foot in the cell's frame and tared as if the foot hung in
+  the air at the neutral pose; the normal force N along the cell's up axis;
+* gyro and accelerometer at the IMU site (accelerometer includes gravity),
+  world-frame orientation;
+* servo positions quantised to the AX-12A's 0.29 degree steps.
+
+Noise, seeded, is added to the load cells and the IMU (estimates, see
+:class:`RuntimeSettings`): it also breaks the perfect mirror symmetry of a
+simulated robot, which a real robot never has.
+
+**Compliance margin** (AX-12A control table): within +-margin of its goal the
+servo applies no torque; beyond it the torque rises with the usual gain,
+limited to the stall torque. It is modelled exactly with two one-sided
+position actuators per servo: the compiled one, limited to pulling back
+(force <= 0) and aimed at goal + margin, and a twin limited to pushing
+(force >= 0) aimed at goal - margin. With margin 0 the pair is the plain
+position servo. The runtime adds the twins to its own copy of the model.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+
+from controller.frame import SensorFrame
+
+from .compiler import CompiledRobot
+from .errors import ModkitError
+
+G = 9.81
+
+
+@dataclass(frozen=True)
+class RuntimeSettings:
+    control_dt: float = 0.02  # s: the paper's 50 Hz loop
+    floor_friction: float | None = None  # sliding friction of the floor; None keeps the model's
+    compliance_margin: float = 0.0  # rad, servo dead band by default (AX-12A default 1 step)
+    load_cell_noise: float = 0.02  # N, std per axis (estimate: small strain-gauge cell)
+    gyro_noise: float = 0.005  # rad/s std (estimate: MEMS gyro)
+    accelerometer_noise: float = 0.02  # m/s^2 std (estimate: MEMS accelerometer)
+    fall_tilt: float = math.radians(60)  # a body tilted further than this has fallen over
+    seed: int = 0
+
+
+@dataclass
+class SimulationError(ModkitError):
+    """The simulation became unusable; ``time`` is the simulated time it happened."""
+
+    time: float
+    reason: str
+
+    def __post_init__(self) -> None:
+        super().__init__(str(self))
+
+    def __str__(self) -> str:
+        return f"simulation stopped at t = {self.time:.2f} s: {self.reason}"
+
+
+def _with_compliance_twins(compiled: CompiledRobot) -> mujoco.MjModel:
+    spec = compiled.spec.copy()
+    spec.assets = dict(compiled.spec.assets)
+    for j in compiled.robot.revolute_joints:
+        servo = j.part_type.servo
+        pull = spec.actuator(j.name)
+        pull.forcerange = [-servo.stall_torque.value, 0.0]
+        push = spec.add_actuator()
+        push.name = f"{j.name}.push"
+        push.target = j.name
+        push.trntype = mujoco.mjtTrn.mjTRN_JOINT
+        push.set_to_position(kp=servo.kp.value)
+        push.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
+        push.forcerange = [0.0, servo.stall_torque.value]
+        push.ctrllimited = mujoco.mjtLimited.mjLIMITED_FALSE
+        pull.ctrllimited = mujoco.mjtLimited.mjLIMITED_FALSE
+    return spec.compile()
+
+
+class Simulation:
+    """A running robot. ``step(targets)`` advances one control tick and returns the sensors."""
+
+    def __init__(self, compiled: CompiledRobot, settings: RuntimeSettings = RuntimeSettings()):
+        self.compiled = compiled
+        self.settings = settings
+        self.model = _with_compliance_twins(compiled)
+        m = self.model
+        if settings.floor_friction is not None:
+            m.geom_friction[m.geom("floor").id, 0] = settings.floor_friction
+        self.data = mujoco.MjData(m)
+        lm = compiled.limb_map
+        self.limb_map = lm
+        self.n_motors = len(lm.servos)
+        self.substeps = max(1, round(settings.control_dt / m.opt.timestep))
+        self._pull = np.array([m.actuator(s.name).id for s in lm.servos])
+        self._push = np.array([m.actuator(f"{s.name}.push").id for s in lm.servos])
+        self._qpos = np.array([lm.addresses.qpos[s.name] for s in lm.servos])
+        self._range = np.array([[m.jnt_range[m.joint(s.name).id][0], m.jnt_range[m.joint(s.name).id][1]]
+                                for s in lm.servos])
+        servo_types = {j.name: j.part_type.servo for j in compiled.robot.revolute_joints}
+        self._resolution = np.array([servo_types[s.name].resolution.value for s in lm.servos])
+        cells = [l.load_cell for l in lm.limbs]
+        self.cells = cells
+        self._force_adr = np.array([lm.addresses.sensors[c.sensor][0] for c in cells], dtype=int)
+        self._up_axis = np.array([c.up_axis for c in cells])
+        self._up_sign = np.array([c.up_sign for c in cells], dtype=float)
+        self._tare = np.zeros((len(cells), 3))
+        for i, c in enumerate(cells):
+            self._tare[i, c.up_axis] = c.up_sign * c.mass_below * G
+        imu = lm.imu_site.split(".")[0]
+        self._gyro = lm.addresses.sensors[f"{imu}.gyro"][0]
+        self._acc = lm.addresses.sensors[f"{imu}.accelerometer"][0]
+        self._quat = lm.addresses.sensors[f"{imu}.orientation"][0]
+        self._root = m.body(compiled.robot.links[0].name).id
+        self._force_idx = (self._force_adr[:, None] + np.arange(3)).ravel()
+        self._rng = np.random.default_rng(settings.seed)
+        self.reset()
+
+    @property
+    def time(self) -> float:
+        return float(self.data.time)
+
+    @property
+    def body_position(self) -> np.ndarray:
+        return self.data.xpos[self._root].copy()
+
+    @property
+    def body_rotation(self) -> np.ndarray:
+        return self.data.xmat[self._root].reshape(3, 3).copy()
+
+    def reset(self) -> SensorFrame:
+        """Back to the neutral standing pose at t = 0, and the noise generator to its seed."""
+        mujoco.mj_resetDataKeyframe(self.model, self.data, self.model.key("neutral").id)
+        self._rng = np.random.default_rng(self.settings.seed)
+        self._set_targets(np.zeros(self.n_motors))
+        mujoco.mj_forward(self.model, self.data)
+        return self._frame(self.data.sensordata[self._force_idx].reshape(-1, 3))
+
+    def _set_targets(self, targets: np.ndarray, margins=None) -> None:
+        goal = np.clip(targets, self._range[:, 0], self._range[:, 1])
+        margin = self.settings.compliance_margin if margins is None else margins
+        self.data.ctrl[self._pull] = goal + margin
+        self.data.ctrl[self._push] = goal - margin
+
+    def step(self, targets, compliance=None) -> SensorFrame:
+        """Apply ``targets`` (rad, per servo) for one control period and read the sensors.
+
+        ``compliance``: per-servo compliance margins (rad) for this period;
+        by default the settings' margin for every servo.
+        """
+        targets = np.asarray(targets, dtype=float)
+        if targets.shape != (self.n_motors,):
+            raise ValueError(f"expected {self.n_motors} motor targets, got shape {targets.shape}")
+        self._set_targets(targets, compliance)
+        m, d = self.model, self.data
+        forces = np.zeros(len(self._force_idx))
+        for _ in range(self.substeps):
+            mujoco.mj_step(m, d)
+            forces += d.sensordata[self._force_idx]
+        self._check()
+        return self._frame((forces / self.substeps).reshape(-1, 3))
+
+    def _check(self) -> None:
+        d = self.data
+        if not (np.all(np.isfinite(d.qpos)) and np.all(np.isfinite(d.qvel))):
+            raise SimulationError(self.time, "the state is not finite (NaN or infinity)")
+        for w in (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQPOS,
+                  mujoco.mjtWarning.mjWARN_BADQVEL):
+            if d.warning[w].number > 0:
+                raise SimulationError(self.time, f"MuJoCo warning {w.name}")
+        if d.xmat[self._root][8] < math.cos(self.settings.fall_tilt):
+            raise SimulationError(self.time, "the robot fell over (its body tilted by more than "
+                                  f"{math.degrees(self.settings.fall_tilt):.0f} degrees)")
+
+    def _frame(self, reading: np.ndarray) -> SensorFrame:
+        s, d, rng = self.settings, self.data, self._rng
+        load = -reading + self._tare + rng.normal(0.0, s.load_cell_noise, reading.shape)
+        normal = load[np.arange(len(load)), self._up_axis] * self._up_sign
+        q = d.qpos[self._qpos]
+        positions = np.round(q / self._resolution) * self._resolution
+        return SensorFrame(
+            time=float(d.time),
+            servo_positions=positions,
+            load_forces=load,
+            normal_forces=normal,
+            gyro=d.sensordata[self._gyro:self._gyro + 3] + rng.normal(0.0, s.gyro_noise, 3),
+            accelerometer=d.sensordata[self._acc:self._acc + 3]
+            + rng.normal(0.0, s.accelerometer_noise, 3),
+            orientation=d.sensordata[self._quat:self._quat + 4].copy(),
+        )

@@ -1,0 +1,107 @@
+"""The simulation runtime: sensor frames, compliance, seeding and instability reports."""
+
+from __future__ import annotations
+
+import math
+import pathlib
+import subprocess
+import sys
+
+import mujoco
+import numpy as np
+import pytest
+
+from modkit.runtime import RuntimeSettings, Simulation, SimulationError
+
+from conftest import REPO, compiled
+
+
+def test_controller_never_imports_mujoco():
+    for path in (REPO / "controller").glob("*.py"):
+        text = path.read_text()
+        assert "import mujoco" not in text and "from mujoco" not in text, path.name
+    code = "import sys, controller, controller.probing; print('mujoco' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=REPO)
+    assert out.stdout.strip() == "False", out.stderr
+
+
+def test_frames_at_rest_report_the_robot_as_its_sensors_would():
+    sim = Simulation(compiled("quadruped"), RuntimeSettings(seed=1))
+    for _ in range(50):
+        frame = sim.step(np.zeros(sim.n_motors))
+    weight = sim.limb_map.weight
+    assert frame.time == pytest.approx(1.0)
+    assert frame.normal_forces.sum() == pytest.approx(weight, rel=0.03)
+    assert np.all(frame.normal_forces > 0.1 * weight / 4)
+    resolution = compiled("quadruped").robot.catalogue["ax12a"].servo.resolution.value  # 0.29 deg
+    steps = frame.servo_positions / resolution
+    assert np.allclose(steps, np.round(steps), atol=1e-6)
+    assert frame.accelerometer[2] == pytest.approx(9.81, abs=0.2)
+    assert np.linalg.norm(frame.gyro) < 0.05
+    assert frame.load_forces.shape == (4, 3)
+
+
+def test_a_lifted_foot_reads_about_zero():
+    c = compiled("hexapod")  # five feet keep it standing
+    sim = Simulation(c, RuntimeSettings(seed=0, load_cell_noise=0.0))
+    limb = c.limb_map.limb("L1")
+    lift = [s.name for s in c.limb_map.servos].index(limb.lift)
+    targets = np.zeros(sim.n_motors)
+    targets[lift] = math.radians(25) * c.limb_map.servo(limb.lift).sign
+    for _ in range(50):
+        frame = sim.step(targets)
+    i = [l.label for l in c.limb_map.limbs].index("L1")
+    assert abs(frame.normal_forces[i]) < 0.05
+    assert frame.normal_forces.sum() == pytest.approx(c.limb_map.weight, rel=0.03)
+    # tared at the neutral orientation: tilted 25 degrees, the 16 g below the sensor shows
+    # sideways as 0.16 N x sin 25 deg = 0.07 N
+    assert np.linalg.norm(frame.load_forces[i]) < 0.1
+
+
+def test_noise_is_fixed_by_the_seed():
+    c = compiled("quadruped")
+    runs = []
+    for seed in (4, 4, 5):
+        sim = Simulation(c, RuntimeSettings(seed=seed))
+        runs.append(np.array([sim.step(np.zeros(8)).normal_forces for _ in range(10)]))
+    assert np.array_equal(runs[0], runs[1])
+    assert not np.array_equal(runs[0], runs[2])
+
+
+def test_compliance_margin_is_a_dead_band():
+    c = compiled("quadruped")
+    margin = math.radians(10)
+    sim = Simulation(c, RuntimeSettings(compliance_margin=margin))
+    j = 0
+    name = c.limb_map.servos[j].name
+    q = sim.data.qpos[c.limb_map.addresses.qpos[name]]
+    dof = sim.model.jnt_dofadr[sim.model.joint(name).id]
+    for offset, pushes in ((0.5 * margin, False), (1.5 * margin, True)):
+        targets = np.zeros(8)
+        targets[j] = q + offset
+        sim._set_targets(targets)
+        mujoco.mj_forward(sim.model, sim.data)
+        torque = sim.data.qfrc_actuator[dof]
+        if pushes:
+            expected = c.robot.joint(name).part_type.servo.kp.value * (offset - margin)
+            assert torque == pytest.approx(expected, rel=1e-6)
+        else:
+            assert torque == 0.0
+
+
+def test_a_fall_is_reported_with_its_time():
+    sim = Simulation(compiled("quadruped"))
+    sim.data.qpos[3:7] = [math.cos(math.pi / 4), math.sin(math.pi / 4), 0, 0]  # on its side
+    sim.data.qpos[2] = 0.3
+    with pytest.raises(SimulationError) as err:
+        for _ in range(100):
+            sim.step(np.zeros(8))
+    assert "fell over" in str(err.value) and err.value.time < 0.1
+
+
+def test_an_exploding_state_is_reported():
+    sim = Simulation(compiled("quadruped"))
+    sim.data.qvel[:] = 1e300
+    with pytest.raises(SimulationError) as err:
+        sim.step(np.zeros(8))
+    assert "t = 0.02" in str(err.value)
