@@ -9,6 +9,12 @@ The public face::
 
 __version__ = "0.1.0"
 
+import os as _os
+
+# Offscreen rendering (the walk videos) on machines without a display: MuJoCo picks its GL
+# backend when it is first imported. EGL unless the user chose another (e.g. osmesa).
+_os.environ.setdefault("MUJOCO_GL", "egl")
+
 from .catalogue import Catalogue, PartKind, PartType, Port, load_catalogue  # noqa: E402
 from .compiler import CompiledRobot, compile_design, validate  # noqa: E402
 from .design import Design, DesignBuilder, PartInstance, Role, SubAssembly  # noqa: E402

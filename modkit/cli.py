@@ -193,6 +193,71 @@ def cmd_learn(args, out: Console) -> int:
     return 0
 
 
+def _walk_and_report(args, out: Console, compiled, learning, learn_figs) -> int:
+    from . import pipeline
+    from .walking import WalkSettings, summarize, walk
+    from .walk_figures import walk_figures
+
+    labels = tuple(l.label for l in compiled.limb_map.limbs)
+    settings = WalkSettings(duration=args.duration, seed=args.seed)
+    if args.fixed:
+        offsets = pipeline.fixed_offsets(args.fixed, labels)
+        record = walk(compiled, None, 0.0, offsets, settings, mode="fixed", fixed_offsets=offsets,
+                      progress=not args.quiet, keep_qpos=not args.no_video)
+        label = f"hard-coded {args.fixed}"
+    else:
+        K, sigma, label = pipeline.coefficients(args.coefficients, compiled, learning)
+        phases = pipeline.initial_phases(args.init, labels, args.seed)
+        record = walk(compiled, K, sigma, phases, settings, mode=label, progress=not args.quiet,
+                      keep_qpos=not args.no_video)
+    summary = summarize(record)
+    doc = pipeline.walk_document(record, summary, label)
+    folder = Path(args.output or Path("runs") / compiled.name)
+    folder.mkdir(parents=True, exist_ok=True)
+    figs = walk_figures(record, summary, folder)
+    video, why = (None, "--no-video was given") if args.no_video else pipeline.make_video(
+        compiled, record, folder)
+    doc["video"] = video.name if video else None
+    doc["no_video_reason"] = why or None
+    (folder / "summary.json").write_text(json.dumps(doc, indent=1) + "\n")
+    report = pipeline.write_report(folder, compiled, learning, doc, figs, learn_figs, video, why)
+    if args.json:
+        print(json.dumps(doc, indent=1))
+        return 0
+    out.info(table([[k, v] for k, v in pipeline.summary_rows(doc)], [compiled.name, ""]))
+    if video is None:
+        out.info(f"no video: {why}")
+    out.info(f"report: {report}")
+    return 0
+
+
+def _learning_for(args, compiled, folder: Path, out: Console):
+    from .learning import learn
+
+    learning = learn(compiled, seed=args.seed, progress=not args.quiet)
+    figs = learning.write(folder, figures=True)[1:]
+    out.detail(f"learned: {sum(learning.agreement)}/{len(learning.motors)} motors on their own limb")
+    return learning, figs
+
+
+def cmd_walk(args, out: Console) -> int:
+    compiled = compile_design(resolve_design(args.design), load_catalogue(args.catalogue))
+    learning, figs = None, []
+    if args.coefficients == "learned" and not args.fixed:
+        learning, figs = _learning_for(args, compiled, Path(args.output or Path("runs") / compiled.name), out)
+    return _walk_and_report(args, out, compiled, learning, figs)
+
+
+def cmd_run(args, out: Console) -> int:
+    path = resolve_design(args.design)
+    compiled = compile_design(path, load_catalogue(args.catalogue))
+    folder = Path(args.output or Path("runs") / compiled.name)
+    compiled.write(folder / "model")
+    learning, figs = _learning_for(args, compiled, folder, out)
+    args.coefficients, args.init, args.fixed = "learned", "zero", None
+    return _walk_and_report(args, out, compiled, learning, figs)
+
+
 def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="modkit", description="Author, compile and simulate modular "
                                 "legged robots built from the Robotis Bioloid kit.")
@@ -231,6 +296,29 @@ def parser() -> argparse.ArgumentParser:
                    help="compliance margin of the servos that are not twitching (default 5)")
     s.add_argument("--no-figures", action="store_true", help="skip the figures")
     s.set_defaults(func=cmd_learn)
+    walk_opts = argparse.ArgumentParser(add_help=False)
+    walk_opts.add_argument("--duration", type=float, default=60.0, help="seconds of walking (default 60)")
+    walk_opts.add_argument("--seed", type=int, default=0, help="fixes every random choice (default 0)")
+    walk_opts.add_argument("-o", "--output", metavar="DIR", help="run folder (default runs/<name>)")
+    walk_opts.add_argument("--no-video", action="store_true", help="skip the MP4")
+    s = sub.add_parser("walk", parents=[common, walk_opts], help="walk a design with the Tegotae "
+                       "controller and report the gait", description="Walk DESIGN with the "
+                       "generalized Tegotae controller (eq. 3-5) or a hard-coded gait, and write "
+                       "summary.json, report.md, figures and walk.mp4 into the run folder.")
+    s.add_argument("design")
+    s.add_argument("--coefficients", default="learned", metavar="learned|simple|FILE",
+                   help="learned by twitching now (default), simple Tegotae (eq. 1), or a JSON "
+                   "file with 'k' such as a learning.json")
+    s.add_argument("--init", default="zero", metavar="zero|random|trot|tripod|bipod|PHASES",
+                   help="initial phases (PHASES: comma-separated radians, counter-clockwise limb order)")
+    s.add_argument("--fixed", metavar="trot|tripod|bipod|PHASES",
+                   help="hard-coded gait with these phase offsets and no feedback (the baseline)")
+    s.set_defaults(func=cmd_walk)
+    s = sub.add_parser("run", parents=[common, walk_opts], help="compile, learn and walk with "
+                       "defaults: the main job", description="Compile DESIGN, learn by twitching, "
+                       "walk it from phases 0 with the learned coefficients and report what emerged.")
+    s.add_argument("design")
+    s.set_defaults(func=cmd_run)
     s = sub.add_parser("parts", parents=[common], help="the part catalogue and each part's ports",
                        description="List the part catalogue, or describe one part type.")
     s.add_argument("name", nargs="?", help="a part type to describe")

@@ -40,7 +40,7 @@ ROBOT_CONTYPE, ROBOT_CONAFFINITY = 2, 1
 COLLISION_GROUP, VISUAL_GROUP = 3, 2
 
 
-CAMERA_OFFSET = np.array([0.45, -0.85, 0.40])  # m, from the body, looking at it
+CAMERA_OFFSET = np.array([0.30, -0.60, 0.32])  # m, from the body, looking at it
 
 
 def _look_at(offset: np.ndarray) -> np.ndarray:
@@ -138,7 +138,7 @@ def build_spec(robot: Robot, mesh_files: dict[str, bytes]) -> mujoco.MjSpec:
     light.pos = [0, 0, 3]
     light.dir = [0, 0, -1]
     light.type = mujoco.mjtLightType.mjLIGHT_DIRECTIONAL
-    light.castshadow = True
+    light.castshadow = False  # shadows cost most of the offscreen render time on a CPU
 
     meshes: set[str] = set()
     bodies = {}

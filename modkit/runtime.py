@@ -125,7 +125,18 @@ class Simulation:
         self._quat = lm.addresses.sensors[f"{imu}.orientation"][0]
         self._root = m.body(compiled.robot.links[0].name).id
         self._force_idx = (self._force_adr[:, None] + np.arange(3)).ravel()
+        first = int(self._force_idx[0]) if len(self._force_idx) else 0
+        contiguous = np.array_equal(self._force_idx, np.arange(first, first + len(self._force_idx)))
+        # the MJCF writer puts the force sensors first: a slice is a view, read every physics step
+        self._force_slice = slice(first, first + len(self._force_idx)) if contiguous else self._force_idx
+        self._warnings = [self.data.warning[w] for w in (mujoco.mjtWarning.mjWARN_BADQACC,
+                                                         mujoco.mjtWarning.mjWARN_BADQPOS,
+                                                         mujoco.mjtWarning.mjWARN_BADQVEL)]
         self._rng = np.random.default_rng(settings.seed)
+        self._cell_rows = np.arange(len(cells))
+        self._noise_scale = np.concatenate([np.full(3 * len(cells), settings.load_cell_noise),
+                                            np.full(3, settings.gyro_noise),
+                                            np.full(3, settings.accelerometer_noise)])
         self.reset()
 
     @property
@@ -166,37 +177,39 @@ class Simulation:
         self._set_targets(targets, compliance)
         m, d = self.model, self.data
         forces = np.zeros(len(self._force_idx))
+        sensordata, view = d.sensordata, self._force_slice
         for _ in range(self.substeps):
             mujoco.mj_step(m, d)
-            forces += d.sensordata[self._force_idx]
+            forces += sensordata[view]
         self._check()
         return self._frame((forces / self.substeps).reshape(-1, 3))
 
     def _check(self) -> None:
         d = self.data
-        if not (np.all(np.isfinite(d.qpos)) and np.all(np.isfinite(d.qvel))):
+        if not np.isfinite(d.qpos.sum() + d.qvel.sum()):
             raise SimulationError(self.time, "the state is not finite (NaN or infinity)")
-        for w in (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQPOS,
-                  mujoco.mjtWarning.mjWARN_BADQVEL):
-            if d.warning[w].number > 0:
-                raise SimulationError(self.time, f"MuJoCo warning {w.name}")
+        for w in self._warnings:
+            if w.number > 0:
+                raise SimulationError(self.time, "MuJoCo found the state unstable (a bad "
+                                      "acceleration, position or velocity) and reset it")
         if d.xmat[self._root][8] < math.cos(self.settings.fall_tilt):
             raise SimulationError(self.time, "the robot fell over (its body tilted by more than "
                                   f"{math.degrees(self.settings.fall_tilt):.0f} degrees)")
 
     def _frame(self, reading: np.ndarray) -> SensorFrame:
-        s, d, rng = self.settings, self.data, self._rng
-        load = -reading + self._tare + rng.normal(0.0, s.load_cell_noise, reading.shape)
-        normal = load[np.arange(len(load)), self._up_axis] * self._up_sign
+        d = self.data
+        noise = self._rng.standard_normal(reading.size + 6) * self._noise_scale
+        load = -reading + self._tare + noise[:reading.size].reshape(reading.shape)
+        normal = load[self._cell_rows, self._up_axis] * self._up_sign
         q = d.qpos[self._qpos]
         positions = np.round(q / self._resolution) * self._resolution
+        sd = d.sensordata
         return SensorFrame(
             time=float(d.time),
             servo_positions=positions,
             load_forces=load,
             normal_forces=normal,
-            gyro=d.sensordata[self._gyro:self._gyro + 3] + rng.normal(0.0, s.gyro_noise, 3),
-            accelerometer=d.sensordata[self._acc:self._acc + 3]
-            + rng.normal(0.0, s.accelerometer_noise, 3),
-            orientation=d.sensordata[self._quat:self._quat + 4].copy(),
+            gyro=sd[self._gyro:self._gyro + 3] + noise[-6:-3],
+            accelerometer=sd[self._acc:self._acc + 3] + noise[-3:],
+            orientation=sd[self._quat:self._quat + 4].copy(),
         )

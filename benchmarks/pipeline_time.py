@@ -1,0 +1,73 @@
+"""Benchmark: wall time of twitch learning and of the learn-and-walk pipeline.
+
+    python benchmarks/pipeline_time.py [--designs quadruped hexapod] [--walk 60]
+
+For each design: ``learn`` (the paper's protocol, 5 cycles) and ``run`` without
+the video (compile + learn + walk), the simulated time each covers, the
+real-time factor, and the ratio to stepping the same MuJoCo model the same
+number of physics steps with no controller, sensors read or Python in the
+loop. Not a test: nothing here asserts on time. Run it on an idle machine;
+it uses one core.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import mujoco
+import numpy as np
+
+import modkit
+from modkit.learning import learn
+from modkit.runtime import RuntimeSettings, Simulation
+from modkit.walking import WalkSettings, walk
+
+
+def bare_stepping(compiled, n_steps: int) -> float:
+    """Seconds to step the runtime's model n_steps times with constant controls."""
+    sim = Simulation(compiled, RuntimeSettings())
+    m, d = sim.model, sim.data
+    start = time.perf_counter()
+    mujoco.mj_step(m, d, nstep=n_steps)
+    return time.perf_counter() - start
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--designs", nargs="+", default=["quadruped", "hexapod"])
+    ap.add_argument("--walk", type=float, default=60.0, help="seconds of walking")
+    args = ap.parse_args()
+    print(f"modkit {modkit.__version__}, MuJoCo {mujoco.__version__}")
+    print(f"{'design':>10} {'stage':>6} {'sim s':>7} {'wall s':>7} {'x real':>7} {'bare s':>7} {'/ bare':>7}")
+    for name in args.designs:
+        t0 = time.perf_counter()
+        compiled = modkit.compile_design(name if name.endswith(".yaml") else
+                                         modkit.shipped.shipped_designs()[name])
+        t_compile = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        result = learn(compiled, record_history=False)
+        t_learn = time.perf_counter() - t0
+        steps = round(result.simulated_time / compiled.model.opt.timestep)
+        bare = bare_stepping(compiled, steps)
+        print(f"{name:>10} {'learn':>6} {result.simulated_time:7.1f} {t_learn:7.2f} "
+              f"{result.simulated_time / t_learn:7.1f} {bare:7.2f} {t_learn / bare:7.2f}")
+        t0 = time.perf_counter()
+        record = walk(compiled, result.k, result.sigma, np.zeros(len(result.limbs)),
+                      WalkSettings(duration=args.walk))
+        t_walk = time.perf_counter() - t0
+        walk_steps = round(args.walk / compiled.model.opt.timestep)
+        bare_walk = bare_stepping(compiled, walk_steps)
+        print(f"{name:>10} {'walk':>6} {args.walk:7.1f} {t_walk:7.2f} {args.walk / t_walk:7.1f} "
+              f"{bare_walk:7.2f} {t_walk / bare_walk:7.2f}")
+        total = t_compile + t_learn + t_walk
+        sim_total = result.simulated_time + args.walk
+        print(f"{name:>10} {'run':>6} {sim_total:7.1f} {total:7.2f} {sim_total / total:7.1f} "
+              f"{bare + bare_walk:7.2f} {total / (bare + bare_walk):7.2f}   (compile {t_compile:.2f} s,"
+              f" no video; gait {record.failure or 'ok'})")
+
+
+if __name__ == "__main__":
+    import modkit.shipped  # noqa: F401
+
+    main()

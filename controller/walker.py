@@ -1,0 +1,27 @@
+"""The walking controller: Tegotae oscillators driving the limbs' servos.
+
+``TegotaeWalker.step(frame)`` reads the ground reaction normal forces N_j from a
+:class:`~controller.frame.SensorFrame`, advances the phases by eq. (3) and
+returns every servo's target by eqs. (4)-(5). Any phase generator with a
+``step(normal_forces) -> phases`` method works: :class:`TegotaeOscillators` or
+the hard-coded :class:`FixedGait` baseline.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from controller.frame import SensorFrame
+from controller.tegotae import MotorMap, TegotaeConfig, motor_targets
+
+
+class TegotaeWalker:
+    def __init__(self, config: TegotaeConfig, motor_map: MotorMap, phases_source):
+        self.config = config
+        self.motor_map = motor_map
+        self.oscillators = phases_source
+        self.phases = np.asarray(phases_source.phases, dtype=float)
+
+    def step(self, frame: SensorFrame) -> np.ndarray:
+        self.phases = self.oscillators.step(frame.normal_forces)
+        return motor_targets(self.phases, self.config, self.motor_map)

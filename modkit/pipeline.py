@@ -1,0 +1,172 @@
+"""``modkit walk`` and ``modkit run``: coefficients, initial phases, the walk and its report."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from dataclasses import asdict
+from pathlib import Path
+
+import numpy as np
+
+import controller
+
+from .compiler import CompiledRobot
+from .errors import ModkitError
+from .learning import OMEGA, LearningResult, versions
+from .walking import WalkRecord, WalkSettings, WalkSummary, summarize, walk
+
+NAMED_GAITS = {"trot": controller.TROT, "tripod": controller.TRIPOD, "bipod": controller.BIPOD}
+
+
+class RunError(ModkitError):
+    pass
+
+
+def coefficients(mode: str, compiled: CompiledRobot, learning: LearningResult | None):
+    """(K, sigma, label) for ``learned``, ``simple`` or a JSON file with ``k`` (and ``sigma``)."""
+    m = compiled.limb_map
+    n = len(m.limbs)
+    if mode == "learned":
+        if learning is None:
+            raise RunError("learned coefficients need a learning result")
+        return learning.k, learning.sigma, "learned"
+    if mode == "simple":
+        K = controller.simple_tegotae(n)
+        return K, controller.sigma_from_k(K, OMEGA, m.weight), "simple"
+    path = Path(mode)
+    try:
+        doc = json.loads(path.read_text())
+        K = np.array(doc["k"], dtype=float)
+    except (OSError, ValueError, KeyError, TypeError) as exc:
+        raise RunError(f"{path}: cannot read Tegotae coefficients ({exc}); expected 'learned', "
+                       "'simple', or a JSON file with a square list 'k' (e.g. learning.json)") from None
+    if K.shape != (n, n):
+        raise RunError(f"{path}: 'k' is {K.shape[0]}x{K.shape[1] if K.ndim > 1 else 0}, but "
+                       f"{m.robot} has {n} limbs ({', '.join(l.label for l in m.limbs)})")
+    sigma = float(doc.get("sigma") or controller.sigma_from_k(K, OMEGA, m.weight))
+    return K, sigma, f"file {path.name}"
+
+
+def initial_phases(spec: str, labels: tuple[str, ...], seed: int) -> np.ndarray:
+    """``zero``, ``random`` (seeded), a named gait (``trot``, ``tripod``, ``bipod``) or
+    comma-separated phases in radians, one per limb in the paper's counter-clockwise order."""
+    n = len(labels)
+    if spec == "zero":
+        return np.zeros(n)
+    if spec == "random":
+        return np.random.default_rng(seed).uniform(0.0, 2 * math.pi, n)
+    if spec in NAMED_GAITS:
+        return fixed_offsets(spec, labels)
+    try:
+        values = [float(x) for x in spec.split(",")]
+    except ValueError:
+        values = []
+    if len(values) != n:
+        raise RunError(f"--init '{spec}': expected zero, random, {', '.join(NAMED_GAITS)}, or {n} "
+                       f"comma-separated phases in radians for the limbs {', '.join(labels)}")
+    return np.array(values)
+
+
+def fixed_offsets(gait: str, labels: tuple[str, ...]) -> np.ndarray:
+    if gait in NAMED_GAITS:
+        try:
+            return controller.gait_offsets(labels, NAMED_GAITS[gait])
+        except controller.ControllerError:
+            raise RunError(f"the {gait} gait needs the limbs "
+                           f"{', '.join(sorted(l for g in NAMED_GAITS[gait] for l in g))}; this robot "
+                           f"has {', '.join(labels)}") from None
+    return initial_phases(gait, labels, 0)
+
+
+def walk_document(record: WalkRecord, summary: WalkSummary, coefficient_label: str) -> dict:
+    return {
+        "format": "modkit-walk/1",
+        "design": record.design,
+        "coefficients": coefficient_label,
+        **summary.to_dict(),
+        "failure": record.failure,
+        "limbs": list(record.limbs),
+        "k": None if record.k is None else record.k.tolist(),
+        "sigma": record.sigma,
+        "initial_phases": record.initial_phases.tolist(),
+        "settings": asdict(record.settings),
+        "simulated_time": float(record.times[-1]) if len(record.times) else 0.0,
+        "wall_time": record.wall_time,
+        "versions": versions(),
+    }
+
+
+def make_video(compiled: CompiledRobot, record: WalkRecord, folder: Path) -> tuple[Path | None, str]:
+    from .video import NoVideo, render_walk
+
+    if record.qpos is None or not len(record.qpos):
+        return None, "no frames were recorded"
+    os.environ.setdefault("MUJOCO_GL", "egl")
+    try:
+        return render_walk(compiled, record.qpos, record.times[1] - record.times[0],
+                           folder / "walk.mp4"), ""
+    except NoVideo as exc:
+        return None, str(exc)
+
+
+def _fmt(x, unit="", digits=1, scale=1.0):
+    if x is None:
+        return "not converged"
+    if isinstance(x, float) and math.isinf(x):
+        return "straight (inf)"
+    return f"{x * scale:.{digits}f}{unit}"
+
+
+def summary_rows(doc: dict) -> list[tuple[str, str]]:
+    return [
+        ("gait", doc["gait"]),
+        ("convergence time", _fmt(doc["convergence_time"], " s")),
+        ("speed (forward)", _fmt(doc["speed"], " cm/s", 2, 100)),
+        ("radius of curvature", _fmt(doc["radius_of_curvature"] if doc["radius_of_curvature"]
+                                     is not None else math.inf, " m")),
+        ("distance walked", _fmt(doc["distance"], " m", 2)),
+        ("coefficients", doc["coefficients"]),
+        ("sigma", f"{doc['sigma']:.3g}"),
+        ("simulated / wall time", f"{doc['simulated_time']:.0f} s / {doc['wall_time']:.1f} s"),
+    ] + ([("stopped", doc["failure"])] if doc["failure"] else [])
+
+
+def write_report(folder: Path, compiled: CompiledRobot, learning: LearningResult | None,
+                 doc: dict, walk_figs: list[Path], learn_figs: list[Path], video: Path | None,
+                 no_video_reason: str) -> Path:
+    m = compiled.limb_map
+    lines = [f"# modkit run: {m.robot}", "",
+             f"{len(m.limbs)} limbs, {len(m.servos)} servos, {m.mass:.3f} kg. "
+             f"Design: `{compiled.robot.design.file}`.", "", "## What emerged", "",
+             "| | |", "|---|---|"]
+    lines += [f"| {k} | {v} |" for k, v in summary_rows(doc)]
+    lines += ["", "Convergence time: the earliest time after which every pairwise phase difference "
+              "stays within 0.3 rad of its final value (circular mean over the last cycle) for the "
+              "rest of the walk, at least 3 cycles. Speed and radius of curvature (least-squares "
+              "circle through the body's path) are measured from convergence on (or over the "
+              "second half of the walk if it never converged).", ""]
+    if video is not None:
+        lines += [f"Video: [{video.name}]({video.name})", ""]
+    else:
+        lines += [f"No video: {no_video_reason}", ""]
+    lines += [f"![{p.stem}]({p.name})" for p in walk_figs] + [""]
+    if learning is not None:
+        agree = sum(learning.agreement)
+        lines += ["## Learning by twitching", "",
+                  f"{learning.simulated_time:.0f} s of twitching simulated in "
+                  f"{learning.wall_time:.1f} s; eta = {learning.eta:.3g}. "
+                  f"Limb assignment, eq. (7): {agree}/{len(learning.motors)} motors on their own "
+                  "limb.", "", "| limb | " + " | ".join(learning.limbs) + " |",
+                  "|---" * (len(learning.limbs) + 1) + "|"]
+        lines += [f"| {l} | " + " | ".join(f"{x:+.2f}" for x in row) + " |"
+                  for l, row in zip(learning.limbs, learning.k)]
+        lines += ["", "K (eq. 8, normalised): row i is limb i, column j the feedback from limb j.",
+                  ""] + [f"![{p.stem}]({p.name})" for p in learn_figs] + [""]
+    lines += ["## Parameters and versions", "", "```json",
+              json.dumps({"settings": doc["settings"], "initial_phases": doc["initial_phases"],
+                          "versions": doc["versions"]}, indent=1), "```", ""]
+    path = folder / "report.md"
+    path.write_text("\n".join(lines))
+    return path

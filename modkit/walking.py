@@ -1,0 +1,179 @@
+"""Walking a compiled robot with the Tegotae controller, and measuring what emerged.
+
+The controller (``controller/``) sees only sensor frames; the runtime also
+records ground truth the controller never sees: the body's position and
+heading, for speed and straightness. Gait analysis (convergence time, gait
+groups in the paper's notation, speed, radius of curvature) is done on the
+recorded phases and path after the walk.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+import controller
+from controller.tegotae import FixedGait, LimbDrive, MotorMap, TegotaeConfig
+from controller.walker import TegotaeWalker
+
+from .compiler import CompiledRobot
+from .learning import OMEGA, versions
+from .progress import Progress
+from .runtime import RuntimeSettings, Simulation, SimulationError
+
+
+@dataclass(frozen=True)
+class WalkSettings:
+    duration: float = 60.0  # s
+    omega: float = OMEGA  # rad/s, descending drive
+    swing_amplitude: float = math.radians(20)  # a, eq. (4)
+    lift_amplitude: float = math.radians(20)  # b, eq. (5)
+    stance_lift_amplitude: float = math.radians(4)  # a', section IV
+    convergence_tolerance: float = 0.3  # rad
+    convergence_hold_cycles: int = 3
+    gait_tolerance: float = 0.5  # rad: limbs closer in phase than this move together
+    seed: int = 0
+
+
+@dataclass(frozen=True, eq=False)
+class WalkRecord:
+    design: str
+    mode: str  # "learned", "simple", "file", "fixed"
+    limbs: tuple[str, ...]
+    k: np.ndarray | None
+    sigma: float
+    initial_phases: np.ndarray
+    times: np.ndarray  # (T,)
+    phases: np.ndarray  # (T, n_limbs)
+    normal_forces: np.ndarray  # (T, n_limbs)
+    body: np.ndarray  # (T, 3) ground truth
+    heading: np.ndarray  # (T,) yaw, rad
+    forward: np.ndarray
+    settings: WalkSettings
+    failure: str | None = None
+    wall_time: float = 0.0
+    qpos: np.ndarray | None = field(default=None, repr=False)  # for the video
+
+    @property
+    def cycle(self) -> float:
+        return 2 * math.pi / self.settings.omega
+
+
+@dataclass(frozen=True)
+class WalkSummary:
+    gait: str
+    groups: tuple[tuple[str, ...], ...]
+    convergence_time: float | None
+    speed: float  # m/s along the forward axis, after convergence (or the last half)
+    radius_of_curvature: float  # m
+    distance: float
+    duty_factors: dict
+    measured_from: float  # s
+
+    def to_dict(self) -> dict:
+        return {"gait": self.gait, "groups": [list(g) for g in self.groups],
+                "convergence_time": self.convergence_time, "speed": self.speed,
+                "radius_of_curvature": None if math.isinf(self.radius_of_curvature)
+                else self.radius_of_curvature,
+                "distance": self.distance, "duty_factors": self.duty_factors,
+                "measured_from": self.measured_from}
+
+
+def motor_map(compiled: CompiledRobot) -> MotorMap:
+    """Limb drives in limb (ccw) order. The limb frame's swing is positive towards the rear
+    (``controller.tegotae``), the map's swing sign makes positive servo angles move the foot
+    forward: hence the minus."""
+    m = compiled.limb_map
+    names = [s.name for s in m.servos]
+    drives = {}
+    for limb in m.limbs:
+        if limb.lift is None or limb.swing is None:
+            raise SimulationError(0.0, f"limb {limb.label} has no {'lift' if limb.lift is None else 'swing'}"
+                                  " servo: the Tegotae controller cannot drive it")
+        drives[limb.label] = LimbDrive(names.index(limb.lift), names.index(limb.swing),
+                                       m.servo(limb.lift).sign, -m.servo(limb.swing).sign)
+    return MotorMap.from_labels(drives, len(names))
+
+
+def walk(compiled: CompiledRobot, k: np.ndarray | None, sigma: float, initial_phases,
+         settings: WalkSettings = WalkSettings(), mode: str = "learned",
+         fixed_offsets=None, progress: bool = False, keep_qpos: bool = False,
+         runtime: RuntimeSettings | None = None) -> WalkRecord:
+    """Walk for ``settings.duration``; with ``fixed_offsets`` the hard-coded baseline."""
+    start = time.perf_counter()
+    sim = Simulation(compiled, runtime or RuntimeSettings(seed=settings.seed))
+    n = len(compiled.limb_map.limbs)
+    config = TegotaeConfig(K=k if k is not None else np.zeros((n, n)), sigma=sigma,
+                           omega=settings.omega, swing_amplitude=settings.swing_amplitude,
+                           lift_amplitude=settings.lift_amplitude,
+                           stance_lift_amplitude=settings.stance_lift_amplitude,
+                           dt=sim.settings.control_dt)
+    if fixed_offsets is not None:
+        source = FixedGait(fixed_offsets, settings.omega, config.dt)
+    else:
+        source = config.make_instance(initial_phases)
+    walker = TegotaeWalker(config, motor_map(compiled), source)
+    ticks = round(settings.duration / config.dt)
+    times, phases, forces, body, heading, qpos = [], [], [], [], [], []
+    frame = sim.reset()
+    bar = Progress(ticks, "walking", progress)
+    failure = None
+    try:
+        for tick in range(ticks):
+            targets = walker.step(frame)
+            frame = sim.step(targets)
+            times.append(frame.time)
+            phases.append(walker.phases)
+            forces.append(frame.normal_forces)
+            body.append(sim.body_position)
+            R = sim.body_rotation
+            heading.append(math.atan2(R[1, 0], R[0, 0]))
+            if keep_qpos:
+                qpos.append(sim.data.qpos.copy())
+            if tick % 50 == 0:
+                bar.update(tick)
+        bar.update(ticks)
+    except SimulationError as exc:
+        failure = str(exc)
+    return WalkRecord(compiled.name, mode, tuple(l.label for l in compiled.limb_map.limbs),
+                      None if k is None else np.asarray(k), sigma,
+                      np.asarray(initial_phases if fixed_offsets is None else fixed_offsets, dtype=float),
+                      np.array(times), np.array(phases).reshape(-1, n), np.array(forces).reshape(-1, n),
+                      np.array(body).reshape(-1, 3), np.array(heading),
+                      np.array(compiled.limb_map.forward), settings, failure,
+                      time.perf_counter() - start, np.array(qpos) if keep_qpos else None)
+
+
+def summarize(record: WalkRecord) -> WalkSummary:
+    """Gait, convergence time, speed and straightness of a walk.
+
+    Convergence time: the earliest time after which every pairwise phase
+    difference stays within ``convergence_tolerance`` of its final value (its
+    circular mean over the last cycle) for the rest of the walk, which must
+    last at least ``convergence_hold_cycles`` cycles more
+    (:func:`controller.convergence_time`). Speed and the radius of curvature
+    (a least-squares circle through the body's path) are measured from
+    convergence on, or over the second half of the walk if it never converged.
+    """
+    s = record.settings
+    t, phi = record.times, record.phases
+    conv = None
+    if len(t) and t[-1] - t[0] > record.cycle * (s.convergence_hold_cycles + 1):
+        conv = controller.convergence_time(t, phi, omega=s.omega, tolerance=s.convergence_tolerance,
+                                           hold_cycles=s.convergence_hold_cycles)
+    last_cycle = t >= t[-1] - record.cycle
+    final = controller.circular_mean(phi[last_cycle], axis=0)
+    gait = controller.classify_gait(final, record.limbs, s.gait_tolerance)
+    since = conv if conv is not None else t[len(t) // 2]
+    window = t >= since
+    xy = record.body[window]
+    speed = controller.speed_along(xy, t[window], record.forward)
+    radius = controller.path_curvature_radius(xy) if window.sum() > 10 else math.inf
+    threshold = 0.05 * np.mean(record.normal_forces[: max(1, len(t) // 10)].sum(axis=1)) / len(record.limbs)
+    duty = controller.duty_factors(record.normal_forces[window], threshold)
+    return WalkSummary(gait.notation, tuple(tuple(g) for g in gait.groups), conv, speed, radius,
+                       float(np.linalg.norm(record.body[-1, :2] - record.body[0, :2])),
+                       dict(zip(record.limbs, map(float, duty))), float(since))
