@@ -12,7 +12,7 @@ samples only.
 Compliance (section III-B.1): the servos hold the structure but must not
 block the movement a twitch induces, so every servo but the twitching one
 works with the compliance margin (a dead band around its goal); the twitching
-servo itself (margin 0) follows its ramp, which lies inside the margin. A
+servo itself (margin 0) follows its ramp, which could lie inside the margin. A
 servo turns stiff at the start of the rest before its ramp, so that it has
 settled at its neutral angle when the ramp starts, and stays stiff through the
 rest after it, while it is re-centred. :attr:`TwitchRoutine.compliance` gives
@@ -31,11 +31,14 @@ from controller.hebbian import (HebbianConfig, TwitchJacobian, TwitchRecord, eta
 from controller.twitch import TwitchProtocol, twitch_rates
 
 PRE_SAMPLES = 5  # still samples recorded before each ramp: the moving average's length
+# The frame received at a ramp's first tick still shows the robot at rest (its target was
+# only just sent), so a recording holds PRE_SAMPLES + 1 still frames, then the ramp.
+STILL_FRAMES = PRE_SAMPLES + 1
 
 
 @dataclass(frozen=True, eq=False)
 class TwitchRecording:
-    """The raw sensor samples of one twitch: PRE_SAMPLES at rest, then the ramp."""
+    """The raw sensor samples of one twitch: STILL_FRAMES at rest, then the ramp."""
 
     motor: int
     direction: int
@@ -74,10 +77,6 @@ class TwitchRoutine:
         return self._settle + len(self._schedule) * self._period
 
     @property
-    def duration(self) -> float:
-        return self.total_ticks * self.protocol.dt
-
-    @property
     def done(self) -> bool:
         return self._tick >= self.total_ticks
 
@@ -93,7 +92,7 @@ class TwitchRoutine:
     def step(self, frame: SensorFrame) -> np.ndarray:
         """Record ``frame`` and return the targets for the next control period."""
         self._buffer.append(frame)
-        self._buffer = self._buffer[-(PRE_SAMPLES + self.protocol.ramp_samples + 1):]
+        self._buffer = self._buffer[-(STILL_FRAMES + self.protocol.ramp_samples):]
         tick = self._tick
         previous = self._where(tick - 1)
         if previous is not None and previous[1] == self.protocol.ramp_samples - 1:
@@ -115,7 +114,7 @@ class TwitchRoutine:
 
     def _close(self, k: int) -> None:
         """The frame just received ends twitch ``k``: keep it and the samples before it."""
-        n = PRE_SAMPLES + self.protocol.ramp_samples + 1
+        n = STILL_FRAMES + self.protocol.ramp_samples
         frames = self._buffer[-n:]
         motor, direction = self._schedule[k]
         self.recordings.append(TwitchRecording(
@@ -137,9 +136,10 @@ class TwitchRoutine:
         dt = self.protocol.dt
         records = []
         for r in self.recordings:
-            mdot, sdot = twitch_rates(r.servo_positions, r.load_forces, r.accelerometer, r.gyro, dt)
-            records.append(TwitchRecord(r.motor, r.direction, mdot[PRE_SAMPLES + 1:],
-                                        sdot[PRE_SAMPLES + 1:]))
+            mdot, sdot = twitch_rates(r.servo_positions, r.load_forces, r.accelerometer, r.gyro, dt,
+                                      rest_samples=STILL_FRAMES)
+            records.append(TwitchRecord(r.motor, r.direction, mdot[STILL_FRAMES:],
+                                        sdot[STILL_FRAMES:]))
         if eta is None:
             mdot_sq = float(np.mean([np.mean(rec.mdot[:, rec.motor] ** 2) for rec in records]))
             eta = eta_for_convergence(mdot_sq, self.protocol.ramp_samples, self.protocol.cycles,

@@ -68,9 +68,9 @@ class TwitchProtocol:
         if not (self.amplitude > 0.0 and self.dt > 0.0 and self.ramp_duration >= self.dt):
             raise ControllerError("TwitchProtocol", "needs amplitude > 0 and ramp_duration >= dt > 0",
                                   value=(self.amplitude, self.ramp_duration, self.dt))
-        if self.rest_duration < 0.0 or self.cycles < 1:
-            raise ControllerError("TwitchProtocol", "needs rest_duration >= 0 and cycles >= 1",
-                                  value=(self.rest_duration, self.cycles))
+        if self.rest_duration < self.dt or self.cycles < 1:
+            raise ControllerError("TwitchProtocol", "needs rest_duration >= dt (a twitch ends with "
+                                  "a rest) and cycles >= 1", value=(self.rest_duration, self.cycles))
 
     @property
     def ramp_samples(self) -> int:
@@ -93,7 +93,8 @@ class TwitchProtocol:
 
 
 def twitch_rates(motor_positions: np.ndarray, load_forces: np.ndarray, accelerometer: np.ndarray,
-                 gyroscope: np.ndarray, dt: float, window: int = 5) -> tuple[np.ndarray, np.ndarray]:
+                 gyroscope: np.ndarray, dt: float, window: int = 5,
+                 rest_samples: int = 1) -> tuple[np.ndarray, np.ndarray]:
     """Turn one twitch recording into (mdot, sdot) for eq. (6), rows as in :class:`SensorLayout`.
 
     Args:
@@ -105,8 +106,8 @@ def twitch_rates(motor_positions: np.ndarray, load_forces: np.ndarray, accelerom
 
     Every signal is first smoothed by the causal moving average. Motor positions and load
     forces are then differentiated; the gyroscope is a rate already; the accelerometer minus
-    its first (smoothed) sample, taken at rest so it holds gravity and bias, is integrated into
-    a speed. The recording must therefore start with the robot still.
+    the mean of its first ``rest_samples`` raw samples, taken at rest so it holds gravity and
+    bias, is integrated into a speed. The recording must therefore start with the robot still.
     """
     m = checked_array("motor_positions", motor_positions, (None, None))
     n_samples = len(m)
@@ -116,5 +117,6 @@ def twitch_rates(motor_positions: np.ndarray, load_forces: np.ndarray, accelerom
     mdot = derivative(moving_average(m, window), dt)
     force_rate = derivative(moving_average(forces.reshape(n_samples, -1), window), dt)
     acc_smooth = moving_average(acc, window)
-    speed = cumulative_integral(acc_smooth - acc_smooth[0], dt)
+    at_rest = np.mean(acc[:max(1, rest_samples)], axis=0)  # gravity and bias, robot still
+    speed = cumulative_integral(acc_smooth - at_rest, dt)
     return mdot, np.hstack([force_rate, speed, moving_average(gyro, window)])

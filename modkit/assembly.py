@@ -21,8 +21,8 @@ import numpy as np
 
 from . import geometry as geo
 from .catalogue import Catalogue, PartBody, PartKind, PartType
-from .design import TURNS, Connection, Design, PortRef
-from .errors import DesignError, Problem, Severity, SourceLocation, raise_if_errors
+from .design import TURNS, Connection, Design
+from .errors import Problem, SourceLocation, raise_if_errors
 from .schema import choices_text, did_you_mean
 
 GROUND_TOLERANCE = 1e-4  # m: how far below the lowest foot another part may reach
@@ -108,6 +108,14 @@ class Robot:
     def revolute_joints(self) -> tuple[Joint, ...]:
         return tuple(j for j in self.joints if j.revolute)
 
+    def subtree(self, link: str) -> set[str]:
+        """``link`` and every link below it."""
+        links = {link}
+        for j in self.joints:  # parents come before children
+            if j.parent in links:
+                links.add(j.child)
+        return links
+
     def link_path(self, link: str) -> list[Joint]:
         """Joints from the root down to ``link``."""
         by_child = {j.child: j for j in self.joints}
@@ -136,10 +144,6 @@ class Robot:
                 if best is None or z < best[2]:
                     best = np.array([centre[0], centre[1], z])
         return best
-
-
-def _loc(x) -> SourceLocation | None:
-    return getattr(x, "location", None)
 
 
 def check_references(design: Design, catalogue: Catalogue) -> list[Problem]:

@@ -89,7 +89,6 @@ class ServoSpec:
     damping: Sourced
     armature: Sourced
     frictionloss: Sourced
-    compliance_margin: Sourced
 
 
 @dataclass(frozen=True)
@@ -359,7 +358,7 @@ def _read_part(path: Path, problems: list[Problem]) -> PartType | None:
         fields = {k: _sourced(r, raw, sp, k, n, problems) for k, n in (
             ("point", 3), ("range", 2), ("resolution", None), ("stall_torque", None),
             ("no_load_speed", None), ("kp", None), ("damping", None), ("armature", None),
-            ("frictionloss", None), ("compliance_margin", None))}
+            ("frictionloss", None))}
         r.only_keys(raw, sp, ("axis",) + tuple(fields), "'servo'")
         if axis is not None and None not in fields.values():
             extra["servo"] = ServoSpec(axis=axis, **fields)

@@ -1,6 +1,8 @@
 """The ``modkit`` command line. ``main(argv)`` returns the exit code.
 
-Exit codes: 0 success, 1 the design (or catalogue) has errors, 2 bad usage.
+Exit codes: 0 success; 1 an error in the user's input (design, catalogue, coefficients
+file, options) or a simulation that could not go on, reported as one message each;
+2 bad usage (argparse).
 """
 
 from __future__ import annotations
@@ -11,7 +13,9 @@ import sys
 from pathlib import Path
 
 from . import __version__
-from .catalogue import PartKind, load_catalogue
+from controller.errors import ControllerError
+
+from .catalogue import load_catalogue
 from .compiler import compile_design, validate
 from .errors import ModkitError, ProblemsFound
 from .shipped import resolve_design, shipped_designs
@@ -215,6 +219,7 @@ def _walk_and_report(args, out: Console, compiled, learning, learn_figs) -> int:
     folder = Path(args.output or Path("runs") / compiled.name)
     folder.mkdir(parents=True, exist_ok=True)
     figs = walk_figures(record, summary, folder)
+    (folder / "walk.mp4").unlink(missing_ok=True)  # never leave an earlier run's video
     video, why = (None, "--no-video was given") if args.no_video else pipeline.make_video(
         compiled, record, folder)
     doc["video"] = video.name if video else None
@@ -258,6 +263,33 @@ def cmd_run(args, out: Console) -> int:
     return _walk_and_report(args, out, compiled, learning, figs)
 
 
+def cmd_experiment_entry(args, out: Console) -> int:
+    from .experiment_cli import cmd_experiment
+
+    compiled = compile_design(resolve_design(args.design), load_catalogue(args.catalogue))
+    return cmd_experiment(args, out, compiled)
+
+
+def cmd_reproduce(args, out: Console) -> int:
+    from .reproduce import reproduce
+
+    path = reproduce(Path(args.output), args.workers, progress=not args.quiet)
+    out.info(f"written: {path}")
+    return 0
+
+
+def _number(kind, low, inclusive=True):
+    def check(text: str):
+        try:
+            value = kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"'{text}' is not a number") from None
+        if value < low or (value == low and not inclusive):
+            raise argparse.ArgumentTypeError(f"{text} must be {'at least' if inclusive else 'more than'} {low}")
+        return value
+    return check
+
+
 def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="modkit", description="Author, compile and simulate modular "
                                 "legged robots built from the Robotis Bioloid kit.")
@@ -290,15 +322,18 @@ def parser() -> argparse.ArgumentParser:
                        "write learning.json and figures.")
     s.add_argument("design")
     s.add_argument("-o", "--output", metavar="DIR", help="output folder (default runs/<name>-learn)")
-    s.add_argument("--seed", type=int, default=0, help="fixes the sensor noise (default 0)")
-    s.add_argument("--cycles", type=int, default=5, help="twitch cycles per direction (default 5)")
-    s.add_argument("--margin", type=float, default=5.0, metavar="DEG",
+    s.add_argument("--seed", type=_number(int, 0), default=0, help="fixes the sensor noise (default 0)")
+    s.add_argument("--cycles", type=_number(int, 1), default=5,
+                   help="twitch cycles per direction (default 5)")
+    s.add_argument("--margin", type=_number(float, 0.0), default=5.0, metavar="DEG",
                    help="compliance margin of the servos that are not twitching (default 5)")
     s.add_argument("--no-figures", action="store_true", help="skip the figures")
     s.set_defaults(func=cmd_learn)
     walk_opts = argparse.ArgumentParser(add_help=False)
-    walk_opts.add_argument("--duration", type=float, default=60.0, help="seconds of walking (default 60)")
-    walk_opts.add_argument("--seed", type=int, default=0, help="fixes every random choice (default 0)")
+    walk_opts.add_argument("--duration", type=_number(float, 1.0), default=60.0,
+                           help="seconds of walking, at least 1 (default 60)")
+    walk_opts.add_argument("--seed", type=_number(int, 0), default=0,
+                           help="fixes every random choice (default 0)")
     walk_opts.add_argument("-o", "--output", metavar="DIR", help="run folder (default runs/<name>)")
     walk_opts.add_argument("--no-video", action="store_true", help="skip the MP4")
     s = sub.add_parser("walk", parents=[common, walk_opts], help="walk a design with the Tegotae "
@@ -319,6 +354,19 @@ def parser() -> argparse.ArgumentParser:
                        "walk it from phases 0 with the learned coefficients and report what emerged.")
     s.add_argument("design")
     s.set_defaults(func=cmd_run)
+    from .experiment_cli import add_arguments
+
+    s = sub.add_parser("experiment", parents=[common], help="robustness experiments: initial "
+                       "phases, push, block, load, sensor loss, amputation, parameter sweep",
+                       description="Learn once, then run the experiment's walks in parallel and "
+                       "report the gait before and after each event.")
+    add_arguments(s)
+    s.set_defaults(func=cmd_experiment_entry)
+    s = sub.add_parser("reproduce", parents=[common], help="run the paper's experiments on the "
+                       "shipped quadruped and hexapod and write docs/reproduction.md")
+    s.add_argument("-o", "--output", default="docs/reproduction.md", metavar="FILE")
+    s.add_argument("--workers", type=int, default=None, help="processes (default: every core)")
+    s.set_defaults(func=cmd_reproduce)
     s = sub.add_parser("parts", parents=[common], help="the part catalogue and each part's ports",
                        description="List the part catalogue, or describe one part type.")
     s.add_argument("name", nargs="?", help="a part type to describe")
@@ -337,8 +385,11 @@ def main(argv: list[str] | None = None) -> int:
         for p in exc.problems:
             out.error(str(p))
         return 1
-    except ModkitError as exc:
+    except (ModkitError, ControllerError) as exc:
         out.error(str(exc))
+        return 1
+    except OSError as exc:
+        out.error(f"{exc.filename or ''}: {exc.strerror or exc}")
         return 1
 
 

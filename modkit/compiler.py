@@ -22,7 +22,7 @@ from .assembly import Robot, assemble
 from .catalogue import Catalogue, load_catalogue
 from .design import Design
 from .dsl import load_design
-from .errors import DesignError, Problem, SourceLocation, raise_if_errors
+from .errors import DesignError, ModkitError, Problem, SourceLocation, raise_if_errors
 from .limbs import Addresses, LimbMap, derive_limb_map, with_addresses
 from .meshes import robot_meshes
 from .mjcf import build_spec
@@ -30,6 +30,13 @@ from .overlap import find_overlaps
 from .urdf import build_urdf, urdf_xml
 
 MESH_DIR = "meshes"
+
+
+class OutputFolderInUse(ModkitError):
+    def __init__(self, path: Path):
+        super().__init__(f"{path}: not an earlier modkit compile output (no maps.json) and not "
+                         "empty; choose a new folder, or empty this one")
+        self.path = path
 
 
 @dataclass(frozen=True, eq=False)
@@ -50,8 +57,15 @@ class CompiledRobot:
         return self.spec.to_xml()
 
     def write(self, out_dir: str | Path) -> dict[str, Path]:
-        """Write every output into ``out_dir`` (replaced whole); return the paths."""
-        out = Path(out_dir)
+        """Write every output into ``out_dir``; return the paths.
+
+        The folder is replaced whole, so it must be new, empty, or an earlier compile
+        output (it holds ``maps.json``): nothing else of the user's is ever deleted.
+        """
+        out = Path(out_dir).resolve()
+        if out.exists() and (not out.is_dir() or (any(out.iterdir())
+                                                  and not (out / "maps.json").is_file())):
+            raise OutputFolderInUse(out)
         out.parent.mkdir(parents=True, exist_ok=True)
         tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
         try:

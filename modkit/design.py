@@ -134,14 +134,15 @@ class DesignBuilder:
     """
 
     def __init__(self, name: str, root: str, root_type: str, forward: str = "+x",
-                 file: str = "<builder>"):
+                 file: str = "<builder>", location: SourceLocation | None = None,
+                 root_location: SourceLocation | None = None):
         self.name, self.root, self.forward, self.file = name, root, forward, file
         self._parts: list[PartInstance] = []
         self._connections: list[Connection] = []
         self._overrides: list[ServoOverride] = []
         self._aliases: dict[str, str] = {}  # "leg_r1.mount" -> "leg_r1.hip.bottom"
-        self.location: SourceLocation | None = None
-        self.add(root, root_type)
+        self.location = location
+        self.add(root, root_type, root_location)
 
     def add(self, name: str, part_type: str, location: SourceLocation | None = None) -> str:
         self._parts.append(PartInstance(name, part_type, location))

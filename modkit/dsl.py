@@ -22,8 +22,9 @@ A design file::
 
 Turns are degrees counter-clockwise about the outward normal of the ``from``
 port: 0, 90, 180 or 270. Structural errors are collected with their
-locations; meaning (part types, ports, geometry) is checked by
-:mod:`modkit.validate`.
+locations; meaning (part types, ports, geometry) is checked when the design is
+assembled and compiled (:func:`modkit.assembly.check_references`,
+:func:`modkit.compiler.validate`).
 """
 
 from __future__ import annotations
@@ -155,9 +156,8 @@ def _read(data, source: SourceMap, r: Reader, file: str) -> Design | None:
         r.problem("bad-root", f"root '{root}' must be a single part (the body), not the "
                   f"assembly '{root_part.part_type}'", ("parts", root), subject=root)
         return None
-    b = DesignBuilder(name, root, root_part.part_type, forward or "+x", file)
-    b.location = source.at()
-    b._parts[0] = root_part
+    b = DesignBuilder(name, root, root_part.part_type, forward or "+x", file, source.at(),
+                      root_part.location)
     if any(problem.is_error for problem in r.problems):
         return None
     for p in parts:

@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from controller.filters import moving_average
-from controller.probing import PRE_SAMPLES
+from controller.probing import STILL_FRAMES
 
 
 def _plt():
@@ -23,6 +23,13 @@ def _plt():
     import matplotlib.pyplot as plt
 
     return plt
+
+
+def _save(fig, path: Path) -> Path:
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    _plt().close(fig)
+    return path
 
 
 def _heatmap(ax, M, rows, cols, title, fmt="{:.0f}", vmax=None, cmap="RdBu_r"):
@@ -44,7 +51,7 @@ def twitch_signals(result, path: Path) -> Path:
     rec = next(r for r in routine.recordings if r.motor == motor and r.direction == 1)
     limb = result.structural_limb[motor]
     cell = result.limbs.index(limb) if limb in result.limbs else 0
-    t = rec.time - rec.time[PRE_SAMPLES]
+    t = rec.time - rec.time[STILL_FRAMES - 1]
     signals = [
         ("servo position (deg)", np.degrees(rec.servo_positions[:, motor])),
         (f"load cell {limb} z (N)", rec.load_forces[:, cell, 2]),
@@ -62,37 +69,29 @@ def twitch_signals(result, path: Path) -> Path:
     axes[0].set_title(f"{result.design}: twitch of {result.motors[motor]} (+), learning on the shaded ramp",
                       fontsize=9)
     axes[-1].set_xlabel("time from ramp start (s)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def weight_convergence(result, path: Path) -> Path:
-    """Fig. 2b: weights of the first lift servo's own load cell over the updates."""
+    """Fig. 2b: each motor's weight on its own limb's load cell (up axis), over the updates."""
     plt = _plt()
     hist = result.learning.jacobian.history_positive
     fig, ax = plt.subplots(figsize=(6, 3.5))
     if hist is not None:
-        n_lc = len(result.limbs)
         for j, name in enumerate(result.motors):
             limb = result.structural_limb[j]
             if limb is None:
                 continue
-            row = 3 * result.limbs.index(limb) + 2
+            row = result.normal_rows[result.limbs.index(limb)]
             series = hist[:, row, j]
             moving = np.flatnonzero(np.diff(series, prepend=0.0) != 0)
-            ax.plot(series[moving], lw=1, label=f"{name} -> LC {limb} z")
+            ax.plot(series[moving], lw=1, label=f"{name} -> LC {limb} up")
         ax.set_xlabel("update (ramp samples of that motor, positive twitches)")
         ax.set_ylabel("w (N/rad)")
         ax.legend(fontsize=6, ncol=2)
         ax.set_title(f"{result.design}: weight convergence, eq. (6), eta = {result.eta:.3g}",
                      fontsize=9)
-        del n_lc
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def jacobian(result, path: Path) -> Path:
@@ -106,10 +105,7 @@ def jacobian(result, path: Path) -> Path:
     cols = [f"{m} {d}" for m in result.motors for d in "-+"]
     fig, ax = plt.subplots(figsize=(max(6, 0.35 * len(cols)), max(4, 0.3 * len(result.sensors))))
     _heatmap(ax, W, result.sensors, cols, f"{result.design}: learnt weights, rescaled to ±100 per group")
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def limb_assignment(result, path: Path) -> Path:
@@ -125,10 +121,7 @@ def limb_assignment(result, path: Path) -> Path:
             i = result.limbs.index(own)
             ax.add_patch(plt.Rectangle((j - 0.5, i - 0.5), 1, 1, fill=False,
                                        ec="C2" if own == assigned else "C3", lw=2))
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def tegotae_matrix(result, path: Path) -> Path:
@@ -140,10 +133,7 @@ def tegotae_matrix(result, path: Path) -> Path:
              vmax=1.0)
     fig.suptitle(f"{result.design}: Tegotae coefficients (rows: limb i, columns: feedback from j); "
                  f"sigma = {result.sigma:.3g}", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def learning_figures(result, folder: Path) -> list[Path]:

@@ -91,19 +91,6 @@ def quat_from_matrix(R) -> np.ndarray:
     return q if q[0] >= 0 else -q
 
 
-def rotation_to_rpy(R) -> np.ndarray:
-    """URDF roll-pitch-yaw (fixed axes x, y, z) of a rotation matrix."""
-    R = np.asarray(R, dtype=float)
-    pitch = math.asin(-max(-1.0, min(1.0, R[2, 0])))
-    if abs(math.cos(pitch)) > 1e-9:
-        roll = math.atan2(R[2, 1], R[2, 2])
-        yaw = math.atan2(R[1, 0], R[0, 0])
-    else:  # gimbal lock: put all of the rotation in yaw
-        roll = 0.0
-        yaw = math.atan2(-R[0, 1], R[1, 1])
-    return np.array([roll, pitch, yaw])
-
-
 def rotate_inertia(I, R) -> np.ndarray:
     """Inertia tensor expressed in a frame rotated by ``R``: R I R^T."""
     return R @ I @ R.T
@@ -113,9 +100,3 @@ def parallel_axis(I_com, mass: float, offset) -> np.ndarray:
     """Inertia about a point displaced by ``offset`` from the centre of mass."""
     d = np.asarray(offset, dtype=float)
     return I_com + mass * (np.dot(d, d) * np.eye(3) - np.outer(d, d))
-
-
-def snap(a: np.ndarray, eps: float = 1e-12) -> np.ndarray:
-    """Round away floating-point dust so that poses print cleanly."""
-    a = np.where(np.abs(a) < eps, 0.0, a)
-    return a

@@ -1,8 +1,9 @@
 """Twitch learning in simulation: the paper's morphological probing (section III-B).
 
 ``learn(compiled)`` runs :class:`controller.probing.TwitchRoutine` on the
-simulated robot, on a high-friction floor (the paper's rubber mats) with the
-servos' 15 degree compliance margin, then learns the Jacobian with eq. (6),
+simulated robot, on a high-friction floor (the paper's rubber mats) with a
+compliance margin on the servos that are not twitching (see
+``TWITCH_COMPLIANCE_MARGIN``), then learns the Jacobian with eq. (6),
 assigns motors to limbs with eq. (7) and computes the Tegotae matrix with
 eq. (8) and sigma (section IV).
 """
@@ -58,6 +59,7 @@ class LearningResult:
     assigned_limb: tuple[str, ...]  # per motor, the limb of its highest-impact load cell
     structural_limb: tuple[str | None, ...]  # per motor, its limb in the compiled map
     lift_motors: tuple[str, ...]  # per limb
+    normal_rows: tuple[int, ...]  # per limb: the Jacobian row of its cell's up axis
     k_raw: np.ndarray
     k: np.ndarray  # normalised to [-1, 1]
     sigma: float
@@ -125,6 +127,7 @@ def learn(compiled: CompiledRobot, seed: int = 0, protocol: TwitchProtocol = Twi
     """Twitch every servo of ``compiled`` in simulation and learn from it."""
     settings = settings or RuntimeSettings(control_dt=protocol.dt,
                                            floor_friction=LEARNING_FLOOR_FRICTION, seed=seed)
+    compiled.limb_map.require_drivable(compiled.robot.design.location)
     start = time.perf_counter()
     sim = Simulation(compiled, settings)
     m = compiled.limb_map
@@ -146,7 +149,9 @@ def learn(compiled: CompiledRobot, seed: int = 0, protocol: TwitchProtocol = Twi
     motors = [s.name for s in m.servos]
     assignment = controller.limb_assignment(W, layout.load_cell_rows)  # eq. (7)
     lift = [motors.index(l.lift) for l in m.limbs]
-    coefficients = controller.tegotae_coefficients(W, layout.load_cell_z_rows, lift)  # eq. (8)
+    # the "z" of eq. (8): the cell axis that points up at the neutral pose
+    normal_rows = tuple(3 * i + l.load_cell.up_axis for i, l in enumerate(m.limbs))
+    coefficients = controller.tegotae_coefficients(W, normal_rows, lift)  # eq. (8)
     sigma = controller.sigma_from_k(coefficients.normalized, OMEGA, m.weight)
     return LearningResult(
         design=m.robot, motors=tuple(motors), limbs=tuple(limbs), sensors=sensor_names(limbs),
@@ -154,7 +159,8 @@ def learn(compiled: CompiledRobot, seed: int = 0, protocol: TwitchProtocol = Twi
         jacobian=W, impact=assignment.impact,
         assigned_limb=tuple(limbs[i] for i in assignment.load_cell_of_motor),
         structural_limb=tuple(s.limb for s in m.servos),
-        lift_motors=tuple(motors[i] for i in lift), k_raw=coefficients.raw, k=coefficients.normalized,
+        lift_motors=tuple(motors[i] for i in lift), normal_rows=normal_rows,
+        k_raw=coefficients.raw, k=coefficients.normalized,
         sigma=sigma, omega=OMEGA, eta=learning.eta, weight=m.weight,
         parameters={"protocol": {"amplitude": protocol.amplitude, "ramp_duration": protocol.ramp_duration,
                                  "rest_duration": protocol.rest_duration, "dt": protocol.dt,

@@ -34,7 +34,7 @@ import numpy as np
 
 from .assembly import Robot
 from .design import Role
-from .errors import Problem, Severity
+from .errors import Problem, Severity, raise_if_errors
 
 SIDE_TOLERANCE = 0.01  # m: a foot closer than this to the forward axis is on neither side
 SWING_MIN_SHARE = 0.25  # fraction of a servo's foot motion that must be forward to swing
@@ -104,6 +104,20 @@ class LimbMap:
 
     def limb(self, label: str) -> Limb:
         return next(l for l in self.limbs if l.label == label)
+
+    def require_drivable(self, location=None) -> None:
+        """Raise DesignError unless every limb has a lift and a swing servo and a load cell,
+        which twitch learning and the Tegotae controller need."""
+        problems = [Problem("not-drivable", f"limb {l.label} (foot '{l.foot}') has no {what}: "
+                            "twitch learning and the Tegotae controller need a lift servo, a "
+                            "swing servo and a load cell in every limb", location, subject=l.label)
+                    for l in self.limbs for what, have in (("lift servo", l.lift),
+                                                           ("swing servo", l.swing),
+                                                           ("load cell", l.load_cell))
+                    if have is None]
+        if not self.limbs:
+            problems.append(Problem("not-drivable", "the robot has no limbs", location))
+        raise_if_errors(problems)
 
     def servo(self, name: str) -> ServoRole:
         return next(s for s in self.servos if s.name == name)
@@ -235,7 +249,7 @@ def derive_limb_map(robot: Robot) -> tuple[LimbMap, list[Problem]]:
             site_rot = robot.link(f"{cell}.sensor").world[:3, :3]
             up = site_rot.T @ UP
             axis = int(np.argmax(np.abs(up)))
-            below = _subtree(robot, f"{cell}.sensor")
+            below = robot.subtree(f"{cell}.sensor")
             mass_below = sum(float(b.body.mass.value) for b in robot.bodies + robot.connectors
                              if b.link in below)
             load = LoadCellMap(cell, f"{cell}.force", f"{cell}.site", axis,
@@ -256,14 +270,6 @@ def derive_limb_map(robot: Robot) -> tuple[LimbMap, list[Problem]]:
                        tuple(roles[s] for s in robot.servos), mass, mass * 9.81,
                        f"{robot.root_part}.imu")
     return limb_map, problems
-
-
-def _subtree(robot: Robot, link: str) -> set[str]:
-    links = {link}
-    for j in robot.joints:  # parents come before children
-        if j.parent in links:
-            links.add(j.child)
-    return links
 
 
 def with_addresses(limb_map: LimbMap, addresses: Addresses) -> LimbMap:

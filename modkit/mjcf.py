@@ -55,6 +55,32 @@ def _info(b) -> str:
     return str(loc) if loc else ""
 
 
+def shape_geom(g, shape, T: np.ndarray) -> None:
+    """Make geom ``g`` the primitive of ``shape`` for a part at pose ``T`` (in g's body).
+    A half-sphere becomes the sphere of its dome: only the dome ever meets the floor."""
+    Ts = T @ geo.transform(shape.axis_rotation(), shape.pos)
+    g.pos = Ts[:3, 3]
+    g.quat = geo.quat_from_matrix(Ts[:3, :3])
+    if shape.kind is ShapeKind.BOX:
+        g.type, g.size = mujoco.mjtGeom.mjGEOM_BOX, [x / 2 for x in shape.size]
+    elif shape.kind is ShapeKind.CYLINDER:
+        g.type, g.size = mujoco.mjtGeom.mjGEOM_CYLINDER, [shape.size[0], shape.size[1] / 2, 0]
+    else:
+        g.type, g.size = mujoco.mjtGeom.mjGEOM_SPHERE, [shape.size[0], 0, 0]
+
+
+def servo_actuator(spec: mujoco.MjSpec, joint: str, servo, name: str, forcerange):
+    """A position actuator with the servo's gain on ``joint``, force limited to ``forcerange``."""
+    a = spec.add_actuator()
+    a.name = name
+    a.target = joint
+    a.trntype = mujoco.mjtTrn.mjTRN_JOINT
+    a.set_to_position(kp=servo.kp.value)
+    a.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
+    a.forcerange = forcerange
+    return a
+
+
 def _add_geoms(body_spec, placed: PlacedBody, meshes: set[str], visual: bool = True) -> None:
     pt = placed.part_type
     T = placed.in_link
@@ -73,18 +99,7 @@ def _add_geoms(body_spec, placed: PlacedBody, meshes: set[str], visual: bool = T
     for i, s in enumerate(placed.body.shapes):
         g = body_spec.add_geom()
         g.name = f"{placed.part}/{placed.body.name}/{i}"
-        Ts = T @ geo.transform(s.axis_rotation(), s.pos)
-        g.pos = Ts[:3, 3]
-        g.quat = geo.quat_from_matrix(Ts[:3, :3])
-        if s.kind is ShapeKind.BOX:
-            g.type = mujoco.mjtGeom.mjGEOM_BOX
-            g.size = [x / 2 for x in s.size]
-        elif s.kind is ShapeKind.CYLINDER:
-            g.type = mujoco.mjtGeom.mjGEOM_CYLINDER
-            g.size = [s.size[0], s.size[1] / 2, 0]
-        else:  # a half-sphere collides as the sphere of its dome
-            g.type = mujoco.mjtGeom.mjGEOM_SPHERE
-            g.size = [s.size[0], 0, 0]
+        shape_geom(g, s, T)
         g.contype, g.conaffinity = ROBOT_CONTYPE, ROBOT_CONAFFINITY
         g.group = COLLISION_GROUP
         g.rgba = [*pt.color[:3], 0.5]
@@ -222,13 +237,8 @@ def build_spec(robot: Robot, mesh_files: dict[str, bytes]) -> mujoco.MjSpec:
 
     for j in robot.revolute_joints:
         servo = j.part_type.servo
-        a = spec.add_actuator()
-        a.name = j.name
-        a.target = j.name
-        a.trntype = mujoco.mjtTrn.mjTRN_JOINT
-        a.set_to_position(kp=servo.kp.value)
-        a.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
-        a.forcerange = [-servo.stall_torque.value, servo.stall_torque.value]
+        a = servo_actuator(spec, j.name, servo, j.name,
+                           [-servo.stall_torque.value, servo.stall_torque.value])
         a.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
         a.ctrlrange = servo.range.value
         a.info = str(j.location or "")

@@ -10,25 +10,16 @@ from __future__ import annotations
 
 import mujoco
 
-from . import geometry as geo
 from .assembly import PlacedBody, Robot
 from .errors import Problem
-from .shapes import ShapeKind
+from .mjcf import shape_geom
 
 PENETRATION_TOLERANCE = 0.5e-3  # m: deeper than this counts as an overlap
 
 
 def _shape_geom(body, shape, T) -> None:
     g = body.add_geom()
-    Ts = T @ geo.transform(shape.axis_rotation(), shape.pos)
-    g.pos = Ts[:3, 3]
-    g.quat = geo.quat_from_matrix(Ts[:3, :3])
-    if shape.kind is ShapeKind.BOX:
-        g.type, g.size = mujoco.mjtGeom.mjGEOM_BOX, [x / 2 for x in shape.size]
-    elif shape.kind is ShapeKind.CYLINDER:
-        g.type, g.size = mujoco.mjtGeom.mjGEOM_CYLINDER, [shape.size[0], shape.size[1] / 2, 0]
-    else:  # a half-sphere is tested as its whole sphere: conservative
-        g.type, g.size = mujoco.mjtGeom.mjGEOM_SPHERE, [shape.size[0], 0, 0]
+    shape_geom(g, shape, T)  # a half-sphere is tested as its whole sphere: conservative
     g.contype = g.conaffinity = 1
     g.margin = 0.0
 

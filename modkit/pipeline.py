@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
 from dataclasses import asdict
 from pathlib import Path
 
@@ -15,7 +14,7 @@ import controller
 from .compiler import CompiledRobot
 from .errors import ModkitError
 from .learning import OMEGA, LearningResult, versions
-from .walking import WalkRecord, WalkSettings, WalkSummary, summarize, walk
+from .walking import WalkRecord, WalkSummary
 
 NAMED_GAITS = {"trot": controller.TROT, "tripod": controller.TRIPOD, "bipod": controller.BIPOD}
 
@@ -36,16 +35,26 @@ def coefficients(mode: str, compiled: CompiledRobot, learning: LearningResult | 
         K = controller.simple_tegotae(n)
         return K, controller.sigma_from_k(K, OMEGA, m.weight), "simple"
     path = Path(mode)
+    labels = [l.label for l in m.limbs]
     try:
         doc = json.loads(path.read_text())
         K = np.array(doc["k"], dtype=float)
+        sigma = doc.get("sigma")
+        sigma = None if sigma is None else float(sigma)
     except (OSError, ValueError, KeyError, TypeError) as exc:
-        raise RunError(f"{path}: cannot read Tegotae coefficients ({exc}); expected 'learned', "
-                       "'simple', or a JSON file with a square list 'k' (e.g. learning.json)") from None
-    if K.shape != (n, n):
-        raise RunError(f"{path}: 'k' is {K.shape[0]}x{K.shape[1] if K.ndim > 1 else 0}, but "
-                       f"{m.robot} has {n} limbs ({', '.join(l.label for l in m.limbs)})")
-    sigma = float(doc.get("sigma") or controller.sigma_from_k(K, OMEGA, m.weight))
+        raise RunError(f"{path}: cannot read Tegotae coefficients ({type(exc).__name__}: {exc}); "
+                       "expected 'learned', 'simple', or a JSON file with a square list 'k' "
+                       "(e.g. a learning.json)") from None
+    if K.shape != (n, n) or not np.all(np.isfinite(K)):
+        raise RunError(f"{path}: 'k' must be a {n}x{n} matrix of numbers: {m.robot} has {n} limbs "
+                       f"({', '.join(labels)})")
+    if "limbs" in doc and list(doc["limbs"]) != labels:
+        raise RunError(f"{path}: 'k' is for the limbs {', '.join(map(str, doc['limbs']))}, "
+                       f"but {m.robot} has {', '.join(labels)}")
+    if sigma is None:
+        sigma = controller.sigma_from_k(K, OMEGA, m.weight)
+    if not (math.isfinite(sigma) and sigma >= 0):
+        raise RunError(f"{path}: 'sigma' must be a number >= 0, not {sigma}")
     return K, sigma, f"file {path.name}"
 
 
@@ -103,7 +112,6 @@ def make_video(compiled: CompiledRobot, record: WalkRecord, folder: Path) -> tup
 
     if record.qpos is None or not len(record.qpos):
         return None, "no frames were recorded"
-    os.environ.setdefault("MUJOCO_GL", "egl")
     try:
         return render_walk(compiled, record.qpos, record.times[1] - record.times[0],
                            folder / "walk.mp4"), ""

@@ -1,6 +1,6 @@
 """The simulation runtime: a compiled robot in MuJoCo, run at the 50 Hz control rate.
 
-The one module of the project (with the MJCF writer) that drives MuJoCo. Each
+Everything that steps MuJoCo goes through :class:`Simulation`. Each
 tick it applies the controller's motor targets, advances the physics by
 ``control_dt`` in steps of the model's timestep (2 ms: 10 steps a tick), and
 returns a :class:`controller.SensorFrame` as the real robot's sensors would
@@ -31,7 +31,7 @@ position servo. The runtime adds the twins to its own copy of the model.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import mujoco
 import numpy as np
@@ -40,6 +40,7 @@ from controller.frame import SensorFrame
 
 from .compiler import CompiledRobot
 from .errors import ModkitError
+from .mjcf import servo_actuator
 
 G = 9.81
 
@@ -48,7 +49,7 @@ G = 9.81
 class RuntimeSettings:
     control_dt: float = 0.02  # s: the paper's 50 Hz loop
     floor_friction: float | None = None  # sliding friction of the floor; None keeps the model's
-    compliance_margin: float = 0.0  # rad, servo dead band by default (AX-12A default 1 step)
+    compliance_margin: float = 0.0  # rad, servo dead band unless step() is given others
     load_cell_noise: float = 0.02  # N, std per axis (estimate: small strain-gauge cell)
     gyro_noise: float = 0.005  # rad/s std (estimate: MEMS gyro)
     accelerometer_noise: float = 0.02  # m/s^2 std (estimate: MEMS accelerometer)
@@ -77,15 +78,9 @@ def _with_compliance_twins(compiled: CompiledRobot) -> mujoco.MjModel:
         servo = j.part_type.servo
         pull = spec.actuator(j.name)
         pull.forcerange = [-servo.stall_torque.value, 0.0]
-        push = spec.add_actuator()
-        push.name = f"{j.name}.push"
-        push.target = j.name
-        push.trntype = mujoco.mjtTrn.mjTRN_JOINT
-        push.set_to_position(kp=servo.kp.value)
-        push.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
-        push.forcerange = [0.0, servo.stall_torque.value]
-        push.ctrllimited = mujoco.mjtLimited.mjLIMITED_FALSE
         pull.ctrllimited = mujoco.mjtLimited.mjLIMITED_FALSE
+        push = servo_actuator(spec, j.name, servo, f"{j.name}.push", [0.0, servo.stall_torque.value])
+        push.ctrllimited = mujoco.mjtLimited.mjLIMITED_FALSE
     return spec.compile()
 
 
@@ -93,6 +88,7 @@ class Simulation:
     """A running robot. ``step(targets)`` advances one control tick and returns the sensors."""
 
     def __init__(self, compiled: CompiledRobot, settings: RuntimeSettings = RuntimeSettings()):
+        compiled.limb_map.require_drivable(compiled.robot.design.location)
         self.compiled = compiled
         self.settings = settings
         self.model = _with_compliance_twins(compiled)
@@ -143,6 +139,10 @@ class Simulation:
     def time(self) -> float:
         return float(self.data.time)
 
+    def servo_angle(self, motor: int) -> float:
+        """The true (unquantised) angle of servo ``motor``, rad."""
+        return float(self.data.qpos[self._qpos[motor]])
+
     @property
     def body_position(self) -> np.ndarray:
         return self.data.xpos[self._root].copy()
@@ -150,6 +150,29 @@ class Simulation:
     @property
     def body_rotation(self) -> np.ndarray:
         return self.data.xmat[self._root].reshape(3, 3).copy()
+
+    def apply_body_force(self, force) -> None:
+        """A constant world-frame force (N) on the body's centre of mass, until changed."""
+        self.data.xfrc_applied[self._root, :3] = force
+
+    def add_body_mass(self, mass: float) -> None:
+        """Add ``mass`` kg to the body, spread like the body's own mass (its inertia scales).
+        Like :meth:`remove_from_ground`, this changes this simulation's model for good:
+        :meth:`reset` does not undo it."""
+        m = self.model
+        scale = (m.body_mass[self._root] + mass) / m.body_mass[self._root]
+        m.body_mass[self._root] *= scale
+        m.body_inertia[self._root] *= scale
+
+    def remove_from_ground(self, limb: str) -> None:
+        """Let the limb's links no longer touch anything (it cannot carry the body)."""
+        m = self.model
+        first = self.limb_map.limb(limb).servos[0]
+        links = self.compiled.robot.subtree(self.compiled.robot.joint(first).child)
+        bodies = {m.body(name).id for name in links}
+        for g in range(m.ngeom):
+            if m.geom_bodyid[g] in bodies:
+                m.geom_contype[g] = m.geom_conaffinity[g] = 0
 
     def reset(self) -> SensorFrame:
         """Back to the neutral standing pose at t = 0, and the noise generator to its seed."""

@@ -42,6 +42,9 @@ def render_walk(compiled: CompiledRobot, qpos: np.ndarray, control_dt: float, pa
                 mujoco.mj_forward(model, data)
                 renderer.update_scene(data, camera="track")
                 writer.append_data(renderer.render())
+    except (OSError, RuntimeError, ValueError) as exc:  # the encoder failed: no half a video
+        path.unlink(missing_ok=True)
+        raise NoVideo(f"the video encoder failed ({type(exc).__name__}: {exc})") from None
     finally:
         renderer.close()
     return path

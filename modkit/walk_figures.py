@@ -8,7 +8,8 @@ import numpy as np
 
 from controller.phase import wrap_difference
 
-from .figures import _plt
+from .figures import _plt, _save
+from .walking import stance_threshold
 
 
 def phase_plot(record, summary, path: Path) -> Path:
@@ -26,34 +27,34 @@ def phase_plot(record, summary, path: Path) -> Path:
     ax.set_ylabel("phase difference (rad)")
     ax.set_title(f"{record.design}, {record.mode} K: {summary.gait}", fontsize=9)
     ax.legend(fontsize=7, ncol=3, loc="lower right")
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
+
+
+def _stance_bars(ax, t, N, labels, threshold, a, b, title, event=None) -> None:
+    w = (t >= a) & (t <= b)
+    for i in range(len(labels)):
+        ax.fill_between(t[w], i - 0.4, i + 0.4, where=N[w, i] > threshold, color="k",
+                        step="mid", lw=0)
+    if event is not None:
+        ax.axvline(event, color="C3", lw=1.5)
+    ax.set_xlim(a, b)
+    ax.set_xlabel("time (s)")
+    ax.set_yticks(range(len(labels)), labels)
+    ax.set_title(title, fontsize=9)
 
 
 def gait_diagram(record, summary, path: Path, span: float = 8.0) -> Path:
-    """Stance (loaded foot) as black bars, at the start and at the end of the walk."""
+    """Stance (loaded foot) as black bars, at the start and at the end of the walk (Fig. 7/8)."""
     plt = _plt()
     t, N = record.times, record.normal_forces
-    threshold = 0.05 * np.mean(N[: max(1, len(t) // 10)].sum(axis=1)) / len(record.limbs)
-    windows = [(t[0], min(t[-1], t[0] + span)), (max(t[0], t[-1] - span), t[-1])]
+    threshold = stance_threshold(N)
+    windows = [((t[0], min(t[-1], t[0] + span)), "start"),
+               ((max(t[0], t[-1] - span), t[-1]), f"end: {summary.gait}")]
     fig, axes = plt.subplots(1, 2, figsize=(9, 0.35 * len(record.limbs) + 1.2), sharey=True)
-    for ax, (a, b) in zip(axes, windows):
-        w = (t >= a) & (t <= b)
-        for i, label in enumerate(record.limbs):
-            stance = N[w, i] > threshold
-            ax.fill_between(t[w], i - 0.4, i + 0.4, where=stance, color="k", step="mid", lw=0)
-        ax.set_xlim(a, b)
-        ax.set_xlabel("time (s)")
-    axes[0].set_yticks(range(len(record.limbs)), record.limbs)
-    axes[0].set_title("start", fontsize=9)
-    axes[1].set_title(f"end: {summary.gait}", fontsize=9)
+    for ax, ((a, b), title) in zip(axes, windows):
+        _stance_bars(ax, t, N, record.limbs, threshold, a, b, title)
     fig.suptitle(f"{record.design}: gait diagram (black: foot loaded)", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def path_plot(record, summary, path: Path) -> Path:
@@ -70,10 +71,7 @@ def path_plot(record, summary, path: Path) -> Path:
     ax.set_title(f"body path: {summary.speed * 100:.1f} cm/s forward, radius of curvature "
                  f"{'inf' if np.isinf(r) else f'{r:.1f} m'}", fontsize=8)
     ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def forces_plot(record, path: Path) -> Path:
@@ -86,10 +84,7 @@ def forces_plot(record, path: Path) -> Path:
     ax.set_ylabel("normal force N (N)")
     ax.legend(fontsize=7, ncol=len(record.limbs))
     ax.set_title(f"{record.design}: ground reaction normal forces, last 6 s", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def walk_figures(record, summary, folder: Path, prefix: str = "walk") -> list[Path]:
@@ -100,3 +95,20 @@ def walk_figures(record, summary, folder: Path, prefix: str = "walk") -> list[Pa
         path_plot(record, summary, folder / f"{prefix}_path.png"),
         forces_plot(record, folder / f"{prefix}_forces.png"),
     ]
+
+
+def experiment_figure(outcome, path: Path, span: float = 8.0) -> Path:
+    """Gait diagram of one experiment case around its first event (Fig. 9e2), or its end."""
+    from .experiments import event_time
+
+    plt = _plt()
+    t, N = outcome.times, outcome.normal_forces
+    at = event_time(outcome.case)
+    a, b = ((max(t[0], at - span), min(t[-1], at + 2 * span)) if at is not None
+            else (max(t[0], t[-1] - span), t[-1]))
+    threshold = stance_threshold(N)
+    fig, ax = plt.subplots(figsize=(9, 0.35 * len(outcome.limbs) + 1.2))
+    after = outcome.result.get("after", {}).get("gait", "?")
+    _stance_bars(ax, t, N, outcome.limbs, threshold, a, b,
+                 f"{outcome.case.name}: black, foot loaded; red line, the event; after: {after}", at)
+    return _save(fig, path)

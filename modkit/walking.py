@@ -20,7 +20,8 @@ from controller.tegotae import FixedGait, LimbDrive, MotorMap, TegotaeConfig
 from controller.walker import TegotaeWalker
 
 from .compiler import CompiledRobot
-from .learning import OMEGA, versions
+from .events import EventSchedule
+from .learning import OMEGA
 from .progress import Progress
 from .runtime import RuntimeSettings, Simulation, SimulationError
 
@@ -56,6 +57,7 @@ class WalkRecord:
     failure: str | None = None
     wall_time: float = 0.0
     qpos: np.ndarray | None = field(default=None, repr=False)  # for the video
+    events: tuple = ()
 
     @property
     def cycle(self) -> float:
@@ -87,12 +89,10 @@ def motor_map(compiled: CompiledRobot) -> MotorMap:
     (``controller.tegotae``), the map's swing sign makes positive servo angles move the foot
     forward: hence the minus."""
     m = compiled.limb_map
+    m.require_drivable(compiled.robot.design.location)
     names = [s.name for s in m.servos]
     drives = {}
     for limb in m.limbs:
-        if limb.lift is None or limb.swing is None:
-            raise SimulationError(0.0, f"limb {limb.label} has no {'lift' if limb.lift is None else 'swing'}"
-                                  " servo: the Tegotae controller cannot drive it")
         drives[limb.label] = LimbDrive(names.index(limb.lift), names.index(limb.swing),
                                        m.servo(limb.lift).sign, -m.servo(limb.swing).sign)
     return MotorMap.from_labels(drives, len(names))
@@ -101,8 +101,9 @@ def motor_map(compiled: CompiledRobot) -> MotorMap:
 def walk(compiled: CompiledRobot, k: np.ndarray | None, sigma: float, initial_phases,
          settings: WalkSettings = WalkSettings(), mode: str = "learned",
          fixed_offsets=None, progress: bool = False, keep_qpos: bool = False,
-         runtime: RuntimeSettings | None = None) -> WalkRecord:
-    """Walk for ``settings.duration``; with ``fixed_offsets`` the hard-coded baseline."""
+         runtime: RuntimeSettings | None = None, events=()) -> WalkRecord:
+    """Walk for ``settings.duration``; with ``fixed_offsets`` the hard-coded baseline;
+    ``events`` (:mod:`modkit.events`) perturb the walk."""
     start = time.perf_counter()
     sim = Simulation(compiled, runtime or RuntimeSettings(seed=settings.seed))
     n = len(compiled.limb_map.limbs)
@@ -116,6 +117,9 @@ def walk(compiled: CompiledRobot, k: np.ndarray | None, sigma: float, initial_ph
     else:
         source = config.make_instance(initial_phases)
     walker = TegotaeWalker(config, motor_map(compiled), source)
+    schedule = EventSchedule(events, sim, [s.name for s in compiled.limb_map.servos],
+                             compiled.limb_map)
+    schedule.validate()
     ticks = round(settings.duration / config.dt)
     times, phases, forces, body, heading, qpos = [], [], [], [], [], []
     frame = sim.reset()
@@ -123,7 +127,7 @@ def walk(compiled: CompiledRobot, k: np.ndarray | None, sigma: float, initial_ph
     failure = None
     try:
         for tick in range(ticks):
-            targets = walker.step(frame)
+            targets = schedule.act(walker.step(schedule.sense(frame)), frame.time)
             frame = sim.step(targets)
             times.append(frame.time)
             phases.append(walker.phases)
@@ -144,36 +148,59 @@ def walk(compiled: CompiledRobot, k: np.ndarray | None, sigma: float, initial_ph
                       np.array(times), np.array(phases).reshape(-1, n), np.array(forces).reshape(-1, n),
                       np.array(body).reshape(-1, 3), np.array(heading),
                       np.array(compiled.limb_map.forward), settings, failure,
-                      time.perf_counter() - start, np.array(qpos) if keep_qpos else None)
+                      time.perf_counter() - start, np.array(qpos) if keep_qpos else None,
+                      tuple(events))
 
 
-def summarize(record: WalkRecord) -> WalkSummary:
-    """Gait, convergence time, speed and straightness of a walk.
+def summarize(record: WalkRecord, start: float | None = None, end: float | None = None,
+              limbs: tuple[str, ...] | None = None) -> WalkSummary:
+    """Gait, convergence time, speed and straightness of a walk, or of its part from
+    ``start`` to ``end`` (e.g. before and after an event).
 
     Convergence time: the earliest time after which every pairwise phase
     difference stays within ``convergence_tolerance`` of its final value (its
-    circular mean over the last cycle) for the rest of the walk, which must
-    last at least ``convergence_hold_cycles`` cycles more
-    (:func:`controller.convergence_time`). Speed and the radius of curvature
-    (a least-squares circle through the body's path) are measured from
-    convergence on, or over the second half of the walk if it never converged.
+    circular mean over the last cycle of the part) until its end, which must be
+    at least ``convergence_hold_cycles`` cycles later
+    (:func:`controller.convergence_time`); it is given in the walk's time, so
+    re-convergence after an event is ``convergence_time - event time``. Speed and
+    the radius of curvature (a least-squares circle through the body's path) are
+    measured from convergence on, or over the second half of the part if it never
+    converged. ``limbs`` restricts the gait to those limbs (e.g. the ones left after an
+    amputation).
     """
     s = record.settings
-    t, phi = record.times, record.phases
+    cols = [record.limbs.index(l) for l in (limbs or record.limbs)]
+    names = tuple(record.limbs[c] for c in cols)
+    keep = np.ones(len(record.times), dtype=bool)
+    if start is not None:
+        keep &= record.times >= start
+    if end is not None:
+        keep &= record.times <= end
+    t, phi = record.times[keep], record.phases[keep][:, cols]
+    forces, body = record.normal_forces[keep][:, cols], record.body[keep]
+    if len(t) < 2:
+        raise ValueError("the walk is too short to summarize")
     conv = None
-    if len(t) and t[-1] - t[0] > record.cycle * (s.convergence_hold_cycles + 1):
+    if t[-1] - t[0] > record.cycle * (s.convergence_hold_cycles + 1):
         conv = controller.convergence_time(t, phi, omega=s.omega, tolerance=s.convergence_tolerance,
                                            hold_cycles=s.convergence_hold_cycles)
     last_cycle = t >= t[-1] - record.cycle
     final = controller.circular_mean(phi[last_cycle], axis=0)
-    gait = controller.classify_gait(final, record.limbs, s.gait_tolerance)
+    gait = controller.classify_gait(final, names, s.gait_tolerance)
     since = conv if conv is not None else t[len(t) // 2]
     window = t >= since
-    xy = record.body[window]
-    speed = controller.speed_along(xy, t[window], record.forward)
+    xy = body[window]
+    speed = controller.speed_along(xy, t[window], record.forward) if window.sum() > 1 else 0.0
     radius = controller.path_curvature_radius(xy) if window.sum() > 10 else math.inf
-    threshold = 0.05 * np.mean(record.normal_forces[: max(1, len(t) // 10)].sum(axis=1)) / len(record.limbs)
-    duty = controller.duty_factors(record.normal_forces[window], threshold)
+    threshold = stance_threshold(record.normal_forces)
+    duty = controller.duty_factors(forces[window], threshold)
     return WalkSummary(gait.notation, tuple(tuple(g) for g in gait.groups), conv, speed, radius,
-                       float(np.linalg.norm(record.body[-1, :2] - record.body[0, :2])),
-                       dict(zip(record.limbs, map(float, duty))), float(since))
+                       float(np.linalg.norm(body[-1, :2] - body[0, :2])),
+                       dict(zip(names, map(float, duty))), float(since))
+
+
+def stance_threshold(normal_forces: np.ndarray) -> float:
+    """A foot is in stance when it carries more than 5 % of an equal share of the weight
+    (the mean total load over the first tenth of the walk); ``normal_forces`` is (T, limbs)."""
+    early = normal_forces[: max(1, len(normal_forces) // 10)]
+    return 0.05 * float(np.mean(early.sum(axis=1))) / normal_forces.shape[1]

@@ -29,7 +29,6 @@ servo:
   damping: {value: 0.24, source: "derived: stall torque / no-load speed (back-EMF); matches Menagerie OP3"}
   armature: {value: 0.002, source: "estimate: makes a 60 deg step reach 90 % in 0.16 s as the datasheet speed implies"}
   frictionloss: {value: 0.03, source: "estimate: Rhoban/bam identified XL-320 dry friction 0.030 N m"}
-  compliance_margin: {value: 0.2618, source: "paper III-B.1: 15 deg compliance margin used while twitching"}
 ports:
   horn:   {body: horn, pos: [0, 0.0135, 0.024], normal: [0, 0, 1], ref: [0, 1, 0]}
   back:   {body: case, pos: [0, 0.0135, -0.020], normal: [0, 0, -1], ref: [0, 1, 0]}

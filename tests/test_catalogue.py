@@ -17,7 +17,7 @@ def sourced_fields(part):
         yield f"{b.name}.mass", b.mass
     if part.servo:
         for name in ("point", "range", "resolution", "stall_torque", "no_load_speed", "kp",
-                     "damping", "armature", "frictionloss", "compliance_margin"):
+                     "damping", "armature", "frictionloss"):
             yield name, getattr(part.servo, name)
     if part.contact:
         yield "friction", part.contact.friction

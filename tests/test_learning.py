@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from controller.frame import SensorFrame
-from controller.probing import PRE_SAMPLES, TwitchRoutine
+from controller.probing import STILL_FRAMES, TwitchRoutine
 from controller.twitch import TwitchProtocol
 from modkit.cli import main
 from modkit.learning import learn
@@ -44,7 +44,7 @@ def test_twitch_routine_follows_the_protocol():
     assert np.all(compliance[50:75, 0] == 0) and np.all(compliance[50:75, 1:] == 0.2)
     assert np.all(compliance[200:275, 1] == 0)
     assert len(r.recordings) == 12
-    assert all(len(rec.time) == PRE_SAMPLES + 26 for rec in r.recordings)
+    assert all(len(rec.time) == STILL_FRAMES + 25 for rec in r.recordings)
 
 
 def test_same_design_and_seed_give_identical_results():

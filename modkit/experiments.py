@@ -1,0 +1,127 @@
+"""Robustness experiments (paper IV-B, V-B), run as independent walks in a process pool.
+
+An experiment is a list of :class:`Case`: one walk each, fixed by its own seed,
+with its coefficients, initial phases and events. The twitching is learned once
+and its K shared by all cases. Each case reports the gait before and after its
+event, the re-convergence time, speed and curvature.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import asdict, dataclass, field
+from functools import lru_cache
+from pathlib import Path
+
+import numpy as np
+
+from . import events as ev
+from .compiler import compile_design
+from .learning import OMEGA, versions
+from .walking import WalkSettings, summarize, walk
+
+
+@dataclass(frozen=True)
+class Case:
+    name: str
+    design: str  # a design file
+    k: tuple | None  # None: hard-coded gait
+    sigma: float
+    initial_phases: tuple[float, ...]
+    duration: float
+    seed: int = 0
+    events: tuple = ()
+    omega: float = OMEGA
+    coefficients: str = "learned"
+    group: str = ""
+
+
+@dataclass(frozen=True, eq=False)
+class Outcome:
+    case: Case
+    result: dict
+    times: np.ndarray = field(repr=False)
+    phases: np.ndarray = field(repr=False)
+    normal_forces: np.ndarray = field(repr=False)
+    body: np.ndarray = field(repr=False)
+    limbs: tuple[str, ...] = ()
+
+
+@lru_cache(maxsize=8)
+def _compiled(design: str):
+    return compile_design(design)
+
+
+def event_time(case: Case) -> float | None:
+    return min((e.at for e in case.events), default=None)
+
+
+def run_case(case: Case) -> Outcome:
+    """One walk, analysed before and after its first event (top level: it runs in workers)."""
+    compiled = _compiled(case.design)
+    settings = WalkSettings(duration=case.duration, omega=case.omega, seed=case.seed)
+    fixed = np.array(case.initial_phases) if case.k is None else None
+    record = walk(compiled, None if case.k is None else np.array(case.k), case.sigma,
+                  np.array(case.initial_phases), settings,
+                  mode="fixed" if fixed is not None else case.coefficients,
+                  fixed_offsets=fixed, events=case.events)
+    lost = {l for e in case.events if isinstance(e, ev.Amputation) for l in e.limbs}
+    remaining = tuple(l for l in record.limbs if l not in lost)
+    t_event = event_time(case)
+    result = {"name": case.name, "group": case.group, "failure": record.failure,
+              "wall_time": record.wall_time}
+    if len(record.times) > 10:
+        if t_event is not None and t_event > 2 * record.cycle:
+            before = summarize(record, end=t_event)
+            result["before"] = before.to_dict()
+        after = summarize(record, start=t_event if t_event else None, limbs=remaining)
+        result["after"] = after.to_dict()
+        if t_event is not None and after.convergence_time is not None:
+            result["reconvergence_time"] = after.convergence_time - t_event
+    return Outcome(case, result, record.times, record.phases, record.normal_forces, record.body,
+                   record.limbs)
+
+
+def run_cases(cases: list[Case], workers: int | None = None) -> list[Outcome]:
+    """Every case, on ``workers`` processes (default: every core), in the order given."""
+    workers = workers or os.cpu_count() or 1
+    if workers == 1 or len(cases) == 1:
+        return [run_case(c) for c in cases]
+    with ProcessPoolExecutor(max_workers=min(workers, len(cases))) as pool:
+        return list(pool.map(run_case, cases))
+
+
+def case_document(case: Case) -> dict:
+    d = asdict(case)
+    d["events"] = [{"kind": type(e).__name__, **asdict(e)} for e in case.events]
+    return d
+
+
+def write_experiment(folder: Path, kind: str, design: str, outcomes: list[Outcome],
+                     extra: dict | None = None) -> Path:
+    from .walk_figures import experiment_figure
+
+    folder.mkdir(parents=True, exist_ok=True)
+    doc = {"format": "modkit-experiment/1", "kind": kind, "design": design,
+           "cases": [{"case": case_document(o.case), **o.result} for o in outcomes],
+           "versions": versions(), **(extra or {})}
+    (folder / "experiment.json").write_text(json.dumps(doc, indent=1, default=float) + "\n")
+    figure = experiment_figure(outcomes[0], folder / "event_gait_diagram.png")
+    lines = [f"# modkit experiment {kind}: {Path(design).stem}", "",
+             "| case | gait before | gait after | (re)convergence s | speed cm/s | radius m |",
+             "|---|---|---|---|---|---|"]
+    for o in outcomes:
+        r = o.result
+        b, a = r.get("before"), r.get("after", {})
+        conv = r.get("reconvergence_time", a.get("convergence_time"))
+        radius = a.get("radius_of_curvature")
+        lines.append(f"| {r['name']} | {b['gait'] if b else '-'} | {a.get('gait', '-')} | "
+                     f"{'-' if conv is None else f'{conv:.1f}'} | "
+                     f"{a.get('speed', 0) * 100:.2f} | {'inf' if radius is None else f'{radius:.1f}'} |"
+                     + (f" stopped: {r['failure']}" if r["failure"] else ""))
+    lines += ["", f"![gait diagram]({figure.name})", ""]
+    (folder / "report.md").write_text("\n".join(lines))
+    return folder / "report.md"
