@@ -73,8 +73,11 @@ def run_case(case: Case) -> Outcome:
     t_event = event_time(case)
     result = {"name": case.name, "group": case.group, "failure": record.failure,
               "wall_time": record.wall_time}
-    if len(record.times) > 10:
-        if t_event is not None and t_event > 2 * record.cycle:
+    if t_event is not None and len(record.times) and t_event >= record.times[-1] - record.cycle:
+        result["failure"] = result["failure"] or (
+            f"the event at {t_event:g} s leaves less than a cycle of the {case.duration:g} s walk")
+    elif len(record.times) > 10:
+        if t_event is not None and t_event >= record.cycle:  # a cycle to classify
             before = summarize(record, end=t_event)
             result["before"] = before.to_dict()
         after = summarize(record, start=t_event if t_event else None, limbs=remaining)

@@ -55,10 +55,11 @@ def _cases(name: str, compiled, learning, duration: float) -> list[Case]:
         cases.append(Case(f"{name} only LC {keep}", initial_phases=zero, group="one-load-cell",
                           events=(ev.SensorLoss(0.0, tuple(l for l in labels if l != keep)),),
                           **learned))
+    at = duration / 2  # after convergence, with half the walk left to re-converge
     cases.append(Case(f"{name} block {labels[-1]}", initial_phases=zero, group="perturbation",
-                      events=(ev.BlockLimb(30.0, 3.0, (labels[-1],)),), **learned))
+                      events=(ev.BlockLimb(at, 3.0, (labels[-1],)),), **learned))
     cases.append(Case(f"{name} load +0.2 kg", initial_phases=zero, group="perturbation",
-                      events=(ev.ExtraLoad(30.0, 0.2),), **learned))
+                      events=(ev.ExtraLoad(at, 0.2),), **learned))
     if n == 6:
         cases.append(Case(f"{name} learned tripod start", initial_phases=tuple(fixed_offsets("tripod", labels)),
                           group="tripod", **learned))
@@ -144,19 +145,18 @@ def _report(results, learned, cases, wall, workers) -> str:
     Kq = q.k
     checker = all(np.sign(Kq[i, j]) == (-1) ** (i + j + 1) for i in range(4) for j in range(4))
     dominant = all(abs(Kq[i, i]) >= np.max(np.abs(Kq[i])) - 1e-9 for i in range(4))
+    rows_dominant = sum(abs(Kq[i, i]) >= np.max(np.abs(Kq[i])) - 1e-9 for i in range(4))
     add(f"| quadruped K: checkerboard signs, diagonal largest and negative (Fig. 5) | yes | "
-        f"checkerboard {'yes' if checker else 'no'}, diagonal {'largest' if dominant else 'not always largest'} "
-        f"and {'negative' if np.all(np.diag(Kq) < 0) else 'not all negative'} | "
+        f"checkerboard: {'yes' if checker else 'no'}; diagonal largest in {rows_dominant}/4 rows; "
+        f"diagonal negative: {'yes' if np.all(np.diag(Kq) < 0) else 'no'} | "
         + ("Same." if checker and dominant else "The entries of a row are of similar size (the paper: "
            "'each contribution has a relatively similar importance'), so the diagonal is not always the "
            "largest.") + " |")
     Kh = h.k
-    near = [(i, j) for i in range(6) for j in range(6) if i != j and abs(i - j) in (1, 5) or {i, j} in ({0, 3}, {2, 5})]
     dom_h = sum(abs(Kh[i, i]) >= np.max(np.abs(Kh[i])) - 1e-9 for i in range(6))
     add(f"| hexapod K: diagonal dominates each row (Fig. 6) | 6/6 rows | {dom_h}/6 rows | "
         + ("Same." if dom_h == 6 else "The learned couplings are less local than the paper's, for the "
            "reason given for eq. (7) above.") + " |")
-    del near
     add("")
 
     add("## Gait convergence (section V-A)\n")
@@ -227,7 +227,7 @@ def _report(results, learned, cases, wall, workers) -> str:
     for name in ("quadruped", "hexapod"):
         for case in [c for c in cases if c.group == "perturbation" and c.name.startswith(name)]:
             r = results[case.name]
-            add(f"| {case.name[len(name) + 1:]} at 30 s ({name}) | same gait after | "
+            add(f"| {case.name[len(name) + 1:]} at {case.events[0].at:g} s ({name}) | same gait after | "
                 f"{r.get('before', {}).get('gait')} -> {r.get('after', {}).get('gait')}, back in "
                 f"{_fmt_s(r.get('reconvergence_time'))} | |")
     add("")
