@@ -99,3 +99,15 @@ def test_robot_stands_for_five_seconds(design_name):
         adr, dim = m.addresses.sensors[limb.load_cell.sensor]
         total += limb.load_cell.normal_force(data.sensordata[adr:adr + dim])
     assert total == pytest.approx(m.weight, rel=0.03)
+
+
+def test_maps_json_loads_back_into_the_same_limb_map(outputs):
+    import json
+
+    from modkit.limbs import LimbMap
+
+    c, paths = outputs
+    doc = json.loads(paths["maps"].read_text())
+    assert doc["generator"]["mujoco"] == mujoco.__version__
+    again = LimbMap.from_dict(doc)
+    assert again == c.limb_map
