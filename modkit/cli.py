@@ -44,6 +44,11 @@ def table(rows: list[list[str]], header: list[str]) -> str:
     return "\n".join([line(header), line(["-" * w for w in widths])] + [line(r) for r in rows])
 
 
+def _compiled(args):
+    """The design named on the command line, compiled with the chosen catalogue."""
+    return compile_design(resolve_design(args.design), load_catalogue(args.catalogue))
+
+
 def cmd_parts(args, out: Console) -> int:
     catalogue = load_catalogue(args.catalogue)
     names = [n for n in catalogue.names if args.name in (None, n)]
@@ -130,7 +135,7 @@ def limb_rows(limb_map) -> list[list[str]]:
 
 
 def cmd_show(args, out: Console) -> int:
-    compiled = compile_design(resolve_design(args.design), load_catalogue(args.catalogue))
+    compiled = _compiled(args)
     m = compiled.limb_map
     if args.json:
         print(json.dumps(compiled.maps_document(), indent=2))
@@ -177,7 +182,7 @@ def cmd_learn(args, out: Console) -> int:
 
     from .learning import learn
 
-    compiled = compile_design(resolve_design(args.design), load_catalogue(args.catalogue))
+    compiled = _compiled(args)
     protocol = TwitchProtocol(cycles=args.cycles)
     result = learn(compiled, seed=args.seed, protocol=protocol, progress=not args.quiet,
                    compliance_margin=math.radians(args.margin))
@@ -246,7 +251,7 @@ def _learning_for(args, compiled, folder: Path, out: Console):
 
 
 def cmd_walk(args, out: Console) -> int:
-    compiled = compile_design(resolve_design(args.design), load_catalogue(args.catalogue))
+    compiled = _compiled(args)
     learning, figs = None, []
     if args.coefficients == "learned" and not args.fixed:
         learning, figs = _learning_for(args, compiled, Path(args.output or Path("runs") / compiled.name), out)
@@ -266,7 +271,7 @@ def cmd_run(args, out: Console) -> int:
 def cmd_experiment_entry(args, out: Console) -> int:
     from .experiment_cli import cmd_experiment
 
-    compiled = compile_design(resolve_design(args.design), load_catalogue(args.catalogue))
+    compiled = _compiled(args)
     return cmd_experiment(args, out, compiled)
 
 

@@ -150,9 +150,11 @@ def write_report(folder: Path, compiled: CompiledRobot, learning: LearningResult
              f"Design: `{compiled.robot.design.file}`.", "", "## What emerged", "",
              "| | |", "|---|---|"]
     lines += [f"| {k} | {v} |" for k, v in summary_rows(doc)]
+    s = doc["settings"]
     lines += ["", "Convergence time: the earliest time after which every pairwise phase difference "
-              "stays within 0.3 rad of its final value (circular mean over the last cycle) for the "
-              "rest of the walk, at least 3 cycles. Speed and radius of curvature (least-squares "
+              f"stays within {s['convergence_tolerance']:g} rad of its final value (circular mean "
+              f"over the last cycle) for the rest of the walk, at least "
+              f"{s['convergence_hold_cycles']} cycles. Speed and radius of curvature (least-squares "
               "circle through the body's path) are measured from convergence on (or over the "
               "second half of the walk if it never converged).", ""]
     if video is not None:
