@@ -6,8 +6,9 @@ For each design: ``learn`` (the paper's protocol, 5 cycles) and ``run`` without
 the video (compile + learn + walk), the simulated time each covers, the
 real-time factor, and the ratio to stepping the same MuJoCo model the same
 number of physics steps with no controller, sensors read or Python in the
-loop. Not a test: nothing here asserts on time. Run it on an idle machine;
-it uses one core.
+loop (the robot standing still), and, for learning, to replaying the same
+twitching physics alone. Not a test: nothing here asserts on time. Run it on
+an idle machine; it uses one core.
 """
 
 from __future__ import annotations
@@ -33,6 +34,29 @@ def bare_stepping(compiled, n_steps: int) -> float:
     return time.perf_counter() - start
 
 
+def replayed_twitching(compiled) -> tuple[float, float]:
+    """Seconds to step the same twitching (the routine's targets and compliance, computed
+    beforehand) with ``mj_step(nstep=10)`` per tick: the physics alone, without sensing,
+    filtering or the controller. Returns (seconds, simulated seconds)."""
+    from controller.frame import SensorFrame
+    from controller.probing import TwitchRoutine
+    from controller.twitch import TwitchProtocol
+    from modkit.learning import LEARNING_FLOOR_FRICTION, TWITCH_COMPLIANCE_MARGIN
+
+    sim = Simulation(compiled, RuntimeSettings(floor_friction=LEARNING_FLOOR_FRICTION))
+    routine = TwitchRoutine(TwitchProtocol(), sim.n_motors, TWITCH_COMPLIANCE_MARGIN)
+    frame = sim.reset()
+    plan = []
+    while not routine.done:
+        plan.append((routine.step(frame), routine.compliance.copy()))
+    sim.reset()
+    start = time.perf_counter()
+    for targets, compliance in plan:
+        sim._set_targets(targets, compliance)
+        mujoco.mj_step(sim.model, sim.data, nstep=sim.substeps)
+    return time.perf_counter() - start, sim.time
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--designs", nargs="+", default=["quadruped", "hexapod"])
@@ -52,6 +76,9 @@ def main() -> None:
         bare = bare_stepping(compiled, steps)
         print(f"{name:>10} {'learn':>6} {result.simulated_time:7.1f} {t_learn:7.2f} "
               f"{result.simulated_time / t_learn:7.1f} {bare:7.2f} {t_learn / bare:7.2f}")
+        replay, _ = replayed_twitching(compiled)
+        print(f"{name:>10} {'':>6} {'':>7} {'':>7} {'':>7} {replay:7.2f} {t_learn / replay:7.2f}"
+              "   (against replaying the same twitching physics only)")
         t0 = time.perf_counter()
         record = walk(compiled, result.k, result.sigma, np.zeros(len(result.limbs)),
                       WalkSettings(duration=args.walk))
