@@ -62,8 +62,7 @@ def main() -> None:
             median_ms(lambda: find_overlaps(robot), args.repeat),
             median_ms(lambda: robot_meshes(robot), args.repeat),
             median_ms(lambda: build_spec(robot, meshes), args.repeat),
-            median_ms(lambda: build_spec(robot, meshes).compile(), args.repeat)
-            - median_ms(lambda: build_spec(robot, meshes), args.repeat),
+            median_ms(spec.compile, args.repeat),
             median_ms(lambda: urdf_xml(build_urdf(robot)), args.repeat),
         ]
         print("  ".join([f"{name:>10}", f"{total:10.1f}", f"{write:10.1f}"]

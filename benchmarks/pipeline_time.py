@@ -38,7 +38,6 @@ def replayed_twitching(compiled) -> tuple[float, float]:
     """Seconds to step the same twitching (the routine's targets and compliance, computed
     beforehand) with ``mj_step(nstep=10)`` per tick: the physics alone, without sensing,
     filtering or the controller. Returns (seconds, simulated seconds)."""
-    from controller.frame import SensorFrame
     from controller.probing import TwitchRoutine
     from controller.twitch import TwitchProtocol
     from modkit.learning import LEARNING_FLOOR_FRICTION, TWITCH_COMPLIANCE_MARGIN

@@ -49,6 +49,11 @@ def _compiled(args):
     return compile_design(resolve_design(args.design), load_catalogue(args.catalogue))
 
 
+def _run_folder(args, compiled) -> Path:
+    """Where a walk or run writes: ``-o DIR``, else ``runs/<name>``."""
+    return Path(args.output or Path("runs") / compiled.name)
+
+
 def cmd_parts(args, out: Console) -> int:
     catalogue = load_catalogue(args.catalogue)
     names = [n for n in catalogue.names if args.name in (None, n)]
@@ -221,7 +226,7 @@ def _walk_and_report(args, out: Console, compiled, learning, learn_figs) -> int:
                       keep_qpos=not args.no_video)
     summary = summarize(record)
     doc = pipeline.walk_document(record, summary, label)
-    folder = Path(args.output or Path("runs") / compiled.name)
+    folder = _run_folder(args, compiled)
     folder.mkdir(parents=True, exist_ok=True)
     figs = walk_figures(record, summary, folder)
     (folder / "walk.mp4").unlink(missing_ok=True)  # never leave an earlier run's video
@@ -254,14 +259,13 @@ def cmd_walk(args, out: Console) -> int:
     compiled = _compiled(args)
     learning, figs = None, []
     if args.coefficients == "learned" and not args.fixed:
-        learning, figs = _learning_for(args, compiled, Path(args.output or Path("runs") / compiled.name), out)
+        learning, figs = _learning_for(args, compiled, _run_folder(args, compiled), out)
     return _walk_and_report(args, out, compiled, learning, figs)
 
 
 def cmd_run(args, out: Console) -> int:
-    path = resolve_design(args.design)
-    compiled = compile_design(path, load_catalogue(args.catalogue))
-    folder = Path(args.output or Path("runs") / compiled.name)
+    compiled = _compiled(args)
+    folder = _run_folder(args, compiled)
     compiled.write(folder / "model")
     learning, figs = _learning_for(args, compiled, folder, out)
     args.coefficients, args.init, args.fixed = "learned", "zero", None
@@ -281,6 +285,14 @@ def cmd_reproduce(args, out: Console) -> int:
     path = reproduce(Path(args.output), args.workers, progress=not args.quiet)
     out.info(f"written: {path}")
     return 0
+
+
+def _twitch_margin_deg() -> float:
+    import math
+
+    from .learning import TWITCH_COMPLIANCE_MARGIN
+
+    return round(math.degrees(TWITCH_COMPLIANCE_MARGIN), 6)
 
 
 def _number(kind, low, inclusive=True):
@@ -330,8 +342,9 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("--seed", type=_number(int, 0), default=0, help="fixes the sensor noise (default 0)")
     s.add_argument("--cycles", type=_number(int, 1), default=5,
                    help="twitch cycles per direction (default 5)")
-    s.add_argument("--margin", type=_number(float, 0.0), default=5.0, metavar="DEG",
-                   help="compliance margin of the servos that are not twitching (default 5)")
+    s.add_argument("--margin", type=_number(float, 0.0), default=_twitch_margin_deg(), metavar="DEG",
+                   help="compliance margin of the servos that are not twitching "
+                   f"(default {_twitch_margin_deg():g})")
     s.add_argument("--no-figures", action="store_true", help="skip the figures")
     s.set_defaults(func=cmd_learn)
     walk_opts = argparse.ArgumentParser(add_help=False)

@@ -9,7 +9,6 @@ event, the re-convergence time, speed and curvature.
 from __future__ import annotations
 
 import json
-import math
 import os
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass, field

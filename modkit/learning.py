@@ -127,9 +127,8 @@ def learn(compiled: CompiledRobot, seed: int = 0, protocol: TwitchProtocol = Twi
     """Twitch every servo of ``compiled`` in simulation and learn from it."""
     settings = settings or RuntimeSettings(control_dt=protocol.dt,
                                            floor_friction=LEARNING_FLOOR_FRICTION, seed=seed)
-    compiled.limb_map.require_drivable(compiled.robot.design.location)
     start = time.perf_counter()
-    sim = Simulation(compiled, settings)
+    sim = Simulation(compiled, settings)  # refuses a limb without lift, swing or load cell
     m = compiled.limb_map
     routine = TwitchRoutine(protocol, sim.n_motors, compliance_margin)
     bar = Progress(routine.total_ticks, "twitching", progress)
