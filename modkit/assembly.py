@@ -21,9 +21,9 @@ import numpy as np
 
 from . import geometry as geo
 from .catalogue import Catalogue, PartBody, PartKind, PartType
-from .design import TURNS, Connection, Design
+from .design import MAX_PARTS, TURNS, Connection, Design
 from .errors import Problem, SourceLocation, raise_if_errors
-from .schema import choices_text, did_you_mean
+from .schema import NAME_RULE, choices_text, did_you_mean, name_error, quote
 
 GROUND_TOLERANCE = 1e-4  # m: how far below the lowest foot another part may reach
 
@@ -147,8 +147,13 @@ class Robot:
 
 
 def check_references(design: Design, catalogue: Catalogue) -> list[Problem]:
-    """Part types, ports, turns and port reuse: everything checkable without poses."""
-    problems: list[Problem] = []
+    """Names, part types, ports, turns and port reuse: everything checkable without poses.
+
+    A design from the YAML reader has passed these name checks already; one made with
+    :class:`modkit.DesignBuilder` meets them here."""
+    problems = _name_problems(design)
+    if problems:
+        return problems
     seen: dict[str, object] = {}
     for p in design.parts:
         if p.name in seen:
@@ -171,10 +176,11 @@ def check_references(design: Design, catalogue: Catalogue) -> list[Problem]:
                                 subject=design.root, valid=tuple(bodies)))
     used: dict[tuple[str, str], Connection] = {}
     for c in design.connections:
-        if c.turn % 90 != 0:
-            problems.append(Problem("bad-turn", f"turn {c.turn} of {c.a} - {c.b} is not a multiple "
-                                    "of 90 degrees; valid: 0, 90, 180, 270", c.location,
-                                    subject=str(c.turn), valid=tuple(str(t) for t in TURNS)))
+        if isinstance(c.turn, bool) or c.turn not in TURNS:
+            problems.append(Problem("bad-turn", f"turn {quote(c.turn)} of {c.a} - {c.b} is not one "
+                                    "of the connector's steps; valid: 0, 90, 180, 270 (degrees)",
+                                    c.location, subject=quote(c.turn),
+                                    valid=tuple(str(t) for t in TURNS)))
         if c.a.part == c.b.part:
             problems.append(Problem("self-connection", f"part '{c.a.part}' is connected to itself",
                                     c.location, subject=c.a.part))
@@ -209,6 +215,32 @@ def check_references(design: Design, catalogue: Catalogue) -> list[Problem]:
                                     f"not a servo of the design{did_you_mean(o.servo, servos)}; valid servos: "
                                     f"{choices_text(servos)}",
                                     o.location, subject=o.servo, valid=tuple(sorted(servos))))
+    return problems
+
+
+def _name_problems(design: Design) -> list[Problem]:
+    """The design's name, every part's (pieces joined by dots) and every port's must be names
+    (:data:`modkit.schema.NAME`): they become file, body and sensor names."""
+    problems = []
+    why = name_error(design.name, "the design's name")
+    if why:
+        problems.append(Problem("bad-name", why, design.location, subject=quote(design.name)))
+    if len(design.parts) > MAX_PARTS:
+        problems.append(Problem("too-many-parts", f"the design has {len(design.parts)} parts; a "
+                                f"design may have at most {MAX_PARTS}", design.location))
+        return problems
+    for p in design.parts:
+        for what, value in (("part name", p.name), (f"the type of part {quote(p.name)}", p.part_type)):
+            pieces = value.split(".") if isinstance(value, str) and what == "part name" else [value]
+            if any(name_error(x, what) for x in pieces):
+                problems.append(Problem("bad-name", f"{what} {quote(value)} is not {NAME_RULE}",
+                                        p.location, subject=quote(value)))
+    for c in design.connections:
+        for ref in (c.a, c.b):
+            if name_error(ref.port, "port"):
+                problems.append(Problem("bad-port-ref", f"port {quote(ref.port)} of connection "
+                                        f"{quote(str(c.a))} - {quote(str(c.b))} is not {NAME_RULE}",
+                                        c.location, subject=quote(str(ref))))
     return problems
 
 

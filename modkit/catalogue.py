@@ -16,9 +16,10 @@ from pathlib import Path
 import numpy as np
 
 from .errors import CatalogueError, Problem, SourceLocation, raise_if_errors
-from .schema import Reader, choices_text, did_you_mean
+from .schema import Range, Reader, choices_text, did_you_mean, quote
 from .shipped import data_dir
 from .shapes import MassProperties, Shape, ShapeKind, mass_properties
+from .userfiles import MAX_YAML_BYTES, UserFileError, read_text
 from .yamlsource import YamlSyntaxError, load_yaml
 
 
@@ -30,6 +31,33 @@ class PartKind(str, Enum):
     BODY = "body"
     STRUCTURE = "structure"
 
+
+# The valid range of every number in a part file (SI units): wide enough for any kit part,
+# narrow enough that a typo (a mass in grams, a gain of 1e12) is caught with its line.
+MASS = Range(0.0, 10.0, "kg", closed_low=False)
+SIZE = Range(0.0, 1.0, "m", closed_low=False)  # shape extents, radii, lengths; connector length
+POSITION = Range(-1.0, 1.0, "m")  # each coordinate of a point in the part frame
+DIRECTION = Range(-100.0, 100.0)  # each coordinate of a direction (normalised after reading)
+SERVO_RANGES = {
+    "point": POSITION,
+    "range": Range(-math.pi, math.pi, "rad"),
+    "resolution": Range(0.0, 0.1, "rad", closed_low=False),
+    "stall_torque": Range(0.0, 100.0, "N m", closed_low=False),
+    "no_load_speed": Range(0.0, 100.0, "rad/s", closed_low=False),
+    "kp": Range(0.0, 1000.0, "N m/rad", closed_low=False),
+    "damping": Range(0.0, 100.0, "N m s/rad"),
+    "armature": Range(0.0, 1.0, "kg m^2"),
+    "frictionloss": Range(0.0, 10.0, "N m"),
+}
+CONTACT_RANGES = {  # MuJoCo's meaning: solref (time constant, damping ratio), solimp (dmin, dmax, width)
+    "friction": (Range(0.0, 10.0), Range(0.0, 1.0, "m"), Range(0.0, 1.0, "m")),
+    "solref": (Range(0.0, 1.0, "s", closed_low=False), Range(0.0, 10.0, closed_low=False)),
+    "solimp": (Range(0.0, 1.0, closed_low=False), Range(0.0, 1.0, closed_low=False),
+               Range(0.0, 1.0, "m", closed_low=False)),
+}
+COLOUR = Range(0.0, 1.0)
+
+MAX_PART_FILES = 200
 
 MAX_PORTS = {PartKind.SERVO: 5, PartKind.BODY: 8, PartKind.STRUCTURE: 8,
              PartKind.LOAD_CELL: 2, PartKind.FOOT: 1, PartKind.CONNECTOR: 0}
@@ -179,6 +207,10 @@ def load_catalogue(directory: str | Path | None = None) -> Catalogue:
     problems: list[Problem] = []
     parts: dict[str, PartType] = {}
     files = sorted(directory.glob("*.yaml"))
+    if len(files) > MAX_PART_FILES:
+        raise CatalogueError((Problem("too-many-parts", f"{len(files)} part files in {directory}; a "
+                                      f"catalogue may have at most {MAX_PART_FILES}",
+                                      SourceLocation(str(directory))),))
     if not files:
         problems.append(Problem("empty-catalogue", f"no part files (*.yaml) in {directory}",
                                 SourceLocation(str(directory))))
@@ -193,14 +225,19 @@ def load_catalogue(directory: str | Path | None = None) -> Catalogue:
     if "connector" not in parts and not problems:
         problems.append(Problem("no-connector", "the catalogue needs a part named 'connector'",
                                 SourceLocation(str(directory))))
+    elif "connector" in parts and parts["connector"].kind is not PartKind.CONNECTOR:
+        problems.append(Problem("no-connector", f"part 'connector' is a {parts['connector'].kind.value}; "
+                                "it must be of kind connector (every connection is one)",
+                                SourceLocation(parts["connector"].file, 1, 1)))
     raise_if_errors(problems, CatalogueError)
     catalogue = Catalogue(parts, str(directory))
     _CATALOGUES[key] = catalogue
     return catalogue
 
 
-def _sourced(r: Reader, m: dict, path: tuple, key: str, n: int | None, problems) -> Sourced | None:
-    """Read ``{value, source}``; ``n`` is the vector length, None for a scalar."""
+def _sourced(r: Reader, m: dict, path: tuple, key: str, n: int | None, valid) -> Sourced | None:
+    """Read ``{value, source}``; ``n`` is the vector length, None for a scalar; ``valid`` the
+    :class:`Range` of the value (or of each element, or a tuple of one per element)."""
     raw = r.field(m, path, key, "mapping")
     if raw is None:
         return None
@@ -212,19 +249,28 @@ def _sourced(r: Reader, m: dict, path: tuple, key: str, n: int | None, problems)
     value = raw["value"]
     vpath = path + (key, "value")
     if n is None:
-        if not r.check_type(value, "number", vpath, f"'{key}' value"):
+        if not r.check_type(value, "number", vpath, f"'{key}' value") or \
+                not r.check_range(value, valid, vpath, f"'{key}'"):
             return None
         return Sourced(float(value), source or "")
     if not (isinstance(value, list) and len(value) == n and all(
             isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)):
         r.problem("wrong-type", f"'{key}' value must be a list of {n} numbers", vpath)
         return None
+    ranges = valid if isinstance(valid, tuple) else (valid,) * n
+    if not all([r.check_range(v, w, vpath, f"'{key}' element {i + 1}")
+                for i, (v, w) in enumerate(zip(value, ranges))]):
+        return None
     return Sourced(tuple(float(v) for v in value), source or "")
 
 
 def _vec(r: Reader, m: dict, path: tuple, key: str, unit_length=False):
+    """A 3-vector: a position within :data:`POSITION`, or a direction (made unit length)."""
     v = r.field(m, path, key, "vec3")
     if v is None:
+        return None
+    valid = DIRECTION if unit_length else POSITION
+    if not all([r.check_range(x, valid, path + (key,), f"'{key}' coordinate") for x in v]):
         return None
     v = tuple(float(x) for x in v)
     if unit_length:
@@ -267,8 +313,9 @@ def _read_shape(r: Reader, raw, path: tuple) -> Shape | None:
         if rad is None:
             return None
         size = (float(rad),)
-    if min(size) <= 0:
-        r.problem("bad-shape", "shape sizes must be positive", path)
+    if not all(x in SIZE for x in size):
+        r.problem("bad-shape", f"shape sizes are {', '.join(quote(x) for x in size)}; valid: {SIZE}",
+                  path, valid=(str(SIZE),))
         return None
     if pos is None or axis is None:
         return None
@@ -278,8 +325,8 @@ def _read_shape(r: Reader, raw, path: tuple) -> Shape | None:
 def _read_part(path: Path, problems: list[Problem]) -> PartType | None:
     file = str(path)
     try:
-        data, source = load_yaml(path.read_text(), file)
-    except YamlSyntaxError as exc:
+        data, source = load_yaml(read_text(path, "a part file", MAX_YAML_BYTES), file)
+    except (UserFileError, YamlSyntaxError) as exc:
         problems.append(exc.problem)
         return None
     r = Reader(source, problems)
@@ -292,9 +339,13 @@ def _read_part(path: Path, problems: list[Problem]) -> PartType | None:
     kind_text = r.field(data, (), "kind", "str", choices=[k.value for k in PartKind])
     description = r.field(data, (), "description", "str", default="")
     color = data.get("color", [0.7, 0.7, 0.7, 1.0])
-    if not (isinstance(color, list) and len(color) == 4):
-        r.problem("wrong-type", "'color' must be a list of 4 numbers (RGBA, 0-1)", ("color",))
+    if not (isinstance(color, list) and len(color) == 4 and all(
+            isinstance(c, (int, float)) and not isinstance(c, bool) and c in COLOUR for c in color)):
+        r.problem("wrong-type", f"'color' must be a list of 4 numbers from 0 to 1 (red, green, "
+                  f"blue, opacity), not {quote(color)}", ("color",))
         color = [0.7, 0.7, 0.7, 1.0]
+    if name is not None and not r.check_name(name, ("name",), "the part's name"):
+        name = None
     if kind_text is None or name is None:
         return None
     kind = PartKind(kind_text)
@@ -311,7 +362,9 @@ def _read_part(path: Path, problems: list[Problem]) -> PartType | None:
         if not r.check_type(raw, "mapping", bpath, f"body '{bname}'"):
             continue
         r.only_keys(raw, bpath, ("mass", "geometry"), f"body '{bname}'")
-        mass = _sourced(r, raw, bpath, "mass", None, problems)
+        if not r.check_name(bname, bpath, "body name", at_key=True):
+            continue
+        mass = _sourced(r, raw, bpath, "mass", None, MASS)
         geo = r.field(raw, bpath, "geometry", "mapping") or {}
         gsource = r.field(geo, bpath + ("geometry",), "source", "str") or ""
         raw_shapes = r.field(geo, bpath + ("geometry",), "shapes", "list") or []
@@ -322,10 +375,7 @@ def _read_part(path: Path, problems: list[Problem]) -> PartType | None:
             r.problem("no-shapes", f"body '{bname}' needs at least one shape", bpath)
             continue
         if mass is not None:
-            if mass.value <= 0:
-                r.problem("bad-mass", "mass must be positive (kg)", bpath + ("mass",))
-            else:
-                bodies.append(PartBody(str(bname), mass, shapes, gsource))
+            bodies.append(PartBody(str(bname), mass, shapes, gsource))
     body_names = [b.name for b in bodies] or list(raw_bodies)
 
     ports = []
@@ -335,7 +385,8 @@ def _read_part(path: Path, problems: list[Problem]) -> PartType | None:
                   f"not {len(raw_ports)}", ("ports",))
     for pname, raw in raw_ports.items():
         ppath = ("ports", pname)
-        if not r.check_type(raw, "mapping", ppath, f"port '{pname}'"):
+        if not r.check_name(pname, ppath, "port name", at_key=True) or \
+                not r.check_type(raw, "mapping", ppath, f"port '{pname}'"):
             continue
         r.only_keys(raw, ppath, ("body", "pos", "normal", "ref"), f"port '{pname}'")
         body = r.field(raw, ppath, "body", "str", choices=body_names)
@@ -355,12 +406,16 @@ def _read_part(path: Path, problems: list[Problem]) -> PartType | None:
         raw = r.field(data, (), "servo", "mapping") or {}
         sp = ("servo",)
         axis = _vec(r, raw, sp, "axis", unit_length=True)
-        fields = {k: _sourced(r, raw, sp, k, n, problems) for k, n in (
+        fields = {k: _sourced(r, raw, sp, k, n, SERVO_RANGES[k]) for k, n in (
             ("point", 3), ("range", 2), ("resolution", None), ("stall_torque", None),
             ("no_load_speed", None), ("kp", None), ("damping", None), ("armature", None),
             ("frictionloss", None))}
         r.only_keys(raw, sp, ("axis",) + tuple(fields), "'servo'")
-        if axis is not None and None not in fields.values():
+        joint_range = fields["range"]
+        if joint_range is not None and joint_range.value[0] >= joint_range.value[1]:
+            r.problem("out-of-range", f"'range' is {list(joint_range.value)}: its lower end must be "
+                      "below its upper end", sp + ("range", "value"))
+        elif axis is not None and None not in fields.values():
             extra["servo"] = ServoSpec(axis=axis, **fields)
         if not any(p.body == "horn" for p in ports) and ports:
             r.problem("no-horn-port", "a servo needs at least one port on its 'horn' body", ("ports",))
@@ -374,12 +429,12 @@ def _read_part(path: Path, problems: list[Problem]) -> PartType | None:
         extra["imu_site"] = _vec(r, raw, ("imu",), "pos")
     if kind is PartKind.FOOT:
         raw = r.field(data, (), "contact", "mapping") or {}
-        c = {k: _sourced(r, raw, ("contact",), k, n, problems)
+        c = {k: _sourced(r, raw, ("contact",), k, n, CONTACT_RANGES[k])
              for k, n in (("friction", 3), ("solref", 2), ("solimp", 3))}
         if None not in c.values():
             extra["contact"] = ContactSpec(**c)
     if kind is PartKind.CONNECTOR:
-        extra["length"] = _sourced(r, data, (), "length", None, problems)
+        extra["length"] = _sourced(r, data, (), "length", None, SIZE)
     if len(problems) > before:
         return None
     return PartType(name=name, kind=kind, description=description,

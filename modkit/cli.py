@@ -1,8 +1,9 @@
 """The ``modkit`` command line. ``main(argv)`` returns the exit code.
 
 Exit codes: 0 success; 1 an error in the user's input (design, catalogue, coefficients
-file, options) or a simulation that could not go on, reported as one message each;
-2 bad usage (argparse).
+file, options, output folder) or a walk that failed (the robot fell, the simulation became
+unstable, no foot lifted), reported as one message each; 2 bad usage (argparse); 130 and 143
+interrupted by SIGINT (Ctrl-C) and SIGTERM; 70 an internal error (a bug: -v shows the traceback).
 """
 
 from __future__ import annotations
@@ -10,15 +11,22 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import signal
 import sys
+import threading
+import traceback
 from pathlib import Path
 
 from . import __version__
 from controller.errors import ControllerError
 
+from . import options as opt
 from .catalogue import load_catalogue
 from .compiler import compile_design, validate
 from .errors import ModkitError, ProblemsFound
+from .options import number
+from .schema import quote
+from .outputs import OutputFolder, Status
 from .shipped import resolve_design, shipped_designs
 
 
@@ -161,7 +169,7 @@ def cmd_compile(args, out: Console) -> int:
     path = resolve_design(args.design)
     compiled = compile_design(path, load_catalogue(args.catalogue))
     out_dir = Path(args.output or Path("build") / compiled.name)
-    paths = compiled.write(out_dir)
+    paths = compiled.write(out_dir, force=args.force)
     for w in compiled.warnings:
         out.error(str(w))
     if args.json:
@@ -190,11 +198,12 @@ def cmd_learn(args, out: Console) -> int:
     from .learning import learn
 
     compiled = _compiled(args)
-    protocol = TwitchProtocol(amplitude=math.radians(args.amplitude), cycles=args.cycles)
-    result = learn(compiled, seed=args.seed, protocol=protocol, progress=not args.quiet,
-                   compliance_margin=math.radians(args.margin))
     out_dir = Path(args.output or Path("runs") / f"{compiled.name}-learn")
-    paths = result.write(out_dir, figures=not args.no_figures)
+    protocol = TwitchProtocol(amplitude=math.radians(args.amplitude), cycles=args.cycles)
+    with OutputFolder.claim(out_dir, "learn", force=args.force) as folder:
+        result = learn(compiled, seed=args.seed, protocol=protocol, progress=not args.quiet,
+                       compliance_margin=math.radians(args.margin))
+        paths = result.write(folder, figures=not args.no_figures)
     if args.json:
         print(json.dumps(result.to_dict(), indent=1))
         return 0
@@ -212,46 +221,49 @@ def cmd_learn(args, out: Console) -> int:
     return 0
 
 
-def _walk_and_report(args, out: Console, compiled, learning, learn_figs) -> int:
+def _walk_and_report(args, out: Console, compiled, coefficients, phases, learning, learn_figs,
+                     folder: OutputFolder) -> int:
+    """Walk, then write the figures, the video, ``summary.json`` and last ``report.md``;
+    exit 1 (the summary and report say what happened, and when) if the walk failed."""
     from . import pipeline
-    from .walking import WalkSettings, summarize, walk
+    from .walking import WalkSettings, summarize, walk, walk_failure
     from .walk_figures import walk_figures
 
-    labels = tuple(l.label for l in compiled.limb_map.limbs)
     settings = WalkSettings(duration=args.duration, seed=args.seed)
     if args.fixed:
-        offsets = pipeline.fixed_offsets(args.fixed, labels)
-        record = walk(compiled, None, 0.0, offsets, settings, mode="fixed", fixed_offsets=offsets,
+        record = walk(compiled, None, 0.0, phases, settings, mode="fixed", fixed_offsets=phases,
                       progress=not args.quiet, keep_qpos=not args.no_video)
         label = f"hard-coded {args.fixed}"
     else:
-        K, sigma, label = pipeline.coefficients(args.coefficients, compiled, learning)
-        phases = pipeline.initial_phases(args.init, labels, args.seed)
+        K, sigma, label = coefficients if coefficients else pipeline.coefficients(
+            "learned", compiled, learning)
         record = walk(compiled, K, sigma, phases, settings, mode=label, progress=not args.quiet,
                       keep_qpos=not args.no_video)
-    summary = summarize(record)
-    doc = pipeline.walk_document(record, summary, label)
-    folder = _run_folder(args, compiled)
-    folder.mkdir(parents=True, exist_ok=True)
-    figs = walk_figures(record, summary, folder)
-    (folder / "walk.mp4").unlink(missing_ok=True)  # never leave an earlier run's video
+    summary = summarize(record) if record.failure is None else None
+    failure = record.failure or walk_failure(record, summary)
+    doc = pipeline.walk_document(record, summary, label, failure)
+    figs = walk_figures(record, summary, folder) if failure is None else []
     video, why = (None, "--no-video was given") if args.no_video else pipeline.make_video(
         compiled, record, folder)
     doc["video"] = video.name if video else None
     doc["no_video_reason"] = why or None
-    (folder / "summary.json").write_text(json.dumps(doc, indent=1) + "\n")
+    folder.write_text("summary.json", json.dumps(doc, indent=1) + "\n")
     report = pipeline.write_report(folder, compiled, learning, doc, figs, learn_figs, video, why)
+    folder.finish(Status.FAILED if failure else Status.COMPLETE)
     if args.json:
         print(json.dumps(doc, indent=1))
-        return 0
-    out.info(table([[k, v] for k, v in pipeline.summary_rows(doc)], [compiled.name, ""]))
-    if video is None:
-        out.info(f"no video: {why}")
+    elif failure is None:
+        out.info(table([[k, v] for k, v in pipeline.summary_rows(doc)], [compiled.name, ""]))
+        if video is None:
+            out.info(f"no video: {why}")
+    if failure is not None:
+        out.error(f"{compiled.name}: the walk failed: {failure} (report: {report})")
+        return 1
     out.info(f"report: {report}")
     return 0
 
 
-def _learning_for(args, compiled, folder: Path, out: Console):
+def _learning_for(args, compiled, folder: OutputFolder, out: Console):
     from .learning import learn
 
     learning = learn(compiled, seed=args.seed, progress=not args.quiet)
@@ -260,21 +272,51 @@ def _learning_for(args, compiled, folder: Path, out: Console):
     return learning, figs
 
 
-def cmd_walk(args, out: Console) -> int:
+def _walk_inputs(args, compiled):
+    """Coefficients read from a file and the initial phases, checked before anything is written:
+    (coefficients or None when they are learned, phases)."""
+    from . import pipeline
+
+    labels = tuple(l.label for l in compiled.limb_map.limbs)
+    if args.fixed:
+        return None, pipeline.fixed_offsets(args.fixed, labels)
+    coefficients = None if args.coefficients == "learned" else pipeline.coefficients(
+        args.coefficients, compiled, None)
+    return coefficients, pipeline.initial_phases(args.init, labels, args.seed)
+
+
+def _run(args, out: Console, kind: str, with_model: bool) -> int:
+    """``walk`` and ``run``: inputs checked, the run folder claimed, learning if the
+    coefficients are learned, the walk and its report; an interrupted or failed run leaves a
+    summary that says so."""
+    from . import pipeline
+
     compiled = _compiled(args)
-    learning, figs = None, []
-    if args.coefficients == "learned" and not args.fixed:
-        learning, figs = _learning_for(args, compiled, _run_folder(args, compiled), out)
-    return _walk_and_report(args, out, compiled, learning, figs)
+    coefficients, phases = _walk_inputs(args, compiled)
+    with OutputFolder.claim(_run_folder(args, compiled), kind, force=args.force) as folder:
+        stage = "learning"
+        try:
+            if with_model:
+                compiled.write_into(folder, "model")
+            learning, figs = None, []
+            if coefficients is None and not args.fixed:
+                learning, figs = _learning_for(args, compiled, folder, out)
+            stage = "walking"
+            return _walk_and_report(args, out, compiled, coefficients, phases, learning, figs, folder)
+        except BaseException as exc:
+            status = Status.INTERRUPTED if isinstance(exc, KeyboardInterrupt) else Status.FAILED
+            folder.write_text("summary.json", json.dumps(
+                pipeline.stopped_document(compiled, status.value, stage, exc), indent=1) + "\n")
+            raise
+
+
+def cmd_walk(args, out: Console) -> int:
+    return _run(args, out, "walk", with_model=False)
 
 
 def cmd_run(args, out: Console) -> int:
-    compiled = _compiled(args)
-    folder = _run_folder(args, compiled)
-    compiled.write(folder / "model")
-    learning, figs = _learning_for(args, compiled, folder, out)
     args.coefficients, args.init, args.fixed = "learned", "zero", None
-    return _walk_and_report(args, out, compiled, learning, figs)
+    return _run(args, out, "run", with_model=True)
 
 
 def cmd_experiment_entry(args, out: Console) -> int:
@@ -287,7 +329,7 @@ def cmd_experiment_entry(args, out: Console) -> int:
 def cmd_reproduce(args, out: Console) -> int:
     from .reproduce import reproduce
 
-    path = reproduce(Path(args.output), args.workers, progress=not args.quiet)
+    path = reproduce(Path(args.output), args.workers, progress=not args.quiet, force=args.force)
     out.info(f"written: {path}")
     return 0
 
@@ -296,18 +338,6 @@ def _twitch_margin_deg() -> float:
     from .learning import TWITCH_COMPLIANCE_MARGIN
 
     return round(math.degrees(TWITCH_COMPLIANCE_MARGIN), 6)
-
-
-def _number(kind, low, inclusive=True):
-    def check(text: str):
-        try:
-            value = kind(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"'{text}' is not a number") from None
-        if value < low or (value == low and not inclusive):
-            raise argparse.ArgumentTypeError(f"{text} must be {'at least' if inclusive else 'more than'} {low}")
-        return value
-    return check
 
 
 def parser() -> argparse.ArgumentParser:
@@ -320,8 +350,11 @@ def parser() -> argparse.ArgumentParser:
     common.add_argument("--catalogue", metavar="DIR", help="part catalogue folder (default: "
                         "the shipped parts/)")
     common.add_argument("--json", action="store_true", help="machine-readable output")
+    writes = argparse.ArgumentParser(add_help=False)
+    writes.add_argument("--force", action="store_true", help="write into the output folder even "
+                        "if it holds files modkit did not write (they are kept)")
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    s = sub.add_parser("compile", parents=[common], help="compile a design to URDF, MJCF, "
+    s = sub.add_parser("compile", parents=[common, writes], help="compile a design to URDF, MJCF, "
                        "meshes and maps.json", description="Validate DESIGN and write "
                        "<name>.urdf, <name>.xml (MuJoCo), meshes/ and maps.json into one folder.")
     s.add_argument("design", help="design file, or the name of a shipped design")
@@ -336,30 +369,31 @@ def parser() -> argparse.ArgumentParser:
                        description="Compile DESIGN in memory and print its derived limb map.")
     s.add_argument("design")
     s.set_defaults(func=cmd_show)
-    s = sub.add_parser("learn", parents=[common], help="twitch in simulation and learn the "
+    s = sub.add_parser("learn", parents=[common, writes], help="twitch in simulation and learn the "
                        "Jacobian, the limb assignment and the Tegotae matrix",
                        description="Compile DESIGN, twitch every servo in MuJoCo (paper III-B) and "
                        "write learning.json and figures.")
     s.add_argument("design")
     s.add_argument("-o", "--output", metavar="DIR", help="output folder (default runs/<name>-learn)")
-    s.add_argument("--seed", type=_number(int, 0), default=0, help="fixes the sensor noise (default 0)")
-    s.add_argument("--cycles", type=_number(int, 1), default=5,
-                   help="twitch cycles per direction (default 5)")
-    s.add_argument("--amplitude", type=_number(float, 0.0, inclusive=False), default=10.0, metavar="DEG",
-                   help="twitch ramp amplitude (default 10, the paper's)")
-    s.add_argument("--margin", type=_number(float, 0.0), default=_twitch_margin_deg(), metavar="DEG",
+    s.add_argument("--seed", type=number(int, opt.SEED), default=0,
+                   help="fixes the sensor noise (default 0)")
+    s.add_argument("--cycles", type=number(int, opt.CYCLES), default=5,
+                   help="twitch cycles per direction, 1-100 (default 5)")
+    s.add_argument("--amplitude", type=number(float, opt.AMPLITUDE), default=10.0, metavar="DEG",
+                   help="twitch ramp amplitude, up to 45 (default 10, the paper's)")
+    s.add_argument("--margin", type=number(float, opt.MARGIN), default=_twitch_margin_deg(), metavar="DEG",
                    help="compliance margin of the servos that are not twitching "
                    f"(default {_twitch_margin_deg():g})")
     s.add_argument("--no-figures", action="store_true", help="skip the figures")
     s.set_defaults(func=cmd_learn)
     walk_opts = argparse.ArgumentParser(add_help=False)
-    walk_opts.add_argument("--duration", type=_number(float, 1.0), default=60.0,
-                           help="seconds of walking, at least 1 (default 60)")
-    walk_opts.add_argument("--seed", type=_number(int, 0), default=0,
+    walk_opts.add_argument("--duration", type=number(float, opt.DURATION), default=60.0,
+                           help="seconds of walking, 1-3600 (default 60)")
+    walk_opts.add_argument("--seed", type=number(int, opt.SEED), default=0,
                            help="fixes every random choice (default 0)")
     walk_opts.add_argument("-o", "--output", metavar="DIR", help="run folder (default runs/<name>)")
     walk_opts.add_argument("--no-video", action="store_true", help="skip the MP4")
-    s = sub.add_parser("walk", parents=[common, walk_opts], help="walk a design with the Tegotae "
+    s = sub.add_parser("walk", parents=[common, writes, walk_opts], help="walk a design with the Tegotae "
                        "controller and report the gait", description="Walk DESIGN with the "
                        "generalized Tegotae controller (eq. 3-5) or a hard-coded gait, and write "
                        "summary.json, report.md, figures and walk.mp4 into the run folder.")
@@ -372,23 +406,24 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("--fixed", metavar="trot|tripod|bipod|PHASES",
                    help="hard-coded gait with these phase offsets and no feedback (the baseline)")
     s.set_defaults(func=cmd_walk)
-    s = sub.add_parser("run", parents=[common, walk_opts], help="compile, learn and walk with "
+    s = sub.add_parser("run", parents=[common, writes, walk_opts], help="compile, learn and walk with "
                        "defaults: the main job", description="Compile DESIGN, learn by twitching, "
                        "walk it from phases 0 with the learned coefficients and report what emerged.")
     s.add_argument("design")
     s.set_defaults(func=cmd_run)
     from .experiment_cli import add_arguments
 
-    s = sub.add_parser("experiment", parents=[common], help="robustness experiments: initial "
+    s = sub.add_parser("experiment", parents=[common, writes], help="robustness experiments: initial "
                        "phases, push, block, load, sensor loss, amputation, parameter sweep",
                        description="Learn once, then run the experiment's walks in parallel and "
                        "report the gait before and after each event.")
     add_arguments(s)
     s.set_defaults(func=cmd_experiment_entry)
-    s = sub.add_parser("reproduce", parents=[common], help="run the paper's experiments on the "
+    s = sub.add_parser("reproduce", parents=[common, writes], help="run the paper's experiments on the "
                        "shipped quadruped and hexapod and write docs/reproduction.md")
     s.add_argument("-o", "--output", default="docs/reproduction.md", metavar="FILE")
-    s.add_argument("--workers", type=int, default=None, help="processes (default: every core)")
+    s.add_argument("--workers", type=number(int, opt.WORKERS), default=None,
+                   help="processes (default: every core)")
     s.set_defaults(func=cmd_reproduce)
     s = sub.add_parser("parts", parents=[common], help="the part catalogue and each part's ports",
                        description="List the part catalogue, or describe one part type.")
@@ -399,9 +434,28 @@ def parser() -> argparse.ArgumentParser:
     return p
 
 
+EXIT_INTERRUPTED = {signal.SIGINT: 130, signal.SIGTERM: 143}  # 128 + the signal, as shells do
+EXIT_INTERNAL = 70  # a bug in modkit (EX_SOFTWARE)
+
+
+def _stop_on(signum, frame) -> None:
+    """SIGTERM ends a run as Ctrl-C does: temporary files removed, the run marked interrupted."""
+    raise Interrupted(signum)
+
+
+class Interrupted(KeyboardInterrupt):
+    def __init__(self, signum: int = signal.SIGINT):
+        super().__init__(signal.Signals(signum).name)
+        self.signum = signum
+
+
 def main(argv: list[str] | None = None) -> int:
     args = parser().parse_args(argv)
     out = Console(-1 if args.quiet else args.verbose)
+    previous = signal.getsignal(signal.SIGTERM)
+    in_main_thread = threading.current_thread() is threading.main_thread()
+    if in_main_thread:
+        signal.signal(signal.SIGTERM, _stop_on)
     try:
         return args.func(args, out)
     except ProblemsFound as exc:
@@ -411,9 +465,27 @@ def main(argv: list[str] | None = None) -> int:
     except (ModkitError, ControllerError) as exc:
         out.error(str(exc))
         return 1
+    except KeyboardInterrupt as exc:
+        signum = getattr(exc, "signum", signal.SIGINT)
+        out.error(f"modkit {args.command}: interrupted ({signal.Signals(signum).name}); "
+                  "what was written is marked so in its folder")
+        return EXIT_INTERRUPTED[signum]
+    except BrokenPipeError:  # the reader of our output went away (e.g. `| head`)
+        sys.stderr.close()
+        return 0
     except OSError as exc:
-        out.error(f"{exc.filename or ''}: {exc.strerror or exc}")
+        where = str(exc.filename or "")
+        out.error(f"{where if len(where) <= 200 else where[:197] + '...'}: {exc.strerror or exc}")
         return 1
+    except Exception as exc:  # a bug: one line for the user, the traceback with -v
+        if args.verbose:
+            traceback.print_exc()
+        out.error(f"modkit {args.command}: internal error ({type(exc).__name__}: "
+                  f"{quote(str(exc), 200)}); please report it, with the input and -v output")
+        return EXIT_INTERNAL
+    finally:
+        if in_main_thread:
+            signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":  # pragma: no cover

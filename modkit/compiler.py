@@ -2,16 +2,13 @@
 
 Everything is checked and built in memory first (MuJoCo compiles the scene
 from the spec with its meshes as in-memory assets); only then is the output
-folder written, through a temporary folder that is renamed into place, so a
-failed compile leaves nothing half-written behind.
+folder written (:mod:`modkit.outputs`), each file renamed into place and the
+folder removed again if the writing fails, so a failed compile leaves nothing
+half-written behind.
 """
 
 from __future__ import annotations
 
-import json
-import os
-import shutil
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -22,21 +19,15 @@ from .assembly import Robot, assemble
 from .catalogue import Catalogue, load_catalogue
 from .design import Design
 from .dsl import load_design
-from .errors import DesignError, ModkitError, Problem, SourceLocation, raise_if_errors
+from .errors import DesignError, Problem, SourceLocation, raise_if_errors
 from .limbs import Addresses, LimbMap, derive_limb_map, with_addresses
 from .meshes import robot_meshes
 from .mjcf import build_spec
+from .outputs import OutputFolder
 from .overlap import find_overlaps
 from .urdf import build_urdf, urdf_xml
 
 MESH_DIR = "meshes"
-
-
-class OutputFolderInUse(ModkitError):
-    def __init__(self, path: Path):
-        super().__init__(f"{path}: not an earlier modkit compile output (no maps.json) and not "
-                         "empty; choose a new folder, or empty this one")
-        self.path = path
 
 
 @dataclass(frozen=True, eq=False)
@@ -56,38 +47,22 @@ class CompiledRobot:
     def mjcf_xml(self) -> str:
         return self.spec.to_xml()
 
-    def write(self, out_dir: str | Path) -> dict[str, Path]:
-        """Write every output into ``out_dir``; return the paths.
+    def write(self, out_dir: str | Path, force: bool = False) -> dict[str, Path]:
+        """Write every output into ``out_dir`` (:class:`modkit.outputs.OutputFolder`: new, empty
+        or an earlier modkit output, whose files are replaced; anything else is refused); return
+        the paths. The folder is complete or, if the writing fails, absent."""
+        with OutputFolder.claim(out_dir, "compile", force=force, transactional=True) as folder:
+            return self.write_into(folder)
 
-        The folder is replaced whole, so it must be new, empty, or an earlier compile
-        output (it holds ``maps.json``): nothing else of the user's is ever deleted.
-        """
-        out = Path(out_dir).resolve()
-        if out.exists() and (not out.is_dir() or (any(out.iterdir())
-                                                  and not (out / "maps.json").is_file())):
-            raise OutputFolderInUse(out)
-        out.parent.mkdir(parents=True, exist_ok=True)
-        tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
-        try:
-            (tmp / MESH_DIR).mkdir()
-            for name, data in self.meshes.items():
-                (tmp / MESH_DIR / f"{name}.stl").write_bytes(data)
-            (tmp / f"{self.name}.xml").write_text(self.mjcf_xml())
-            (tmp / f"{self.name}.urdf").write_bytes(self.urdf_bytes)
-            (tmp / "maps.json").write_text(json.dumps(self.maps_document(), indent=2) + "\n")
-            if out.exists():
-                old = out.with_name(f".{out.name}.old")
-                shutil.rmtree(old, ignore_errors=True)
-                os.replace(out, old)
-                os.replace(tmp, out)
-                shutil.rmtree(old, ignore_errors=True)
-            else:
-                os.replace(tmp, out)
-        except BaseException:
-            shutil.rmtree(tmp, ignore_errors=True)
-            raise
-        return {"mjcf": out / f"{self.name}.xml", "urdf": out / f"{self.name}.urdf",
-                "maps": out / "maps.json", "meshes": out / MESH_DIR}
+    def write_into(self, folder: OutputFolder, under: str = "") -> dict[str, Path]:
+        """Write every output into ``folder``, below its subfolder ``under`` if given."""
+        at = (under + "/") if under else ""
+        for name, data in self.meshes.items():
+            folder.write_bytes(f"{at}{MESH_DIR}/{name}.stl", data)
+        paths = {"mjcf": folder.write_text(f"{at}{self.name}.xml", self.mjcf_xml()),
+                 "urdf": folder.write_bytes(f"{at}{self.name}.urdf", self.urdf_bytes),
+                 "maps": folder.write_json(f"{at}maps.json", self.maps_document())}
+        return {**paths, "meshes": folder.path / f"{at}{MESH_DIR}"}
 
     def maps_document(self) -> dict:
         return {

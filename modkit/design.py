@@ -15,7 +15,9 @@ import networkx as nx
 
 from .errors import SourceLocation
 
-TURNS = (0, 90, 180, 270)
+TURNS = (0, 90, 180, 270)  # degrees: the connector locks in 90 degree steps
+MAX_PARTS = 400  # part instances in a design, sub-assemblies expanded (the octopods have ~110)
+MAX_ASSEMBLY_DEPTH = 8  # sub-assemblies inside sub-assemblies
 AXES = {"+x": (1.0, 0.0, 0.0), "-x": (-1.0, 0.0, 0.0), "+y": (0.0, 1.0, 0.0),
         "-y": (0.0, -1.0, 0.0)}
 

@@ -33,10 +33,11 @@ from pathlib import Path
 
 import yaml
 
-from .design import (AXES, AssemblyConnection, Design, DesignBuilder, PartInstance, Role,
-                     ServoOverride, SubAssembly)
-from .errors import DesignError, Problem, SourceLocation, raise_if_errors
-from .schema import Reader
+from .design import (AXES, MAX_ASSEMBLY_DEPTH, MAX_PARTS, AssemblyConnection, Design,
+                     DesignBuilder, PartInstance, Role, ServoOverride, SubAssembly)
+from .errors import DesignError, Problem, raise_if_errors
+from .schema import NAME_RULE, Reader, choices_text, name_error, quote
+from .userfiles import MAX_YAML_BYTES, UserFileError, read_text
 from .yamlsource import SourceMap, YamlSyntaxError, load_yaml
 
 TOP_KEYS = ("modkit", "name", "description", "forward", "root", "assemblies", "parts",
@@ -48,10 +49,9 @@ def load_design(path: str | Path) -> Design:
     """Read a design file; raise DesignError with every structural problem."""
     path = Path(path)
     try:
-        text = path.read_text()
-    except OSError as exc:
-        raise DesignError((Problem("unreadable", f"cannot read design: {exc.strerror}",
-                                   SourceLocation(str(path))),)) from None
+        text = read_text(path, "a design", MAX_YAML_BYTES)
+    except UserFileError as exc:
+        raise DesignError((exc.problem,)) from None
     return parse_design(text, str(path))
 
 
@@ -77,20 +77,40 @@ def _connections(r: Reader, raw, path: tuple) -> list[AssemblyConnection]:
         a = r.field(c, cpath, "from", "str", what="'from' (part.port)")
         b = r.field(c, cpath, "to", "str", what="'to' (part.port)")
         turn = r.field(c, cpath, "turn", "int", default=0, what="'turn' (degrees)")
-        for key, ref in (("from", a), ("to", b)):
-            if ref is not None and "." not in ref:
-                r.problem("bad-port-ref", f"'{key}' must name a port as part.port, not '{ref}'",
-                          cpath + (key,), subject=ref)
-        if None in (a, b, turn) or "." not in a or "." not in b:
+        good = [_port_ref(r, ref, cpath + (key,), f"'{key}'") for key, ref in (("from", a), ("to", b))]
+        if None in (a, b, turn) or not all(good):
             continue
         out.append(AssemblyConnection(a, b, turn, r.source.at(*cpath)))
     return out
+
+
+def _port_ref(r: Reader, ref, path: tuple, what: str) -> bool:
+    """``part.port`` (the part may be a dotted path into sub-assemblies), each piece a name."""
+    if ref is None:
+        return False
+    pieces = ref.split(".")
+    if len(pieces) < 2 or any(name_error(p, "") for p in pieces):
+        r.problem("bad-port-ref", f"{what} must name a port as part.port, each piece {NAME_RULE}; "
+                  f"not {quote(ref)}", path, subject=quote(ref))
+        return False
+    return True
+
+
+def _dotted_name(r: Reader, name, path: tuple, what: str) -> bool:
+    """A name, or names joined by dots (a part inside sub-assemblies: ``leg_r1.hip``)."""
+    if isinstance(name, str) and not any(name_error(p, "") for p in name.split(".")):
+        return True
+    r.problem("bad-name", f"{what} {quote(name)} is not {NAME_RULE} (or such names joined by dots)",
+              path, subject=quote(name), at_key=True)
+    return False
 
 
 def _servos(r: Reader, raw, path: tuple) -> list[ServoOverride]:
     out = []
     for name, o in (raw or {}).items():
         opath = path + (name,)
+        if not _dotted_name(r, name, opath, "servo override"):
+            continue
         if not r.check_type(o, "mapping", opath, f"servo override '{name}'"):
             continue
         r.only_keys(o, opath, ("role", "sign"), "a servo override")
@@ -107,11 +127,10 @@ def _servos(r: Reader, raw, path: tuple) -> list[ServoOverride]:
 def _parts(r: Reader, raw, path: tuple) -> list[PartInstance]:
     out = []
     for name, kind in (raw or {}).items():
-        if not isinstance(name, str) or not all(name.split(".")):
-            r.problem("bad-name", f"instance name {name!r} must be a non-empty string whose "
-                      "dot-separated pieces are non-empty", path + (name,))
+        if not _dotted_name(r, name, path + (name,), "part name"):
             continue
-        if r.check_type(kind, "str", path + (name,), f"the type of part '{name}'"):
+        if r.check_type(kind, "str", path + (name,), f"the type of part '{name}'") and \
+                r.check_name(kind, path + (name,), f"the type of part '{name}'"):
             out.append(PartInstance(name, kind, r.source.at(*path + (name,))))
     return out
 
@@ -121,18 +140,24 @@ def _read(data, source: SourceMap, r: Reader, file: str) -> Design | None:
         return None
     r.only_keys(data, (), TOP_KEYS, "a design file")
     name = r.field(data, (), "name", "str")
+    if name is not None and not r.check_name(name, ("name",), "the design's name"):
+        name = None
     forward = r.field(data, (), "forward", "str", default="+x", choices=tuple(AXES))
     root = r.field(data, (), "root", "str")
     raw_parts = r.field(data, (), "parts", "mapping") or {}
     assemblies: dict[str, SubAssembly] = {}
     for aname, raw in (r.field(data, (), "assemblies", "mapping", default={}) or {}).items():
         apath = ("assemblies", aname)
-        if not r.check_type(raw, "mapping", apath, f"assembly '{aname}'"):
+        if not r.check_name(aname, apath, "assembly name", at_key=True) or \
+                not r.check_type(raw, "mapping", apath, f"assembly '{aname}'"):
             continue
         r.only_keys(raw, apath, ASSEMBLY_KEYS, f"assembly '{aname}'")
         ports = []
         for alias, target in (r.field(raw, apath, "ports", "mapping", default={}) or {}).items():
-            if r.check_type(target, "str", apath + ("ports", alias), f"port alias '{alias}'"):
+            ppath = apath + ("ports", alias)
+            if r.check_name(alias, ppath, "port alias", at_key=True) and \
+                    r.check_type(target, "str", ppath, f"port alias '{alias}'") and \
+                    _port_ref(r, target, ppath, f"port alias '{alias}'"):
                 ports.append((str(alias), target))
         assemblies[str(aname)] = SubAssembly(
             str(aname),
@@ -143,14 +168,16 @@ def _read(data, source: SourceMap, r: Reader, file: str) -> Design | None:
             tuple(_servos(r, r.field(raw, apath, "servos", "mapping", default={}),
                           apath + ("servos",))),
         )
-    _check_assembly_cycles(r, assemblies)
+    sizes = _expansions(r, assemblies)
     if name is None or root is None:
         return None
     parts = _parts(r, raw_parts, ("parts",))
+    if not _check_size(r, parts, sizes):
+        return None
     root_part = next((p for p in parts if p.name == root), None)
     if root_part is None:
-        r.problem("unknown-root", f"root '{root}' is not one of the parts: "
-                  f"{', '.join(p.name for p in parts) or '(none)'}", ("root",), subject=root)
+        r.problem("unknown-root", f"root {quote(root)} is not one of the parts: "
+                  f"{choices_text(p.name for p in parts)}", ("root",), subject=quote(root))
         return None
     if root_part.part_type in assemblies:
         r.problem("bad-root", f"root '{root}' must be a single part (the body), not the "
@@ -175,21 +202,49 @@ def _read(data, source: SourceMap, r: Reader, file: str) -> Design | None:
     return b.build()
 
 
-def _check_assembly_cycles(r: Reader, assemblies: dict[str, SubAssembly]) -> None:
-    def visit(name, stack):
-        for p in assemblies[name].parts:
-            if p.part_type in assemblies:
-                if p.part_type in stack:
-                    r.problem("assembly-cycle", f"assembly '{name}' contains itself through "
-                              f"'{p.part_type}'", ("assemblies", name, "parts", p.name))
-                    return True
-                if visit(p.part_type, stack | {p.part_type}):
-                    return True
-        return False
+def _check_size(r: Reader, parts: list[PartInstance], sizes: dict[str, tuple[int, int]]) -> bool:
+    """The design expands to at most MAX_PARTS parts: checked before anything is expanded."""
+    total = sum(sizes[p.part_type][0] if p.part_type in sizes else 1 for p in parts)
+    if total > MAX_PARTS:
+        r.problem("too-many-parts", f"the design expands to {total} parts; a design may have at "
+                  f"most {MAX_PARTS}", ("parts",), at_key=True)
+    return total <= MAX_PARTS
 
-    for name in list(assemblies):
-        if visit(name, {name}):
-            assemblies.pop(name)
+
+def _expansions(r: Reader, assemblies: dict[str, SubAssembly]) -> dict[str, tuple[int, int]]:
+    """Per assembly, (parts once expanded, nesting depth), by a depth-first walk without
+    recursion. An assembly that contains itself, or nests deeper than MAX_ASSEMBLY_DEPTH, is
+    reported and removed from ``assemblies``."""
+    done: dict[str, tuple[int, int]] = {}
+    bad: set[str] = set()
+    for start in list(assemblies):
+        stack = [(start, iter(assemblies[start].parts))]
+        on_path = {start}
+        while stack:
+            name, inner = stack[-1]
+            part = next(inner, None)
+            if part is None:
+                stack.pop()
+                on_path.discard(name)
+                subs = [done.get(p.part_type, (0, 0)) if p.part_type in assemblies else (1, 0)
+                        for p in assemblies[name].parts]
+                done[name] = (sum(n for n, _ in subs), 1 + max((d for _, d in subs), default=0))
+                if done[name][1] > MAX_ASSEMBLY_DEPTH and name not in bad:
+                    bad.add(name)
+                    r.problem("too-deep", f"assembly '{name}' nests sub-assemblies "
+                              f"{done[name][1]} deep; at most {MAX_ASSEMBLY_DEPTH} are allowed",
+                              ("assemblies", name), at_key=True)
+            elif part.part_type in on_path:
+                if name not in bad:
+                    bad.add(name)
+                    r.problem("assembly-cycle", f"assembly '{name}' contains itself through "
+                              f"'{part.part_type}'", ("assemblies", name, "parts", part.name))
+            elif part.part_type in assemblies and part.part_type not in done:
+                stack.append((part.part_type, iter(assemblies[part.part_type].parts)))
+                on_path.add(part.part_type)
+    for name in bad:
+        assemblies.pop(name)
+    return done
 
 
 def design_to_yaml(design: Design) -> str:

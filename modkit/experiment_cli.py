@@ -8,8 +8,12 @@ from pathlib import Path
 import numpy as np
 
 from . import events as ev
+from . import options as opt
 from .experiments import Case, run_cases, write_experiment
+from .options import number, numbers
+from .outputs import OutputFolder
 from .pipeline import RunError, coefficients, initial_phases
+from .schema import excerpt
 
 KINDS = ("init", "push", "block", "load", "sensor-loss", "amputate", "sweep")
 DIRECTIONS = {"x": (1, 0, 0), "y": (0, 1, 0), "z": (0, 0, 1), "-x": (-1, 0, 0), "-y": (0, -1, 0)}
@@ -18,29 +22,34 @@ DIRECTIONS = {"x": (1, 0, 0), "y": (0, 1, 0), "z": (0, 0, 1), "-x": (-1, 0, 0), 
 def add_arguments(s: argparse.ArgumentParser) -> None:
     s.add_argument("kind", choices=KINDS, help="what to test")
     s.add_argument("design")
-    from .cli import _number
-
-    s.add_argument("--duration", type=_number(float, 1.0), default=60.0,
-                   help="seconds per walk (default 60)")
-    s.add_argument("--seed", type=_number(int, 0), default=0)
+    s.add_argument("--duration", type=number(float, opt.DURATION), default=60.0,
+                   help="seconds per walk, 1-3600 (default 60)")
+    s.add_argument("--seed", type=number(int, opt.SEED), default=0)
     s.add_argument("--coefficients", default="learned", metavar="learned|simple|FILE")
-    s.add_argument("--workers", type=_number(int, 1), default=None,
+    s.add_argument("--workers", type=number(int, opt.WORKERS), default=None,
                    help="processes (default: every core)")
     s.add_argument("-o", "--output", metavar="DIR", help="folder (default runs/<name>-<kind>)")
-    s.add_argument("--runs", type=_number(int, 0), default=10, help="init: random initial phase sets")
+    s.add_argument("--runs", type=number(int, opt.RUNS), default=10,
+                   help="init: random initial phase sets, 1-1000 (default 10)")
     s.add_argument("--phases", action="append", default=[], metavar="PHASES",
                    help="init: also these phases (zero, trot, tripod, bipod or radians); repeatable")
-    s.add_argument("--at", type=float, default=30.0, help="time of the event, s (default 30)")
-    s.add_argument("--for", dest="length", type=float, default=3.0, metavar="S",
-                   help="push/block: how long, s (default 3; push default 0.3)")
-    s.add_argument("--force", type=float, default=10.0, help="push: newtons (default 10)")
+    s.add_argument("--at", type=number(float, opt.EVENT_TIME), default=30.0,
+                   help="time of the event, s, within the walk (default 30)")
+    s.add_argument("--for", dest="length", type=number(float, opt.EVENT_LENGTH), default=None,
+                   metavar="S", help="push/block: how long, s (default: push 0.3, block 3)")
+    s.add_argument("--newtons", dest="push_force", type=number(float, opt.FORCE), default=10.0,
+                   metavar="N", help="push: how hard, up to 1000 N (default 10)")
     s.add_argument("--direction", choices=tuple(DIRECTIONS), default="y", help="push direction")
-    s.add_argument("--mass", type=_number(float, 0.0), default=0.2, help="load: kg added to the body")
+    s.add_argument("--mass", type=number(float, opt.LOAD), default=0.2,
+                   help="load: kg added to the body, 0-10 (default 0.2)")
     s.add_argument("--limbs", default="", help="block/sensor-loss/amputate: comma-separated labels")
     s.add_argument("--keep-each", action="store_true",
                    help="sensor-loss: one walk per limb keeping only its load cell (Table II)")
     s.add_argument("--omega", default="1.571,3.142,6.283", help="sweep: omega values, rad/s")
     s.add_argument("--sigma-scale", default="0.5,1,2", help="sweep: multiples of sigma")
+
+
+DEFAULT_LENGTH = {"push": 0.3, "block": 3.0}  # s
 
 
 def build_cases(args, compiled, learning) -> list[Case]:
@@ -54,18 +63,23 @@ def build_cases(args, compiled, learning) -> list[Case]:
     limbs = tuple(x for x in args.limbs.split(",") if x)
     bad = [l for l in limbs if l not in labels]
     if bad:
-        raise RunError(f"--limbs: no limb {', '.join(bad)}; {compiled.name} has {', '.join(labels)}")
+        raise RunError(f"--limbs: no limb {excerpt(', '.join(bad), 60)}; {compiled.name} has "
+                       f"{', '.join(labels)}")
     kind = args.kind
+    length = args.length if args.length is not None else DEFAULT_LENGTH.get(kind, 3.0)
+    if kind in ("push", "block", "load", "amputate") or (kind == "sensor-loss" and not args.keep_each):
+        if args.at + (length if kind in DEFAULT_LENGTH else 0.0) > args.duration:
+            raise RunError(f"--at {args.at:g}" + (f" --for {length:g}" if kind in DEFAULT_LENGTH else "")
+                           + f": the event must end within the {args.duration:g} s walk (--duration)")
     if kind == "init":
-        cases = [Case(f"given {p}", initial_phases=tuple(initial_phases(p, labels, args.seed)), **base)
+        cases = [Case(f"given {p}", initial_phases=tuple(initial_phases(p, labels, args.seed, "--phases")), **base)
                  for p in args.phases]
         cases += [Case(f"random {i}", initial_phases=tuple(initial_phases("random", labels, args.seed + i)),
                        **{**base, "seed": args.seed + i}) for i in range(args.runs)]
         return cases
     if kind == "push":
-        length = args.length if args.length != 3.0 else 0.3
-        force = tuple(args.force * np.array(DIRECTIONS[args.direction], dtype=float))
-        return [Case(f"push {args.force:g} N {args.direction} for {length:g} s at {args.at:g} s",
+        force = tuple(args.push_force * np.array(DIRECTIONS[args.direction], dtype=float))
+        return [Case(f"push {args.push_force:g} N {args.direction} for {length:g} s at {args.at:g} s",
                      initial_phases=zero, events=(ev.Push(args.at, length, force),), **base)]
     if kind == "load":
         return [Case(f"+{args.mass:g} kg at {args.at:g} s", initial_phases=zero,
@@ -73,8 +87,8 @@ def build_cases(args, compiled, learning) -> list[Case]:
     if not limbs and not (kind == "sensor-loss" and args.keep_each) and kind != "sweep":
         raise RunError(f"experiment {kind} needs --limbs (limbs: {', '.join(labels)})")
     if kind == "block":
-        return [Case(f"block {'+'.join(limbs)} for {args.length:g} s at {args.at:g} s",
-                     initial_phases=zero, events=(ev.BlockLimb(args.at, args.length, limbs),), **base)]
+        return [Case(f"block {'+'.join(limbs)} for {length:g} s at {args.at:g} s",
+                     initial_phases=zero, events=(ev.BlockLimb(args.at, length, limbs),), **base)]
     if kind == "amputate":
         return [Case(f"amputate {'+'.join(limbs)} at {args.at:g} s", initial_phases=zero,
                      events=(ev.Amputation(args.at, limbs),), **base)]
@@ -92,14 +106,10 @@ def build_cases(args, compiled, learning) -> list[Case]:
 
 def _grid(args) -> tuple[list[float], list[float]]:
     try:
-        omegas = [float(x) for x in args.omega.split(",")]
-        scales = [float(x) for x in args.sigma_scale.split(",")]
-    except ValueError:
-        raise RunError(f"--omega '{args.omega}' and --sigma-scale '{args.sigma_scale}' must be "
-                       "comma-separated numbers") from None
-    if min(omegas + scales) <= 0:
-        raise RunError("--omega and --sigma-scale values must be positive")
-    return omegas, scales
+        return (numbers(args.omega, opt.OMEGA, "--omega"),
+                numbers(args.sigma_scale, opt.SIGMA_SCALE, "--sigma-scale"))
+    except ValueError as exc:
+        raise RunError(str(exc)) from None
 
 
 def sweep_table(outcomes, args) -> list[str]:
@@ -117,16 +127,21 @@ def sweep_table(outcomes, args) -> list[str]:
 def cmd_experiment(args, out, compiled) -> int:
     from .learning import learn
 
+    folder_path = Path(args.output or Path("runs") / f"{compiled.name}-{args.kind}")
+    if args.kind == "sweep":
+        _grid(args)  # bad values are refused before the twitching
+    if args.coefficients != "learned":
+        build_cases(args, compiled, None)  # a bad coefficient file or option, before any work
+    OutputFolder.check(folder_path, force=args.force)
     learning = learn(compiled, seed=args.seed, record_history=False) \
         if args.coefficients == "learned" else None
     cases = build_cases(args, compiled, learning)
     outcomes = run_cases(cases, args.workers)
-    folder = Path(args.output or Path("runs") / f"{compiled.name}-{args.kind}")
     extra = {"learned": None if learning is None else {"k": learning.k.tolist(), "sigma": learning.sigma}}
-    report = write_experiment(folder, args.kind, compiled.robot.design.file, outcomes, extra)
-    if args.kind == "sweep":
-        with report.open("a") as f:
-            f.write("\n".join(sweep_table(outcomes, args)) + "\n")
+    notes = sweep_table(outcomes, args) if args.kind == "sweep" else []
+    with OutputFolder.claim(folder_path, f"experiment {args.kind}", force=args.force) as folder:
+        report = write_experiment(folder, args.kind, compiled.robot.design.file, outcomes, extra,
+                                  notes)
     for o in outcomes:
         r = o.result
         after = r.get("after", {})

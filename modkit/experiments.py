@@ -9,8 +9,9 @@ event, the re-convergence time, speed and curvature.
 from __future__ import annotations
 
 import json
+import multiprocessing
 import os
-from concurrent.futures import ProcessPoolExecutor
+import signal
 from dataclasses import asdict, dataclass, field
 from functools import lru_cache
 from pathlib import Path
@@ -20,7 +21,8 @@ import numpy as np
 from . import events as ev
 from .compiler import compile_design
 from .learning import OMEGA, versions
-from .walking import WalkSettings, summarize, walk
+from .outputs import OutputFolder
+from .walking import WalkSettings, summarize, walk, walk_failure
 
 
 @dataclass(frozen=True)
@@ -81,6 +83,7 @@ def run_case(case: Case) -> Outcome:
             result["before"] = before.to_dict()
         after = summarize(record, start=t_event if t_event else None, limbs=remaining)
         result["after"] = after.to_dict()
+        result["failure"] = result["failure"] or walk_failure(record, after)
         if t_event is not None and after.convergence_time is not None:
             result["reconvergence_time"] = after.convergence_time - t_event
     return Outcome(case, result, record.times, record.phases, record.normal_forces, record.body,
@@ -92,8 +95,22 @@ def run_cases(cases: list[Case], workers: int | None = None) -> list[Outcome]:
     workers = workers or os.cpu_count() or 1
     if workers == 1 or len(cases) == 1:
         return [run_case(c) for c in cases]
-    with ProcessPoolExecutor(max_workers=min(workers, len(cases))) as pool:
-        return list(pool.map(run_case, cases))
+    pool = multiprocessing.Pool(min(workers, len(cases)), initializer=_ignore_interrupts)
+    try:
+        outcomes = pool.map(run_case, cases, chunksize=1)
+    except BaseException:  # Ctrl-C or SIGTERM in the parent: stop the workers, now
+        pool.terminate()
+        raise
+    finally:
+        pool.close()
+        pool.join()
+    return outcomes
+
+
+def _ignore_interrupts() -> None:
+    """Workers leave Ctrl-C and SIGTERM to the parent, which stops them (no tracebacks)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
 
 
 def case_document(case: Case) -> dict:
@@ -102,16 +119,17 @@ def case_document(case: Case) -> dict:
     return d
 
 
-def write_experiment(folder: Path, kind: str, design: str, outcomes: list[Outcome],
-                     extra: dict | None = None) -> Path:
+def write_experiment(folder: OutputFolder, kind: str, design: str, outcomes: list[Outcome],
+                     extra: dict | None = None, notes: list[str] = ()) -> Path:
+    """``experiment.json``, the first case's gait diagram and ``report.md`` (with ``notes``
+    at its end), in that order, into ``folder``."""
     from .walk_figures import experiment_figure
 
-    folder.mkdir(parents=True, exist_ok=True)
     doc = {"format": "modkit-experiment/1", "kind": kind, "design": design,
            "cases": [{"case": case_document(o.case), **o.result} for o in outcomes],
            "versions": versions(), **(extra or {})}
-    (folder / "experiment.json").write_text(json.dumps(doc, indent=1, default=float) + "\n")
-    figure = experiment_figure(outcomes[0], folder / "event_gait_diagram.png")
+    folder.write_text("experiment.json", json.dumps(doc, indent=1, default=float) + "\n")
+    figure = experiment_figure(outcomes[0], folder.path_for("event_gait_diagram.png"))
     lines = [f"# modkit experiment {kind}: {Path(design).stem}", "",
              "| case | gait before | gait after | (re)convergence s | speed cm/s | radius m |",
              "|---|---|---|---|---|---|"]
@@ -124,6 +142,5 @@ def write_experiment(folder: Path, kind: str, design: str, outcomes: list[Outcom
                      f"{'-' if conv is None else f'{conv:.1f}'} | "
                      f"{a.get('speed', 0) * 100:.2f} | {'inf' if radius is None else f'{radius:.1f}'} |"
                      + (f" stopped: {r['failure']}" if r["failure"] else ""))
-    lines += ["", f"![gait diagram]({figure.name})", ""]
-    (folder / "report.md").write_text("\n".join(lines))
-    return folder / "report.md"
+    lines += ["", f"![gait diagram]({figure.name})", "", *notes]
+    return folder.write_text("report.md", "\n".join(lines) + "\n")

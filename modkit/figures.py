@@ -15,6 +15,8 @@ import numpy as np
 from controller.filters import moving_average
 from controller.probing import STILL_FRAMES
 
+from .outputs import OutputFolder, atomic_path
+
 
 def _plt():
     import matplotlib
@@ -26,9 +28,13 @@ def _plt():
 
 
 def _save(fig, path: Path) -> Path:
+    """Write ``fig`` to ``path`` (renamed into place when complete) and close it."""
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    _plt().close(fig)
+    try:
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, dpi=120)
+    finally:
+        _plt().close(fig)
     return path
 
 
@@ -136,12 +142,11 @@ def tegotae_matrix(result, path: Path) -> Path:
     return _save(fig, path)
 
 
-def learning_figures(result, folder: Path) -> list[Path]:
-    folder.mkdir(parents=True, exist_ok=True)
+def learning_figures(result, folder: OutputFolder) -> list[Path]:
     return [
-        twitch_signals(result, folder / "fig2a_twitch.png"),
-        weight_convergence(result, folder / "fig2b_convergence.png"),
-        jacobian(result, folder / "fig3_jacobian.png"),
-        limb_assignment(result, folder / "fig4_limb_assignment.png"),
-        tegotae_matrix(result, folder / "fig5_tegotae.png"),
+        twitch_signals(result, folder.path_for("fig2a_twitch.png")),
+        weight_convergence(result, folder.path_for("fig2b_convergence.png")),
+        jacobian(result, folder.path_for("fig3_jacobian.png")),
+        limb_assignment(result, folder.path_for("fig4_limb_assignment.png")),
+        tegotae_matrix(result, folder.path_for("fig5_tegotae.png")),
     ]

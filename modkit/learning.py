@@ -119,15 +119,11 @@ class LearningResult:
         return tuple(margins)
 
     def write(self, folder, figures: bool = True) -> list:
-        """``learning.json`` (and the figures) into ``folder``; returns the paths."""
+        """``learning.json`` (and the figures) into ``folder``, a
+        :class:`modkit.outputs.OutputFolder`; returns the paths."""
         import json
-        from pathlib import Path
 
-        folder = Path(folder)
-        folder.mkdir(parents=True, exist_ok=True)
-        path = folder / "learning.json"
-        path.write_text(json.dumps(self.to_dict(), indent=1) + "\n")
-        paths = [path]
+        paths = [folder.write_text("learning.json", json.dumps(self.to_dict(), indent=1) + "\n")]
         if figures:
             from .figures import learning_figures
 

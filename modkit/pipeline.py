@@ -14,6 +14,10 @@ import controller
 from .compiler import CompiledRobot
 from .errors import ModkitError
 from .learning import OMEGA, LearningResult, versions
+from .options import PHASE, numbers
+from .outputs import OutputFolder
+from .schema import Range, quote
+from .userfiles import read_json
 from .walking import WalkRecord, WalkSummary
 
 NAMED_GAITS = {"trot": controller.TROT, "tripod": controller.TRIPOD, "bipod": controller.BIPOD}
@@ -36,29 +40,44 @@ def coefficients(mode: str, compiled: CompiledRobot, learning: LearningResult | 
         return K, controller.sigma_from_k(K, OMEGA, m.weight), "simple"
     path = Path(mode)
     labels = [l.label for l in m.limbs]
-    try:
-        doc = json.loads(path.read_text())
-        K = np.array(doc["k"], dtype=float)
-        sigma = doc.get("sigma")
-        sigma = None if sigma is None else float(sigma)
-    except (OSError, ValueError, KeyError, TypeError) as exc:
-        raise RunError(f"{path}: cannot read Tegotae coefficients ({type(exc).__name__}: {exc}); "
-                       "expected 'learned', 'simple', or a JSON file with a square list 'k' "
-                       "(e.g. a learning.json)") from None
-    if K.shape != (n, n) or not np.all(np.isfinite(K)):
-        raise RunError(f"{path}: 'k' must be a {n}x{n} matrix of numbers: {m.robot} has {n} limbs "
-                       f"({', '.join(labels)})")
-    if "limbs" in doc and list(doc["limbs"]) != labels:
-        raise RunError(f"{path}: 'k' is for the limbs {', '.join(map(str, doc['limbs']))}, "
+    expected = (f"expected 'learned', 'simple', or a JSON file with 'k', a {n}x{n} list of "
+                f"numbers within {K_ENTRY}, for the limbs {', '.join(labels)} (e.g. a learning.json)")
+    doc = read_json(path, "a coefficient file")
+    if not isinstance(doc, dict) or "k" not in doc:
+        raise RunError(f"{path}: {expected}")
+    if not _is_matrix(doc["k"], n):
+        raise RunError(f"{path}: 'k' must be a {n}x{n} matrix of numbers within {K_ENTRY}: "
+                       f"{m.robot} has {n} limbs ({', '.join(labels)})")
+    K = np.array(doc["k"], dtype=float)
+    limbs = doc.get("limbs", labels)
+    if not (isinstance(limbs, list) and all(isinstance(x, str) for x in limbs)):
+        raise RunError(f"{path}: 'limbs' must be a list of limb labels such as "
+                       f"{', '.join(labels)}, not {quote(limbs)}")
+    if limbs != labels:
+        raise RunError(f"{path}: 'k' is for the limbs {quote(', '.join(limbs), 80)}, "
                        f"but {m.robot} has {', '.join(labels)}")
+    sigma = doc.get("sigma")
     if sigma is None:
         sigma = controller.sigma_from_k(K, OMEGA, m.weight)
-    if not (math.isfinite(sigma) and sigma >= 0):
-        raise RunError(f"{path}: 'sigma' must be a number >= 0, not {sigma}")
-    return K, sigma, f"file {path.name}"
+    if isinstance(sigma, bool) or not isinstance(sigma, (int, float)) or sigma not in SIGMA:
+        raise RunError(f"{path}: 'sigma' is {quote(sigma)}; valid: {SIGMA}")
+    return K, float(sigma), f"file {path.name}"
 
 
-def initial_phases(spec: str, labels: tuple[str, ...], seed: int) -> np.ndarray:
+K_ENTRY = Range(-100.0, 100.0)  # a learned K is normalised to [-1, 1] (eq. 8); room for others
+SIGMA = Range(0.0, 1e4)  # feedback strength, eq. (3); the shipped robots learn about 1-10
+
+
+def _is_matrix(value, n: int) -> bool:
+    """``value`` is an ``n`` x ``n`` list of lists of numbers within :data:`K_ENTRY`."""
+    return isinstance(value, list) and len(value) == n and all(
+        isinstance(row, list) and len(row) == n and all(
+            not isinstance(x, bool) and isinstance(x, (int, float)) and x in K_ENTRY for x in row)
+        for row in value)
+
+
+def initial_phases(spec: str, labels: tuple[str, ...], seed: int,
+                   option: str = "--init") -> np.ndarray:
     """``zero``, ``random`` (seeded), a named gait (``trot``, ``tripod``, ``bipod``) or
     comma-separated phases in radians, one per limb in the paper's counter-clockwise order."""
     n = len(labels)
@@ -69,12 +88,11 @@ def initial_phases(spec: str, labels: tuple[str, ...], seed: int) -> np.ndarray:
     if spec in NAMED_GAITS:
         return fixed_offsets(spec, labels)
     try:
-        values = [float(x) for x in spec.split(",")]
+        values = numbers(spec, PHASE, option, n)
     except ValueError:
-        values = []
-    if len(values) != n:
-        raise RunError(f"--init '{spec}': expected zero, random, {', '.join(NAMED_GAITS)}, or {n} "
-                       f"comma-separated phases in radians for the limbs {', '.join(labels)}")
+        raise RunError(f"{option} {quote(spec)}: expected zero, random, {', '.join(NAMED_GAITS)}, or "
+                       f"{n} comma-separated phases in radians ({PHASE}) for the limbs "
+                       f"{', '.join(labels)}") from None
     return np.array(values)
 
 
@@ -86,16 +104,23 @@ def fixed_offsets(gait: str, labels: tuple[str, ...]) -> np.ndarray:
             raise RunError(f"the {gait} gait needs the limbs "
                            f"{', '.join(sorted(l for g in NAMED_GAITS[gait] for l in g))}; this robot "
                            f"has {', '.join(labels)}") from None
-    return initial_phases(gait, labels, 0)
+    return initial_phases(gait, labels, 0, "--fixed")
 
 
-def walk_document(record: WalkRecord, summary: WalkSummary, coefficient_label: str) -> dict:
+def walk_document(record: WalkRecord, summary: WalkSummary | None, coefficient_label: str,
+                  failure: str | None = None) -> dict:
+    """The walk's ``summary.json``: its status, and the gait and speed only when it walked;
+    when it failed, what happened and when instead."""
     return {
-        "format": "modkit-walk/1",
+        "format": "modkit-walk/2",
+        "status": "failed" if failure else "complete",
         "design": record.design,
         "coefficients": coefficient_label,
-        **summary.to_dict(),
-        "failure": record.failure,
+        **(summary.to_dict() if summary is not None and failure is None else {}),
+        "failure": None if failure is None else {
+            "reason": failure,
+            "time": record.failure_time if record.failure else
+            (summary.measured_from if summary is not None else None)},
         "limbs": list(record.limbs),
         "k": None if record.k is None else record.k.tolist(),
         "sigma": record.sigma,
@@ -107,14 +132,23 @@ def walk_document(record: WalkRecord, summary: WalkSummary, coefficient_label: s
     }
 
 
-def make_video(compiled: CompiledRobot, record: WalkRecord, folder: Path) -> tuple[Path | None, str]:
+def stopped_document(compiled: CompiledRobot, status: str, stage: str, exc: BaseException) -> dict:
+    """The ``summary.json`` of a run that did not come to its end: while ``stage``, ``exc``."""
+    return {"format": "modkit-walk/2", "status": status, "design": compiled.name,
+            "failure": {"reason": f"{status} while {stage}: "
+                        f"{quote(str(exc) or type(exc).__name__, 300)}", "time": None},
+            "versions": versions()}
+
+
+def make_video(compiled: CompiledRobot, record: WalkRecord,
+               folder: OutputFolder) -> tuple[Path | None, str]:
     from .video import NoVideo, render_walk
 
-    if record.qpos is None or not len(record.qpos):
+    if record.qpos is None or len(record.qpos) < 2:
         return None, "no frames were recorded"
     try:
         return render_walk(compiled, record.qpos, record.times[1] - record.times[0],
-                           folder / "walk.mp4"), ""
+                           folder.path_for("walk.mp4")), ""
     except NoVideo as exc:
         return None, str(exc)
 
@@ -144,27 +178,29 @@ def summary_rows(doc: dict) -> list[tuple[str, str]]:
         ("coefficients", doc["coefficients"]),
         ("sigma", f"{doc['sigma']:.3g}"),
         ("simulated / wall time", f"{doc['simulated_time']:.0f} s / {doc['wall_time']:.1f} s"),
-    ] + ([("stopped", doc["failure"])] if doc["failure"] else [])
+    ]
 
 
-def write_report(folder: Path, compiled: CompiledRobot, learning: LearningResult | None,
+def failure_text(doc: dict) -> str:
+    """What happened to a failed walk, and when."""
+    f = doc["failure"]
+    return f["reason"] if f["time"] is None else f"at {f['time']:.2f} s: {f['reason']}"
+
+
+def write_report(folder: OutputFolder, compiled: CompiledRobot, learning: LearningResult | None,
                  doc: dict, walk_figs: list[Path], learn_figs: list[Path], video: Path | None,
                  no_video_reason: str) -> Path:
     m = compiled.limb_map
     lines = [f"# modkit run: {m.robot}", "",
              f"{len(m.limbs)} limbs, {len(m.servos)} servos, {m.mass:.3f} kg. "
-             f"Design: `{compiled.robot.design.file}`.", "", "## What emerged", "",
-             "| | |", "|---|---|"]
-    lines += [f"| {k} | {v} |" for k, v in summary_rows(doc)]
-    s = doc["settings"]
-    lines += ["", "Convergence time: the earliest time after which every pairwise phase difference "
-              f"stays within {s['convergence_tolerance']:g} rad of its final value (circular mean "
-              f"over the last cycle) for the rest of the walk, at least "
-              f"{s['convergence_hold_cycles']} cycles. Speed and radius of curvature (least-squares "
-              "circle through the body's path averaged over each stride) are measured from "
-              "convergence on (or over the second half of the walk if it never converged); speed "
-              "is along the body's forward axis as it turns. Phases: each limb's phase minus the "
-              "first limb's, averaged over the last cycle.", ""]
+             f"Design: `{compiled.robot.design.file}`.", ""]
+    if doc["status"] == "failed":
+        lines += ["## The walk failed", "", failure_text(doc) + ".", "",
+                  f"Coefficients: {doc['coefficients']}; sigma {doc['sigma']:.3g}; "
+                  f"{doc['simulated_time']:.1f} s simulated. No gait or speed is given for a "
+                  "walk that failed.", ""]
+    else:
+        lines += _emerged(doc)
     if video is not None:
         lines += [f"Video: [{video.name}]({video.name})", ""]
     else:
@@ -191,6 +227,19 @@ def write_report(folder: Path, compiled: CompiledRobot, learning: LearningResult
     lines += ["## Parameters and versions", "", "```json",
               json.dumps({"settings": doc["settings"], "initial_phases": doc["initial_phases"],
                           "versions": doc["versions"]}, indent=1), "```", ""]
-    path = folder / "report.md"
-    path.write_text("\n".join(lines))
-    return path
+    return folder.write_text("report.md", "\n".join(lines))
+
+
+def _emerged(doc: dict) -> list[str]:
+    """The report's "What emerged": the summary table and what its numbers mean."""
+    s = doc["settings"]
+    return ["## What emerged", "", "| | |", "|---|---|",
+            *[f"| {k} | {v} |" for k, v in summary_rows(doc)],
+            "", "Convergence time: the earliest time after which every pairwise phase difference "
+            f"stays within {s['convergence_tolerance']:g} rad of its final value (circular mean "
+            f"over the last cycle) for the rest of the walk, at least "
+            f"{s['convergence_hold_cycles']} cycles. Speed and radius of curvature (least-squares "
+            "circle through the body's path averaged over each stride) are measured from "
+            "convergence on (or over the second half of the walk if it never converged); speed "
+            "is along the body's forward axis as it turns. Phases: each limb's phase minus the "
+            "first limb's, averaged over the last cycle.", ""]

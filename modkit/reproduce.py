@@ -20,7 +20,9 @@ from . import events as ev
 from .compiler import compile_design
 from .experiments import Case, case_document, run_cases
 from .learning import OMEGA, learn, versions
-from .pipeline import fixed_offsets
+from .outputs import OutputFolder
+from .pipeline import RunError, fixed_offsets
+from .schema import name_error, quote
 from .shipped import shipped_designs
 
 RANDOM_STARTS = 10
@@ -77,7 +79,7 @@ def _cases(name: str, compiled, learning, duration: float) -> list[Case]:
     return cases
 
 
-def _figures(learned: dict, folder: Path) -> dict:
+def _figures(learned: dict, folder: OutputFolder) -> dict:
     """The paper's figures for both robots into ``folder``: the quadruped's Jacobian (Fig. 3),
     the limb assignments (Fig. 4), K (Fig. 5, 6) and the gait diagrams (Fig. 7, 8) of the walks
     from phi = 0 with the learned K (walked again here, as in their cases, for the record)."""
@@ -85,19 +87,19 @@ def _figures(learned: dict, folder: Path) -> dict:
     from .walk_figures import gait_diagram
     from .walking import WalkSettings, summarize, walk
 
-    folder.mkdir(parents=True, exist_ok=True)
     out = {}
+    at = lambda name: folder.path_for(f"{FIGURES}/{name}")
     for name, duration, k_fig, gait_fig in (("quadruped", QUAD_S, "fig5", "fig7"),
                                             ("hexapod", HEX_S, "fig6", "fig8")):
         lr = learned[name]
         if name == "quadruped":
-            out[f"{name} jacobian"] = lf.jacobian(lr, folder / f"{name}_fig3_jacobian.png")
-        out[f"{name} assignment"] = lf.limb_assignment(lr, folder / f"{name}_fig4_limb_assignment.png")
-        out[f"{name} k"] = lf.tegotae_matrix(lr, folder / f"{name}_{k_fig}_tegotae.png")
+            out[f"{name} jacobian"] = lf.jacobian(lr, at(f"{name}_fig3_jacobian.png"))
+        out[f"{name} assignment"] = lf.limb_assignment(lr, at(f"{name}_fig4_limb_assignment.png"))
+        out[f"{name} k"] = lf.tegotae_matrix(lr, at(f"{name}_{k_fig}_tegotae.png"))
         compiled = compile_design(shipped_designs()[name])
         record = walk(compiled, lr.k, lr.sigma, np.zeros(len(lr.limbs)), WalkSettings(duration=duration))
         out[f"{name} gait"] = gait_diagram(record, summarize(record),
-                                           folder / f"{name}_{gait_fig}_gait_diagram.png")
+                                           at(f"{name}_{gait_fig}_gait_diagram.png"))
     return out
 
 
@@ -119,7 +121,14 @@ def _m(r):
     return f"{r:.0f} m (straight)" if r > 100 else f"{r:.1f} m"
 
 
-def reproduce(path: Path, workers: int | None = None, progress: bool = False) -> Path:
+def reproduce(path: Path, workers: int | None = None, progress: bool = False,
+              force: bool = False) -> Path:
+    """The report at ``path``, its raw results beside it (``.json``) and its figures in
+    ``figures/`` beside it: the folder is a :class:`~modkit.outputs.OutputFolder`."""
+    why = name_error(path.stem, "the report's name")
+    if path.suffix != ".md" or why:
+        raise RunError(f"{quote(str(path))}: the report must be a .md file; {why or ''}".rstrip("; "))
+    OutputFolder.check(path.parent, force=force)  # before minutes of walking, not after
     start = time.perf_counter()
     results, learned = {}, {}
     cases = []
@@ -131,15 +140,13 @@ def reproduce(path: Path, workers: int | None = None, progress: bool = False) ->
     outcomes = run_cases(cases, workers)
     for o in outcomes:
         results[o.case.name] = o.result
-    figures = _figures(learned, path.parent / FIGURES)
-    wall = time.perf_counter() - start
-    text = _report(results, learned, cases, wall, workers, figures)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(text)
-    raw = path.with_suffix(".json")
-    raw.write_text(json.dumps({"cases": [{"case": case_document(c), **results[c.name]} for c in cases],
-                               "versions": versions(), "wall_time": wall}, indent=1, default=float))
-    return path
+    with OutputFolder.claim(path.parent, "reproduce", force=force) as folder:
+        figures = _figures(learned, folder)
+        wall = time.perf_counter() - start
+        raw = {"cases": [{"case": case_document(c), **results[c.name]} for c in cases],
+               "versions": versions(), "wall_time": wall}
+        folder.write_text(f"{path.stem}.json", json.dumps(raw, indent=1, default=float))
+        return folder.write_text(path.name, _report(results, learned, cases, wall, workers, figures))
 
 
 def _assignment_note(lr) -> str:

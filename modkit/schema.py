@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import difflib
 import math
+import re
+from dataclasses import dataclass
 from typing import Any, Iterable
 
 from .errors import Problem
@@ -27,13 +29,83 @@ TYPE_NAMES = {
 }
 
 
+NAME = re.compile(r"[A-Za-z][A-Za-z0-9_-]{0,63}")
+NAME_RULE = ("a name of letters, digits, '_' and '-', starting with a letter, at most 64 "
+             "characters")
+EXCERPT = 40  # characters of a user's string quoted in a message
+
+
+def quote(value: Any, limit: int = EXCERPT) -> str:
+    """``value`` as a message quotes it: its repr, shortened to ``limit`` characters."""
+    text = repr(value) if not isinstance(value, (int, float)) or isinstance(value, bool) \
+        else _number_text(value)
+    if len(text) <= limit:
+        return text
+    size = f" ({len(value)} characters)" if isinstance(value, str) else ""
+    return text[: limit - 3] + "..." + size
+
+
+def excerpt(text: Any, limit: int = EXCERPT) -> str:
+    """``text`` shortened to ``limit`` characters for a message, unquoted unless it holds
+    characters that cannot be printed on one line."""
+    text = str(text)
+    if not text.isprintable():
+        text = repr(text)[1:-1]
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def _number_text(value: int | float) -> str:
+    if isinstance(value, int) and abs(value) > 10 ** 15:
+        return f"an integer of {len(str(abs(value)))} digits"
+    return repr(value)
+
+
+def name_error(value: Any, what: str) -> str | None:
+    """Why ``value`` is not a valid name (see :data:`NAME`), or None."""
+    if isinstance(value, str) and NAME.fullmatch(value):
+        return None
+    return f"{what} {quote(value)} is not {NAME_RULE}"
+
+
 def did_you_mean(word: str, choices: Iterable[str]) -> str:
-    close = difflib.get_close_matches(str(word), list(choices), n=1)
+    if len(str(word)) > 100:
+        return ""
+    close = difflib.get_close_matches(str(word), [str(c) for c in choices], n=1)
     return f" (did you mean '{close[0]}'?)" if close else ""
 
 
+@dataclass(frozen=True)
+class Range:
+    """The valid values of a physical number: ``low`` (<, or <= when ``closed_low``) value <= ``high``."""
+
+    low: float
+    high: float
+    unit: str = ""
+    closed_low: bool = True
+
+    def __contains__(self, value: float) -> bool:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            return False
+        above = value >= self.low if self.closed_low else value > self.low
+        return above and value <= self.high  # NaN compares false: out of every range
+
+    def __str__(self) -> str:
+        unit = f" {self.unit}" if self.unit else ""
+        return f"{self.low:g} {'<=' if self.closed_low else '<'} x <= {self.high:g}{unit}"
+
+
+MAX_CHOICES = 30  # valid choices listed in a message
+
+
 def choices_text(choices: Iterable[str]) -> str:
-    return ", ".join(sorted(choices)) if choices else "(none)"
+    """The valid choices, sorted, for a message: at most MAX_CHOICES of them."""
+    choices = list(choices)
+    numbers = all(isinstance(c, (int, float)) for c in choices)
+    names = [str(c) for c in sorted(choices)] if numbers else sorted(str(c) for c in choices)
+    if not names:
+        return "(none)"
+    more = f" and {len(names) - MAX_CHOICES} more" if len(names) > MAX_CHOICES else ""
+    return ", ".join(names[:MAX_CHOICES]) + more
 
 
 class Reader:
@@ -52,17 +124,31 @@ class Reader:
         ok = {
             "str": lambda v: isinstance(v, str),
             "number": lambda v: isinstance(v, (int, float)) and not isinstance(v, bool)
-            and math.isfinite(v),
+            and abs(v) < 1e300 and math.isfinite(v),
             "int": lambda v: isinstance(v, int) and not isinstance(v, bool),
             "bool": lambda v: isinstance(v, bool),
             "vec3": lambda v: isinstance(v, list) and len(v) == 3 and all(
-                isinstance(x, (int, float)) and not isinstance(x, bool) for x in v),
+                isinstance(x, (int, float)) and not isinstance(x, bool) and abs(x) < 1e300
+                and math.isfinite(x) for x in v),
             "list": lambda v: isinstance(v, list),
             "mapping": lambda v: isinstance(v, dict),
         }[kind](value)
         if not ok:
-            self.problem("wrong-type", f"{what} must be {TYPE_NAMES[kind]}, not {value!r}", path)
+            self.problem("wrong-type", f"{what} must be {TYPE_NAMES[kind]}, not {quote(value)}", path)
         return ok
+
+    def check_range(self, value: float, valid: Range, path: tuple, what: str) -> bool:
+        if value in valid:
+            return True
+        self.problem("out-of-range", f"{what} is {quote(value)}; valid: {valid}", path,
+                     valid=(str(valid),))
+        return False
+
+    def check_name(self, value: Any, path: tuple, what: str, at_key: bool = False) -> bool:
+        why = name_error(value, what)
+        if why:
+            self.problem("bad-name", why, path, subject=quote(value), at_key=at_key)
+        return why is None
 
     def field(self, mapping: dict, path: tuple, key: str, kind: str, *, default: Any = _MISSING,
               what: str | None = None, choices: Iterable[str] | None = None) -> Any:
@@ -78,8 +164,8 @@ class Reader:
             return None
         if choices is not None and value not in choices:
             self.problem("invalid-choice",
-                         f"{what} is '{value}'{did_you_mean(value, choices)}; valid: "
-                         f"{choices_text(choices)}", path + (key,), subject=str(value),
+                         f"{what} is {quote(value)}{did_you_mean(value, choices)}; valid: "
+                         f"{choices_text(choices)}", path + (key,), subject=quote(value),
                          valid=tuple(sorted(choices)))
             return None
         return value
@@ -89,6 +175,6 @@ class Reader:
         for key in mapping:
             if key not in allowed:
                 self.problem("unknown-field",
-                             f"{what} has no field '{key}'{did_you_mean(key, allowed)}; valid: "
-                             f"{choices_text(allowed)}", path + (key,), subject=str(key),
+                             f"{what} has no field {quote(key)}{did_you_mean(key, allowed)}; valid: "
+                             f"{choices_text(allowed)}", path + (key,), subject=quote(key),
                              valid=tuple(sorted(allowed)), at_key=True)

@@ -12,6 +12,7 @@ import mujoco
 import numpy as np
 
 from .compiler import CompiledRobot
+from .outputs import atomic_path
 
 FPS = 25
 
@@ -35,15 +36,15 @@ def render_walk(compiled: CompiledRobot, qpos: np.ndarray, control_dt: float, pa
                       "MUJOCO_GL=osmesa (Debian libosmesa6)") from None
     every = max(1, round(1.0 / (fps * control_dt)))
     try:
-        with imageio.get_writer(path, fps=fps, codec="libx264", quality=7, macro_block_size=8,
-                                ffmpeg_log_level="error") as writer:
+        with atomic_path(path) as tmp, imageio.get_writer(
+                tmp, fps=fps, codec="libx264", quality=7, macro_block_size=8,
+                ffmpeg_log_level="error") as writer:
             for q in qpos[::every]:
                 data.qpos[:] = q
                 mujoco.mj_forward(model, data)
                 renderer.update_scene(data, camera="track")
                 writer.append_data(renderer.render())
     except (OSError, RuntimeError, ValueError) as exc:  # the encoder failed: no half a video
-        path.unlink(missing_ok=True)
         raise NoVideo(f"the video encoder failed ({type(exc).__name__}: {exc})") from None
     finally:
         renderer.close()

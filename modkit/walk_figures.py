@@ -88,13 +88,13 @@ def forces_plot(record, path: Path) -> Path:
     return _save(fig, path)
 
 
-def walk_figures(record, summary, folder: Path, prefix: str = "walk") -> list[Path]:
-    folder.mkdir(parents=True, exist_ok=True)
+def walk_figures(record, summary, folder, prefix: str = "walk") -> list[Path]:
+    """The walk's figures into ``folder`` (a :class:`modkit.outputs.OutputFolder`)."""
     return [
-        phase_plot(record, summary, folder / f"{prefix}_phases.png"),
-        gait_diagram(record, summary, folder / f"{prefix}_gait_diagram.png"),
-        path_plot(record, summary, folder / f"{prefix}_path.png"),
-        forces_plot(record, folder / f"{prefix}_forces.png"),
+        phase_plot(record, summary, folder.path_for(f"{prefix}_phases.png")),
+        gait_diagram(record, summary, folder.path_for(f"{prefix}_gait_diagram.png")),
+        path_plot(record, summary, folder.path_for(f"{prefix}_path.png")),
+        forces_plot(record, folder.path_for(f"{prefix}_forces.png")),
     ]
 
 

@@ -54,10 +54,12 @@ class WalkRecord:
     heading: np.ndarray  # (T,) yaw, rad
     forward: np.ndarray
     settings: WalkSettings
-    failure: str | None = None
+    failure: str | None = None  # why the simulation stopped early
     wall_time: float = 0.0
     qpos: np.ndarray | None = field(default=None, repr=False)  # for the video
     events: tuple = ()
+    tilt: np.ndarray | None = None  # (T,) the body's tilt from upright, rad (ground truth)
+    failure_time: float | None = None  # s, when the simulation stopped early
 
     @property
     def cycle(self) -> float:
@@ -122,10 +124,10 @@ def walk(compiled: CompiledRobot, k: np.ndarray | None, sigma: float, initial_ph
                              compiled.limb_map)
     schedule.validate()
     ticks = round(settings.duration / config.dt)
-    times, phases, forces, body, heading, qpos = [], [], [], [], [], []
+    times, phases, forces, body, heading, tilt, qpos = [], [], [], [], [], [], []
     frame = sim.reset()
     bar = Progress(ticks, "walking", progress)
-    failure = None
+    failure = failure_time = None
     try:
         for tick in range(ticks):
             targets = schedule.act(walker.step(schedule.sense(frame)), frame.time)
@@ -136,13 +138,14 @@ def walk(compiled: CompiledRobot, k: np.ndarray | None, sigma: float, initial_ph
             body.append(sim.body_position)
             R = sim.body_rotation
             heading.append(math.atan2(R[1, 0], R[0, 0]))
+            tilt.append(math.acos(max(-1.0, min(1.0, R[2, 2]))))
             if keep_qpos:
                 qpos.append(sim.data.qpos.copy())
             if tick % 50 == 0:
                 bar.update(tick)
         bar.update(ticks)
     except SimulationError as exc:
-        failure = str(exc)
+        failure, failure_time = str(exc), exc.time
     return WalkRecord(compiled.name, mode, tuple(l.label for l in compiled.limb_map.limbs),
                       None if k is None else np.asarray(k), sigma,
                       np.asarray(initial_phases if fixed_offsets is None else fixed_offsets, dtype=float),
@@ -150,7 +153,7 @@ def walk(compiled: CompiledRobot, k: np.ndarray | None, sigma: float, initial_ph
                       np.array(body).reshape(-1, 3), np.array(heading),
                       np.array(compiled.limb_map.forward), settings, failure,
                       time.perf_counter() - start, np.array(qpos) if keep_qpos else None,
-                      tuple(events))
+                      tuple(events), np.array(tilt), failure_time)
 
 
 def summarize(record: WalkRecord, start: float | None = None, end: float | None = None,
@@ -204,6 +207,25 @@ def summarize(record: WalkRecord, start: float | None = None, end: float | None 
                        float(np.linalg.norm(body[-1, :2] - body[0, :2])),
                        dict(zip(names, map(float, duty))), float(since),
                        dict(zip(names, map(float, final))))
+
+
+UPRIGHT_TILT = math.radians(30)  # estimate: a body leaning further, on average, is not upright
+LIFTED_DUTY = 0.99  # a foot in stance for more of the time than this never lifted
+
+
+def walk_failure(record: WalkRecord, summary: WalkSummary) -> str | None:
+    """Why a walk that ran to its end did not walk, judged where its speed is measured (from
+    convergence on): no foot left the ground, or the body leaned over; else None."""
+    if summary.duty_factors and min(summary.duty_factors.values()) >= LIFTED_DUTY:
+        return (f"no foot lifted off the ground after {summary.measured_from:.1f} s (every limb in "
+                f"stance at least {100 * LIFTED_DUTY:.0f} % of the time)")
+    if record.tilt is not None and len(record.tilt) == len(record.times):
+        lean = float(np.mean(record.tilt[record.times >= summary.measured_from]))
+        if lean > UPRIGHT_TILT:
+            return (f"the body leaned {math.degrees(lean):.0f} degrees on average after "
+                    f"{summary.measured_from:.1f} s: it is not upright (at most "
+                    f"{math.degrees(UPRIGHT_TILT):.0f} degrees)")
+    return None
 
 
 def _stride_samples(t: np.ndarray, phi: np.ndarray) -> int:

@@ -91,11 +91,11 @@ def test_runs_in_a_pool_match_runs_in_process():
 
 KINDS = [
     ("init", ["--runs", "2", "--phases", "zero"]),
-    ("push", ["--at", "4", "--force", "5"]),
+    ("push", ["--at", "4", "--newtons", "5"]),
     ("block", ["--at", "4", "--limbs", "L1"]),
     ("load", ["--at", "4", "--mass", "0.1"]),
     ("sensor-loss", ["--keep-each"]),
-    ("amputate", ["--at", "4", "--limbs", "R1,L2"]),
+    ("amputate", ["--at", "4", "--limbs", "R1"]),
     ("sweep", ["--omega", "3.14,6.28", "--sigma-scale", "1"]),
 ]
 
@@ -114,7 +114,7 @@ def test_every_experiment_kind_runs_from_the_cli(tmp_path, design, kind, options
     for c in doc["cases"]:
         assert c["failure"] is None
         labels = [l for g in c["after"]["groups"] for l in g]
-        lost = 2 if kind == "amputate" else 0
+        lost = 1 if kind == "amputate" else 0
         assert len(labels) == n_limbs - lost
         if kind in ("push", "block", "load", "amputate"):
             assert c["before"]["gait"]

@@ -3,6 +3,7 @@ and that their consumers accept; compiled, the robot stands."""
 
 from __future__ import annotations
 
+import json
 import os
 import shutil
 import subprocess
@@ -25,9 +26,15 @@ def test_outputs_are_written_together(outputs):
     c, paths = outputs
     folder = paths["mjcf"].parent
     assert sorted(p.name for p in folder.iterdir()) == sorted(
-        [f"{c.name}.xml", f"{c.name}.urdf", "maps.json", "meshes"])
+        [f"{c.name}.xml", f"{c.name}.urdf", "maps.json", "meshes", "modkit-manifest.json"])
     meshes = {p.stem for p in paths["meshes"].iterdir()}
     assert meshes == {b.mesh_name for b in c.robot.bodies + c.robot.connectors}
+    manifest = json.loads((folder / "modkit-manifest.json").read_text())
+    written = sorted(str(p.relative_to(folder)) for p in folder.rglob("*")
+                     if p.is_file() and p.name != "modkit-manifest.json")
+    assert manifest["status"] == "complete" and manifest["kind"] == "compile"
+    assert sorted(e["path"] for e in manifest["files"]) == written
+    assert all(e["bytes"] == (folder / e["path"]).stat().st_size for e in manifest["files"])
     assert not [p for p in folder.parent.iterdir() if p.name.startswith(".")]
 
 

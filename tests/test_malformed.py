@@ -44,7 +44,9 @@ CASES = [
      .replace("  foot: foot\n", "  foot: foot\n  extra: hub\n"),
      "port-used-twice", "20:5", ["ankle.px is used twice", "first at", "19:5"]),
     ("turn not a multiple of 90", LEG.replace("to: knee.left, turn: 90", "to: knee.left, turn: 45"),
-     "bad-turn", "14:5", ["turn 45", "multiple of 90", "0, 90, 180, 270"]),
+     "bad-turn", "14:5", ["turn 45 of hip.horn - knee.left", "connector's steps", "0, 90, 180, 270"]),
+    *[(f"turn {t}", LEG.replace("to: knee.left, turn: 90", f"to: knee.left, turn: {t}"),
+       "bad-turn", "14:5", [f"turn {t} of", "0, 90, 180, 270"]) for t in (-90, 360, 450, 720)],
     ("part not connected", LEG.replace("  foot: foot\n", "  foot: foot\n  stray: beam_40\n"),
      "disconnected", "12:10", ["'stray' is not connected to the root 'body'"]),
     ("closed loop", LEG.replace("  foot: foot\n", "  foot: foot\n  bar: beam_80\n")
@@ -63,7 +65,7 @@ CASES = [
     ("duplicate key", LEG.replace("  knee: ax12a\n", "  knee: ax12a\n  knee: ax12a\n"),
      "duplicate-key", "7:3", ["key 'knee' appears twice"]),
     ("root not a part", LEG.replace("root: body", "root: spine"),
-     "unknown-root", "2:7", ["root 'spine' is not one of the parts", "body, hip"]),
+     "unknown-root", "2:7", ["root 'spine' is not one of the parts", "ankle, body, cell"]),
     ("override of a missing servo", LEG + "servos:\n  elbow: {role: lift}\n",
      "unknown-servo", "21:3", ["names 'elbow'", "not a servo", "valid servos: hip, knee"]),
     ("bad role", LEG + "servos:\n  hip: {role: lifter}\n",
@@ -132,4 +134,4 @@ def test_compile_of_a_bad_design_writes_nothing(tmp_path, capsys):
 
 def test_missing_file_is_one_message(tmp_path, capsys):
     assert main(["validate", str(tmp_path / "nope.yaml")]) == 1
-    assert "cannot read design" in capsys.readouterr().err
+    assert "cannot read a design: No such file" in capsys.readouterr().err
