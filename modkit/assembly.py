@@ -22,10 +22,11 @@ import numpy as np
 from . import geometry as geo
 from .catalogue import Catalogue, PartBody, PartKind, PartType
 from .design import MAX_PARTS, TURNS, Connection, Design
-from .errors import Problem, SourceLocation, raise_if_errors
+from .errors import Problem, Severity, SourceLocation, raise_if_errors
 from .schema import NAME_RULE, choices_text, did_you_mean, name_error, quote
 
 GROUND_TOLERANCE = 1e-4  # m: how far below the lowest foot another part may reach
+FOOT_GAP = 2e-3  # m: a foot higher than this above the floor at the neutral pose is reported
 
 
 @dataclass(frozen=True, eq=False)
@@ -381,6 +382,15 @@ def assemble(design: Design, catalogue: Catalogue) -> Robot:
                                     "the lowest foot at the neutral pose: the robot would not "
                                     "stand on its feet", locations[n], subject=n))
     raise_if_errors(problems)
+    warnings = []
+    for f in feet:
+        gap = min(s.lowest_point(T) for s, T in shapes_of(f))
+        if gap > FOOT_GAP:
+            warnings.append(Problem("foot-off-floor", f"foot '{f}' is {gap * 1000:.1f} mm above the "
+                                    "floor at the neutral pose (all joints 0), where the lowest "
+                                    f"foot stands; above {FOOT_GAP * 1000:g} mm it carries no "
+                                    "weight until the robot tips towards it", locations[f],
+                                    subject=f, severity=Severity.WARNING))
 
     links = tuple(Link(link_name[k], link_world[k],
                        None if k == root_key else link_name[k]) for k in order)
@@ -400,5 +410,6 @@ def assemble(design: Design, catalogue: Catalogue) -> Robot:
                                      geo.invert(by_key_world[ln]) @ T, c.location))
     robot = Robot(design, catalogue, links, tuple(joints), tuple(bodies), tuple(connectors), feet,
                   tuple(n for n, t in types.items() if t.kind is PartKind.LOAD_CELL),
-                  tuple(n for n, t in types.items() if t.kind is PartKind.SERVO), design.root)
+                  tuple(n for n, t in types.items() if t.kind is PartKind.SERVO), design.root,
+                  tuple(warnings))
     return robot

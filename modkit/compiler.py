@@ -91,7 +91,7 @@ def compile_design(design: Design | str | Path, catalogue: Catalogue | None = No
     catalogue = catalogue or load_catalogue()
     robot = assemble(design, catalogue)
     limb_map, problems = derive_limb_map(robot)
-    problems += find_overlaps(robot)
+    problems = list(robot.warnings) + problems + find_overlaps(robot)
     raise_if_errors(problems)
     meshes = robot_meshes(robot)
     spec = build_spec(robot, meshes)

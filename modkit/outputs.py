@@ -165,8 +165,10 @@ class _Inspection:
         manifest = _read_manifest(folder)
         entries = manifest[1] if manifest else ()
         foreign, temps = _scan(folder, {e.path for e in entries})
-        if not manifest:  # leftovers of a modkit that was stopped hard count only in its folders
-            foreign, temps = foreign + temps, []
+        if not manifest:  # leftovers of a modkit that was stopped hard count only in its folders,
+            # and a manifest modkit cannot read is not its own
+            unreadable = [MANIFEST] if (folder / MANIFEST).exists() or (folder / MANIFEST).is_symlink() else []
+            foreign, temps = foreign + temps + unreadable, []
         present = [e for e in entries if (folder / e.path).exists() or (folder / e.path).is_symlink()]
         changed = [e.path for e in present if not _is_ours(folder, e)]
         if changed:

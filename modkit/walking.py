@@ -214,11 +214,14 @@ LIFTED_DUTY = 0.99  # a foot in stance for more of the time than this never lift
 
 
 def walk_failure(record: WalkRecord, summary: WalkSummary) -> str | None:
-    """Why a walk that ran to its end did not walk, judged where its speed is measured (from
-    convergence on): no foot left the ground, or the body leaned over; else None."""
-    if summary.duty_factors and min(summary.duty_factors.values()) >= LIFTED_DUTY:
-        return (f"no foot lifted off the ground after {summary.measured_from:.1f} s (every limb in "
-                f"stance at least {100 * LIFTED_DUTY:.0f} % of the time)")
+    """Why a walk that ran to its end did not walk: no foot left the ground after the first
+    cycle (judged on walks of two cycles or more), or the body leaned over where the speed is
+    measured (from convergence on); else None."""
+    settled = record.times > record.cycle
+    duty = controller.duty_factors(record.normal_forces[settled], stance_threshold(record.normal_forces))
+    if record.times[-1] >= 2 * record.cycle and float(np.min(duty)) >= LIFTED_DUTY:
+        return (f"no foot lifted off the ground after {record.times[settled][0]:.1f} s (every limb "
+                f"in stance at least {100 * LIFTED_DUTY:.0f} % of the time)")
     if record.tilt is not None and len(record.tilt) == len(record.times):
         lean = float(np.mean(record.tilt[record.times >= summary.measured_from]))
         if lean > UPRIGHT_TILT:

@@ -1,0 +1,244 @@
+"""Output folders: nothing modkit writes leaves the folder, no file of the user's is deleted, a
+reused folder holds only the new run's files, and a run stopped at any point says so."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from modkit import outputs
+from modkit.cli import main
+from modkit.outputs import MANIFEST, OutputFolder, OutputRefused, Status
+
+REPO = Path(__file__).resolve().parent.parent
+QUICK_WALK = ["--coefficients", "simple", "--duration", "2", "--no-video", "-q"]
+# every command that writes, with the options that make it quick; "learn" and "run" twitch
+WRITERS = {
+    "compile": ["compile", "quadruped"],
+    "learn": ["learn", "quadruped", "--cycles", "1", "--no-figures", "-q"],
+    "walk": ["walk", "quadruped", *QUICK_WALK],
+    "run": ["run", "quadruped", "--duration", "2", "--no-video", "-q"],
+    "experiment": ["experiment", "load", "quadruped", "--coefficients", "simple", "--duration", "3",
+                   "--at", "1", "--workers", "1", "-q"],
+}
+
+
+def snapshot(root: Path) -> dict[str, bytes]:
+    return {str(p.relative_to(root)): p.read_bytes() for p in root.rglob("*") if p.is_file()}
+
+
+def manifest(folder: Path) -> dict:
+    return json.loads((folder / MANIFEST).read_text())
+
+
+def listed(folder: Path) -> set[str]:
+    return {e["path"] for e in manifest(folder)["files"]}
+
+
+def files_in(folder: Path) -> set[str]:
+    return {str(p.relative_to(folder)) for p in folder.rglob("*") if p.is_file()} - {MANIFEST}
+
+
+@pytest.mark.parametrize("command", WRITERS)
+def test_a_users_file_in_the_output_folder_survives(tmp_path, command, capsys):
+    out = tmp_path / "out"
+    (out / "sub").mkdir(parents=True)
+    (out / "notes.txt").write_text("mine")
+    (out / "sub" / "data.csv").write_text("1,2")
+    before = snapshot(tmp_path)
+    assert main([*WRITERS[command], "-o", str(out)]) == 1
+    err = capsys.readouterr().err
+    assert "not a folder modkit made" in err and "notes.txt" in err and "--force" in err
+    assert snapshot(tmp_path) == before, "a refused command changed something"
+    assert main([*WRITERS[command], "-o", str(out), "--force"]) == 0
+    assert (out / "notes.txt").read_text() == "mine" and (out / "sub" / "data.csv").read_text() == "1,2"
+    assert manifest(out)["status"] == "complete" and "notes.txt" not in listed(out)
+    assert files_in(out) == listed(out) | {"notes.txt", "sub/data.csv"}
+    # run again over its own output, with the user's files still there: kept again
+    assert main([*WRITERS[command], "-o", str(out), "--force"]) == 0
+    assert (out / "notes.txt").read_text() == "mine" and (out / "sub" / "data.csv").read_text() == "1,2"
+
+
+@pytest.mark.parametrize("command", ["compile", "walk"])
+def test_a_users_file_inside_modkits_folder_blocks_reuse_and_survives_force(tmp_path, command, capsys):
+    out = tmp_path / "out"
+    assert main([*WRITERS[command], "-o", str(out)]) == 0
+    place = out / ("meshes" if command == "compile" else "")
+    (place / "mine.txt").write_text("mine")
+    assert main([*WRITERS[command], "-o", str(out)]) == 1
+    assert "a folder modkit made, holding files modkit did not write" in capsys.readouterr().err
+    assert main([*WRITERS[command], "-o", str(out), "--force"]) == 0
+    assert (place / "mine.txt").read_text() == "mine"
+
+
+def test_a_file_modkit_wrote_and_the_user_changed_is_never_replaced(tmp_path, capsys):
+    out = tmp_path / "out"
+    assert main([*WRITERS["walk"], "-o", str(out)]) == 0
+    (out / "report.md").write_text("my notes on this run")
+    for extra in ([], ["--force"]):
+        assert main([*WRITERS["walk"], "-o", str(out), *extra]) == 1
+        assert "were changed since: report.md" in capsys.readouterr().err
+        assert (out / "report.md").read_text() == "my notes on this run"
+
+
+def test_a_folder_with_any_maps_json_is_not_taken_for_modkits(tmp_path, capsys):
+    """It used to be replaced whole, deleting the user's other files."""
+    out = tmp_path / "build"
+    out.mkdir()
+    (out / "maps.json").write_text("{}")
+    (out / "thesis.tex").write_text("mine")
+    assert main(["compile", "quadruped", "-o", str(out)]) == 1
+    assert sorted(p.name for p in out.iterdir()) == ["maps.json", "thesis.tex"]
+    assert "not a folder modkit made" in capsys.readouterr().err
+
+
+def test_a_users_dot_old_folder_beside_the_output_survives(tmp_path):
+    out = tmp_path / "build"
+    old = tmp_path / ".build.old"
+    old.mkdir()
+    (old / "keep.txt").write_text("mine")
+    assert main(["compile", "quadruped", "-o", str(out)]) == 0
+    assert main(["compile", "quadruped", "-o", str(out)]) == 0  # replacing its own output
+    assert (old / "keep.txt").read_text() == "mine"
+    assert sorted(p.name for p in tmp_path.iterdir()) == [".build.old", "build"]
+
+
+def test_a_reused_run_folder_holds_only_the_new_runs_files(tmp_path):
+    out = tmp_path / "run"
+    assert main([*WRITERS["walk"], "-o", str(out)]) == 0
+    walked = listed(out)
+    assert {"summary.json", "report.md", "walk_gait_diagram.png"} <= walked
+    assert main([*WRITERS["learn"], "-o", str(out)]) == 0
+    assert files_in(out) == listed(out) and "learning.json" in listed(out)
+    assert not (walked - listed(out)) & files_in(out), "an earlier run's file stayed"
+    assert manifest(out)["kind"] == "learn"
+
+
+def test_the_manifest_lists_every_file_with_its_hash_and_the_summary_comes_last(tmp_path):
+    out = tmp_path / "run"
+    assert main([*WRITERS["run"], "-o", str(out)]) == 0
+    doc = manifest(out)
+    assert doc["status"] == "complete" and doc["kind"] == "run"
+    order = [e["path"] for e in doc["files"]]
+    assert order[-2:] == ["summary.json", "report.md"]
+    assert {"model/quadruped.xml", "model/maps.json", "learning.json"} <= set(order)
+    for e in doc["files"]:
+        assert (out / e["path"]).stat().st_size == e["bytes"] and len(e["sha256"]) == 64
+    assert json.loads((out / "summary.json").read_text())["status"] == "complete"
+
+
+def test_output_names_never_leave_the_folder(tmp_path):
+    folder = OutputFolder.claim(tmp_path / "out", "test")
+    for bad in ("../x", "/etc/x", "a/../../x", "", ".", "a//b", "x\0y", ".modkit-tmp-1", "a" * 200):
+        with pytest.raises(ValueError, match="not a relative path of plain names"):
+            folder.path_for(bad)
+    (tmp_path / "elsewhere").mkdir()
+    os.symlink(tmp_path / "elsewhere", tmp_path / "out" / "link")
+    with pytest.raises(OutputRefused):
+        folder.path_for("link/x.txt")
+    folder.finish()
+    assert list((tmp_path / "elsewhere").iterdir()) == []
+
+
+def test_a_manifest_from_a_stranger_cannot_delete_outside_the_folder(tmp_path):
+    victim = tmp_path / "victim.txt"
+    victim.write_text("mine")
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / MANIFEST).write_text(json.dumps({"format": "modkit-manifest/1", "kind": "run",
+                                            "files": [{"path": "../victim.txt"}]}))
+    with pytest.raises(OutputRefused, match="not a folder modkit made"):
+        OutputFolder.claim(out, "test")  # an invalid manifest: the folder is not modkit's
+    assert victim.read_text() == "mine"
+
+
+def test_a_failed_compile_write_leaves_nothing(tmp_path, monkeypatch):
+    """Stopped while writing (here: the third file), a compile removes what it wrote; SIGTERM
+    and Ctrl-C arrive as KeyboardInterrupt and end the same way, with their exit codes."""
+    from modkit.cli import Interrupted
+
+    real = OutputFolder.write_bytes
+    calls = []
+
+    def stopping(self, rel, data):
+        calls.append(rel)
+        if len(calls) == 3:
+            raise Interrupted(signal.SIGTERM)
+        return real(self, rel, data)
+
+    monkeypatch.setattr(OutputFolder, "write_bytes", stopping)
+    assert main(["compile", "quadruped", "-o", str(tmp_path / "out")]) == 143
+    assert list(tmp_path.iterdir()) == []
+
+
+def _start(tmp_path: Path, args: list[str]) -> tuple[subprocess.Popen, Path]:
+    out = tmp_path / "run"
+    env = {**os.environ, "PYTHONPATH": str(REPO)}
+    proc = subprocess.Popen([sys.executable, "-m", "modkit", *args, "-o", str(out)], env=env,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 60
+    while not (out / MANIFEST).exists() and time.monotonic() < deadline and proc.poll() is None:
+        time.sleep(0.05)
+    time.sleep(1.0)  # into the walk
+    return proc, out
+
+
+@pytest.mark.parametrize("signum,code", [(signal.SIGTERM, 143), (signal.SIGINT, 130)])
+def test_a_walk_stopped_by_a_signal_says_so_and_leaves_no_temporary_files(tmp_path, signum, code):
+    proc, out = _start(tmp_path, ["walk", "quadruped", "--coefficients", "simple", "--duration",
+                                  "600", "--no-video", "-q"])
+    assert proc.poll() is None, proc.communicate()
+    proc.send_signal(signum)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == code, err
+    assert "Traceback" not in err and "interrupted" in err
+    assert manifest(out)["status"] == "interrupted"
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "interrupted" and "while walking" in summary["failure"]["reason"]
+    assert not [p for p in tmp_path.rglob("*") if p.name.startswith(outputs.TMP_PREFIX)]
+
+
+def test_a_walk_whose_robot_falls_exits_1_and_reports_the_fall_not_a_gait(tmp_path, monkeypatch, capsys):
+    import functools
+
+    from modkit import runtime, walking
+
+    # any tilt counts as a fall
+    monkeypatch.setattr(walking, "RuntimeSettings", functools.partial(runtime.RuntimeSettings,
+                                                                      fall_tilt=1e-4))
+    out = tmp_path / "run"
+    assert main([*WRITERS["walk"], "-o", str(out)]) == 1
+    err = capsys.readouterr().err
+    assert "the walk failed" in err and "fell over" in err
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "failed" and "fell over" in summary["failure"]["reason"]
+    assert summary["failure"]["time"] < 2.0 and "gait" not in summary and "speed" not in summary
+    report = (out / "report.md").read_text()
+    assert "## The walk failed" in report and "What emerged" not in report
+    assert manifest(out)["status"] == "failed"
+
+
+def test_a_walk_that_never_lifts_a_foot_or_leans_over_fails():
+    import numpy as np
+
+    from modkit.walking import WalkRecord, WalkSettings, WalkSummary, walk_failure
+
+    t = np.arange(1, 501) * 0.02
+    summary = WalkSummary("(R1)(L1)", (("R1",), ("L1",)), 1.0, 0.0, 1.0, 0.0,
+                          {"R1": 0.6, "L1": 0.6}, 1.0, {"R1": 0.0, "L1": 0.0})
+    stepping = np.where((np.arange(500)[:, None] + [0, 25]) % 50 < 30, 5.0, 0.0)
+    record = lambda tilt, forces: WalkRecord(
+        "biped", "learned", ("R1", "L1"), None, 1.0, np.zeros(2), t, np.zeros((500, 2)), forces,
+        np.zeros((500, 3)), np.zeros(500), np.array([1.0, 0, 0]), WalkSettings(),
+        tilt=np.full(500, np.radians(tilt)))
+    assert "no foot lifted off the ground after 2.0 s" in walk_failure(record(0.0, np.ones((500, 2))),
+                                                                       summary)
+    assert "leaned 31 degrees" in walk_failure(record(31.0, stepping), summary)
+    assert walk_failure(record(10.0, stepping), summary) is None
