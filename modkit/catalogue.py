@@ -376,7 +376,7 @@ def _read_part(path: Path, problems: list[Problem]) -> PartType | None:
             continue
         if mass is not None:
             bodies.append(PartBody(str(bname), mass, shapes, gsource))
-    body_names = [b.name for b in bodies] or list(raw_bodies)
+    body_names = [str(b) for b in raw_bodies]  # also those with a problem: one message each
 
     ports = []
     raw_ports = r.field(data, (), "ports", "mapping", default={}) or {}
@@ -417,7 +417,8 @@ def _read_part(path: Path, problems: list[Problem]) -> PartType | None:
                       "below its upper end", sp + ("range", "value"))
         elif axis is not None and None not in fields.values():
             extra["servo"] = ServoSpec(axis=axis, **fields)
-        if not any(p.body == "horn" for p in ports) and ports:
+        if raw_ports and not any(isinstance(p, dict) and p.get("body") == "horn"
+                                 for p in raw_ports.values()):
             r.problem("no-horn-port", "a servo needs at least one port on its 'horn' body", ("ports",))
     if kind is PartKind.LOAD_CELL:
         raw = r.field(data, (), "sensor", "mapping") or {}

@@ -57,7 +57,7 @@ def excerpt(text: Any, limit: int = EXCERPT) -> str:
 def _number_text(value: int | float) -> str:
     if isinstance(value, int) and abs(value) > 10 ** 15:
         return f"an integer of {len(str(abs(value)))} digits"
-    return repr(value)
+    return f"{value:.6g}" if isinstance(value, float) else repr(value)
 
 
 def name_error(value: Any, what: str) -> str | None:
@@ -124,12 +124,12 @@ class Reader:
         ok = {
             "str": lambda v: isinstance(v, str),
             "number": lambda v: isinstance(v, (int, float)) and not isinstance(v, bool)
-            and abs(v) < 1e300 and math.isfinite(v),
+            and (isinstance(v, int) or math.isfinite(v)),
             "int": lambda v: isinstance(v, int) and not isinstance(v, bool),
             "bool": lambda v: isinstance(v, bool),
             "vec3": lambda v: isinstance(v, list) and len(v) == 3 and all(
-                isinstance(x, (int, float)) and not isinstance(x, bool) and abs(x) < 1e300
-                and math.isfinite(x) for x in v),
+                isinstance(x, (int, float)) and not isinstance(x, bool)
+                and (isinstance(x, int) or math.isfinite(x)) for x in v),
             "list": lambda v: isinstance(v, list),
             "mapping": lambda v: isinstance(v, dict),
         }[kind](value)

@@ -1,0 +1,273 @@
+"""What a careful attacker or a clumsy user gives modkit, case by case (issue 10's list): each
+is one located message and a non-zero exit, writes nothing outside the output folder and
+leaves no partial output; never a traceback."""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import time
+from pathlib import Path
+
+import pytest
+
+from modkit.cli import main
+from test_malformed import LEG
+
+REPO = Path(__file__).resolve().parent.parent
+
+
+def run(capsys, *argv) -> tuple[int, str]:
+    code = main(list(argv))
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    return code, err
+
+
+def everything(root: Path) -> set[str]:
+    return {str(p.relative_to(root)) for p in root.rglob("*")}
+
+
+@pytest.fixture
+def sandbox(tmp_path):
+    """A design folder and a deep output folder: an escape two levels up stays visible."""
+    (tmp_path / "in").mkdir()
+    (tmp_path / "work" / "a" / "b").mkdir(parents=True)
+    return tmp_path
+
+
+def compile_in(sandbox: Path, capsys, text: str | bytes, *extra) -> tuple[int, str]:
+    design = sandbox / "in" / "design.yaml"
+    design.write_bytes(text if isinstance(text, bytes) else text.encode())
+    before = everything(sandbox)
+    code, err = run(capsys, "compile", str(design), "-o", str(sandbox / "work" / "a" / "b" / "out"),
+                    *extra)
+    after = everything(sandbox)
+    if code != 0:
+        assert after == before, f"a failed compile wrote {sorted(after - before)}"
+    return code, err
+
+
+def located(err: str, file: str = "design.yaml") -> list[str]:
+    lines = [l for l in err.splitlines() if l]
+    assert lines and all(file in l.split(": ")[0] for l in lines), err
+    assert all(len(l) < 500 for l in lines), "a message quotes too much"
+    return lines
+
+
+@pytest.mark.parametrize("name", ["../../escaped", "/tmp/modkit-abs-escape", "", "a/b", "x\0y",
+                                  ".hidden", "a" * 65, "x" * 50_000])
+def test_a_design_name_that_is_not_a_name_is_refused(sandbox, capsys, name):
+    code, err = compile_in(sandbox, capsys, LEG.replace("name: probe", f"name: {json.dumps(name)}"))
+    assert code == 1
+    assert "the design's name" in located(err)[0] and "is not a name of letters" in err
+    assert not Path("/tmp/modkit-abs-escape.xml").exists()
+
+
+@pytest.mark.parametrize("field", ["parts", "ports", "bodies"])
+def test_a_catalogue_name_that_is_not_a_name_is_refused(sandbox, capsys, field):
+    parts = sandbox / "parts"
+    shutil.copytree(REPO / "parts", parts)
+    text = (parts / "hub.yaml").read_text()
+    text = {"parts": text.replace("name: hub", "name: ../../evil"),
+            "ports": text.replace("  px:", "  ../px:", 1),
+            "bodies": text.replace("  main:", "  ../../main:", 1)}[field]
+    (parts / "hub.yaml").write_text(text)
+    code, err = compile_in(sandbox, capsys, LEG, "--catalogue", str(parts))
+    assert code == 1 and "hub.yaml" in located(err, "hub.yaml")[0] and "not a name" in err
+    assert not list(sandbox.rglob("evil*"))
+
+
+def test_hostile_files_in_the_catalogue_are_refused_at_once(sandbox, capsys):
+    parts = sandbox / "parts"
+    shutil.copytree(REPO / "parts", parts)
+    os.mkfifo(parts / "fifo.yaml")
+    os.symlink("/dev/zero", parts / "zero.yaml")
+    (parts / "binary.yaml").write_bytes(b"name: x\n\x00\x01\x02")
+    (parts / "latin1.yaml").write_bytes("name: caf\xe9\n".encode("latin-1"))
+    start = time.perf_counter()
+    code, err = compile_in(sandbox, capsys, LEG, "--catalogue", str(parts))
+    assert time.perf_counter() - start < 30, "a hostile file hung the catalogue"
+    assert code == 1
+    assert "fifo.yaml: not a regular file (a FIFO)" in err
+    assert "zero.yaml: not a regular file (a character device)" in err
+    assert "binary.yaml:2:1: a NUL byte" in err
+    assert "latin1.yaml:1:10: not UTF-8 text (byte 0xe9)" in err
+
+
+@pytest.mark.parametrize("text,words", [
+    (b"name: probe\n\xff\xfe", ["design.yaml:2:1", "not UTF-8"]),
+    (b"\x00\x01binary", ["design.yaml:1:1", "NUL byte"]),
+    ("a: &a [x,x,x,x,x,x,x,x,x]\n" + "".join(
+        f"{c}: &{c} [{','.join(['*' + p] * 9)}]\n" for p, c in zip("abcdefgh", "bcdefghi")),
+     ["expands to more than 100,000 values"]),
+    ("[" * 5000, ["nest", "deep"]),
+])
+def test_hostile_yaml_is_one_located_message_fast(sandbox, capsys, text, words):
+    start = time.perf_counter()
+    code, err = compile_in(sandbox, capsys, text)
+    assert time.perf_counter() - start < 5
+    assert code == 1 and all(w in err for w in words), err
+    located(err)
+
+
+def _nested(depth: int) -> str:
+    lines = ["name: deep", "root: body", "assemblies:",
+             "  a0: {parts: {hip: ax12a}, ports: {mount: hip.bottom}}"]
+    lines += [f"  a{i}: {{parts: {{inner: a{i - 1}}}, ports: {{mount: inner.mount}}}}"
+              for i in range(1, depth)]
+    lines += ["parts: {body: spine, leg: a%d}" % (depth - 1),
+              "connections:", "  - {from: body.left_mid, to: leg.mount}"]
+    return "\n".join(lines) + "\n"
+
+
+def test_sub_assemblies_nested_1000_deep_are_refused(sandbox, capsys):
+    code, err = compile_in(sandbox, capsys, _nested(1000))
+    assert code == 1 and "nests sub-assemblies" in err and "at most 8" in err
+
+
+def test_a_design_of_2000_parts_is_refused_before_it_is_built(sandbox, capsys):
+    parts = "".join(f"  p{i}: hub\n" for i in range(2000))
+    code, err = compile_in(sandbox, capsys, f"name: big\nroot: body\nparts:\n  body: spine\n{parts}")
+    assert code == 1 and "2001 parts" in err and "at most 400" in err
+
+
+def test_assemblies_that_multiply_to_many_parts_are_refused(sandbox, capsys):
+    lines = ["name: bomb", "root: body", "assemblies:", "  a0: {parts: {h: hub}}"]
+    lines += [f"  a{i}: {{parts: {{{', '.join(f'x{k}: a{i - 1}' for k in range(9))}}}}}"
+              for i in range(1, 7)]
+    lines += ["parts: {body: spine, big: a6}"]
+    code, err = compile_in(sandbox, capsys, "\n".join(lines) + "\n")
+    assert code == 1 and "531442 parts" in err
+
+
+@pytest.mark.parametrize("old,new,words", [
+    ("turn: 90", "turn: " + "9" * 400, ["a number may have at most 100 characters"]),
+    ("turn: 90", "turn: " + "9" * 99, ["turn an integer of 99 digits", "0, 90, 180, 270"]),
+    ("turn: 90", "turn: 90.0", ["'turn' (degrees) must be an integer"]),
+    ("turn: 90", "turn: '90'", ["'turn' (degrees) must be an integer"]),
+    ("hip.horn, to", "hip.horn\0, to", ["design.yaml:14:20: a NUL byte"]),
+    ("hip: ax12a", "'hip/x': ax12a", ["part name 'hip/x' is not a name"]),
+    ("hip: ax12a", "hip: " + "a" * 50_000, ["is not a name", "(50000 characters)"]),
+])
+def test_hostile_values_in_a_design(sandbox, capsys, old, new, words):
+    code, err = compile_in(sandbox, capsys, LEG.replace(old, new, 1))
+    assert code == 1
+    lines = located(err)
+    assert any(all(w in l for w in words) for l in lines) or all(w in err for w in words), err
+
+
+@pytest.mark.parametrize("old,new,words", [
+    ("value: 0.0526", "value: 1.0e+300", ["'mass' is 1e+300", "0 < x <= 10 kg"]),
+    ("value: 0.0526", "value: .nan", ["'mass' value must be a number"]),
+    ("value: 0.0526", "value: 0", ["'mass' is 0", "0 < x <= 10 kg"]),
+    ("kp: {value: 9.2", "kp: {value: 1.0e+12", ["'kp' is 1e+12", "N m/rad"]),
+    ("pos: [0, 0.0135, 0.024]", "pos: [0, .inf, 0.024]", ["'pos' must be a list of 3 numbers"]),
+    ("pos: [0, 0.0135, 0.024]", "pos: [0, 1.0e+308, 0.024]", ["'pos' coordinate is 1e+308"]),
+    ("color: [0.15, 0.15, 0.17, 1.0]", "color: [red, 0.15, 0.17, 1.0]",
+     ["'color' must be a list of 4 numbers from 0 to 1"]),
+    ("range: {value: [-2.618, 2.618]", "range: {value: [2.618, -2.618]", ["lower end must be below"]),
+])
+def test_unphysical_numbers_in_a_part_file(sandbox, capsys, old, new, words):
+    parts = sandbox / "parts"
+    shutil.copytree(REPO / "parts", parts)
+    text = (parts / "ax12a.yaml").read_text()
+    assert old in text
+    (parts / "ax12a.yaml").write_text(text.replace(old, new, 1))
+    code, err = compile_in(sandbox, capsys, LEG, "--catalogue", str(parts))
+    assert code == 1 and all(w in err for w in words), err
+    located(err, "ax12a.yaml")
+
+
+def test_a_connector_part_of_the_wrong_kind(sandbox, capsys):
+    parts = sandbox / "parts"
+    shutil.copytree(REPO / "parts", parts)
+    text = (parts / "foot.yaml").read_text().replace("name: foot", "name: connector")
+    (parts / "connector.yaml").write_text(text)
+    (parts / "foot.yaml").unlink()
+    code, err = compile_in(sandbox, capsys, LEG, "--catalogue", str(parts))
+    assert code == 1 and "part 'connector' is a foot; it must be of kind connector" in err
+
+
+@pytest.mark.parametrize("argv,words", [
+    (["walk", "quadruped", "--duration", "nan"], ["--duration", "from 1 to 3600"]),
+    (["walk", "quadruped", "--duration", "inf"], ["--duration", "from 1 to 3600"]),
+    (["walk", "quadruped", "--duration", "1e308"], ["--duration", "from 1 to 3600"]),
+    (["experiment", "push", "quadruped", "--at", "nan"], ["--at", "from 0 to 3600"]),
+    (["experiment", "push", "quadruped", "--for", "-2"], ["--for", "more than 0"]),
+    (["experiment", "init", "quadruped", "--runs", "0"], ["--runs", "from 1 to 1000"]),
+    (["reproduce", "--workers", "-3"], ["--workers", "from 1 to 256"]),
+    (["learn", "quadruped", "--amplitude", "inf"], ["--amplitude", "more than 0 to 45"]),
+    (["learn", "quadruped", "--seed", "9" * 400], ["--seed", "an integer"]),
+])
+def test_numeric_options_are_finite_and_within_their_range(capsys, argv, words):
+    with pytest.raises(SystemExit) as exc:
+        main(argv)
+    err = capsys.readouterr().err
+    assert exc.value.code == 2 and all(w in err for w in words), err
+    assert "Traceback" not in err
+
+
+@pytest.mark.parametrize("argv,words", [
+    (["walk", "quadruped", "--coefficients", "simple", "--init", "1e300,0,0,0"],
+     ["--init '1e300,0,0,0'", "-6.28319 <= x <= 6.28319"]),
+    (["experiment", "push", "quadruped", "--coefficients", "simple", "--at", "59.9", "--for", "1"],
+     ["must end within the 60 s walk"]),
+    (["experiment", "sweep", "quadruped", "--coefficients", "simple", "--omega", "nan"],
+     ["--omega 'nan'", "comma-separated numbers"]),
+])
+def test_values_checked_against_the_run_are_one_message(tmp_path, capsys, argv, words):
+    code, err = run(capsys, *argv, "-o", str(tmp_path / "out"))
+    assert code == 1 and all(w in err for w in words), err
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_push_lasts_as_long_as_asked_even_3_s(tmp_path, capsys):
+    code, _ = run(capsys, "experiment", "push", "quadruped", "--coefficients", "simple", "--duration",
+                  "5", "--at", "1", "--for", "3", "--workers", "1", "-q", "-o", str(tmp_path / "p"))
+    assert code == 0
+    case = json.loads((tmp_path / "p" / "experiment.json").read_text())["cases"][0]["case"]
+    assert case["events"][0]["duration"] == 3.0
+
+
+@pytest.mark.parametrize("doc,words", [
+    ({"k": [[1, 0, 0, 0]] * 4, "limbs": None}, ["'limbs' must be a list of limb labels"]),
+    ({"k": [[1, 0, 0, 0]] * 4, "sigma": -1}, ["'sigma' is -1"]),
+    ({"k": [[1e300, 0, 0, 0]] * 4}, ["'k' must be a 4x4 matrix of numbers within"]),
+    ([1, 2], ["expected 'learned', 'simple', or a JSON file with 'k'"]),
+])
+def test_hostile_coefficient_files(tmp_path, capsys, doc, words):
+    path = tmp_path / "k.json"
+    path.write_text(json.dumps(doc))
+    code, err = run(capsys, "walk", "quadruped", "--coefficients", str(path), "-o", str(tmp_path / "o"))
+    assert code == 1 and all(w in err for w in words), err
+
+
+def test_a_coefficient_file_nested_100000_deep(tmp_path, capsys):
+    path = tmp_path / "k.json"
+    path.write_text("[" * 100_000 + "]" * 100_000)
+    code, err = run(capsys, "walk", "quadruped", "--coefficients", str(path), "-o", str(tmp_path / "o"))
+    assert code == 1 and "k.json:1:65" in err and "deep" in err
+
+
+def test_a_foot_off_the_floor_at_the_neutral_pose_is_a_warning(tmp_path, capsys):
+    """A second leg, its femur turned sideways: its foot hangs in the air (it passed before)."""
+    second = {"hip": "ax12a", "knee": "ax12a", "hub": "hub", "femur": "beam_40", "ankle": "hub",
+              "cell": "load_cell", "foot": "foot"}
+    text = LEG.replace("  foot: foot\n", "  foot: foot\n" + "".join(
+        f"  {n}2: {t}\n" for n, t in second.items())) + """\
+  - {from: body.right_mid, to: hip2.bottom, turn: 90}
+  - {from: hip2.horn, to: knee2.left, turn: 270}
+  - {from: knee2.horn, to: hub2.nx}
+  - {from: hub2.pz, to: femur2.end_a}
+  - {from: femur2.end_b, to: ankle2.ny}
+  - {from: ankle2.px, to: cell2.top}
+  - {from: cell2.bottom, to: foot2.mount}
+"""
+    path = tmp_path / "two.yaml"
+    path.write_text(text)
+    code = main(["validate", str(path)])
+    out = capsys.readouterr()
+    assert code == 0, out.err
+    assert "warning: foot 'foot2' is 56.0 mm above the floor at the neutral pose" in out.out + out.err
