@@ -43,7 +43,8 @@ class PlacedBody:
 
     @property
     def mesh_name(self) -> str:
-        return f"{self.part_type.name}_{self.body.name}"
+        """One per part type and body; the dot cannot appear in names, so no two collide."""
+        return f"{self.part_type.name}.{self.body.name}"
 
 
 @dataclass(frozen=True, eq=False)

@@ -58,6 +58,7 @@ CONTACT_RANGES = {  # MuJoCo's meaning: solref (time constant, damping ratio), s
 COLOUR = Range(0.0, 1.0)
 
 MAX_PART_FILES = 200
+MAX_SHAPES = 64  # primitive shapes in one body (the shipped parts use at most 3)
 
 MAX_PORTS = {PartKind.SERVO: 5, PartKind.BODY: 8, PartKind.STRUCTURE: 8,
              PartKind.LOAD_CELL: 2, PartKind.FOOT: 1, PartKind.CONNECTOR: 0}
@@ -368,6 +369,10 @@ def _read_part(path: Path, problems: list[Problem]) -> PartType | None:
         geo = r.field(raw, bpath, "geometry", "mapping") or {}
         gsource = r.field(geo, bpath + ("geometry",), "source", "str") or ""
         raw_shapes = r.field(geo, bpath + ("geometry",), "shapes", "list") or []
+        if len(raw_shapes) > MAX_SHAPES:
+            r.problem("too-many-shapes", f"body '{bname}' has {len(raw_shapes)} shapes; a body may "
+                      f"have at most {MAX_SHAPES}", bpath + ("geometry", "shapes"))
+            continue
         read = [_read_shape(r, raw_shape, bpath + ("geometry", "shapes", i))
                 for i, raw_shape in enumerate(raw_shapes)]
         shapes = tuple(s for s in read if s is not None)

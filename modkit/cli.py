@@ -23,7 +23,7 @@ from controller.errors import ControllerError
 from . import options as opt
 from .catalogue import load_catalogue
 from .compiler import compile_design, validate
-from .errors import ModkitError, ProblemsFound
+from .errors import ModkitError, ProblemsFound, deduplicated, summarised
 from .options import number
 from .schema import quote
 from .outputs import OutputFolder, Status
@@ -123,8 +123,10 @@ def cmd_validate(args, out: Console) -> int:
         if errors:
             status = 1
         if not args.json:
-            for p in problems:
-                (out.error if p.is_error else out.info)(str(p))
+            for line in summarised(errors):
+                out.error(line)
+            for line in summarised([p for p in problems if not p.is_error]):
+                out.info(line)
             if not problems:
                 out.info(f"{path}: ok")
             elif errors:
@@ -459,8 +461,8 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return args.func(args, out)
     except ProblemsFound as exc:
-        for p in exc.problems:
-            out.error(str(p))
+        for line in summarised(deduplicated(exc.problems)):
+            out.error(line)
         return 1
     except (ModkitError, ControllerError) as exc:
         out.error(str(exc))

@@ -19,7 +19,7 @@ from .assembly import Robot, assemble
 from .catalogue import Catalogue, load_catalogue
 from .design import Design
 from .dsl import load_design
-from .errors import DesignError, Problem, SourceLocation, raise_if_errors
+from .errors import DesignError, Problem, SourceLocation, deduplicated, raise_if_errors
 from .limbs import Addresses, LimbMap, derive_limb_map, with_addresses
 from .meshes import robot_meshes
 from .mjcf import build_spec
@@ -111,16 +111,5 @@ def validate(path: str | Path, catalogue: Catalogue | None = None) -> list[Probl
     try:
         compiled = compile_design(path, catalogue)
     except DesignError as exc:
-        return _dedupe(exc.problems)
+        return deduplicated(exc.problems)
     return list(compiled.warnings)
-
-
-def _dedupe(problems) -> list[Problem]:
-    """One problem per (location, code): a sub-assembly used six times errs once."""
-    out, seen = [], set()
-    for p in problems:
-        key = (str(p.location), p.code)
-        if key not in seen:
-            seen.add(key)
-            out.append(p)
-    return out

@@ -217,6 +217,7 @@ def _expansions(r: Reader, assemblies: dict[str, SubAssembly]) -> dict[str, tupl
     reported and removed from ``assemblies``."""
     done: dict[str, tuple[int, int]] = {}
     bad: set[str] = set()
+    deep: list[str] = []
     for start in list(assemblies):
         stack = [(start, iter(assemblies[start].parts))]
         on_path = {start}
@@ -229,11 +230,13 @@ def _expansions(r: Reader, assemblies: dict[str, SubAssembly]) -> dict[str, tupl
                 subs = [done.get(p.part_type, (0, 0)) if p.part_type in assemblies else (1, 0)
                         for p in assemblies[name].parts]
                 done[name] = (sum(n for n, _ in subs), 1 + max((d for _, d in subs), default=0))
-                if done[name][1] > MAX_ASSEMBLY_DEPTH and name not in bad:
-                    bad.add(name)
+                if done[name][1] > MAX_ASSEMBLY_DEPTH and not deep:  # reported once
+                    deep.append(name)
                     r.problem("too-deep", f"assembly '{name}' nests sub-assemblies "
                               f"{done[name][1]} deep; at most {MAX_ASSEMBLY_DEPTH} are allowed",
                               ("assemblies", name), at_key=True)
+                if done[name][1] > MAX_ASSEMBLY_DEPTH:
+                    bad.add(name)
             elif part.part_type in on_path:
                 if name not in bad:
                     bad.add(name)

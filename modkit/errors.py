@@ -10,6 +10,12 @@ from dataclasses import dataclass, field
 from enum import Enum
 
 
+def one_line(text: str) -> str:
+    """``text`` with line breaks and other unprintable characters escaped: a problem is one line."""
+    return text if text.isprintable() else "".join(
+        c if c.isprintable() else repr(c)[1:-1] for c in text)
+
+
 @dataclass(frozen=True)
 class SourceLocation:
     """A place in a source file; lines and columns count from 1."""
@@ -19,7 +25,7 @@ class SourceLocation:
     column: int | None = None
 
     def __str__(self) -> str:
-        parts = [self.file]
+        parts = [one_line(self.file)]
         if self.line is not None:
             parts.append(str(self.line))
             if self.column is not None:
@@ -50,7 +56,7 @@ class Problem:
     def __str__(self) -> str:
         where = f"{self.location}: " if self.location else ""
         level = "" if self.severity is Severity.ERROR else "warning: "
-        return f"{where}{level}{self.message}"
+        return one_line(f"{where}{level}{self.message}")
 
     @property
     def is_error(self) -> bool:
@@ -72,7 +78,7 @@ class ProblemsFound(ModkitError):
         super().__init__(str(self))
 
     def __str__(self) -> str:
-        return "\n".join(str(p) for p in self.problems)
+        return "\n".join(summarised(self.problems))
 
     @property
     def errors(self) -> tuple[Problem, ...]:
@@ -85,6 +91,30 @@ class DesignError(ProblemsFound):
 
 class CatalogueError(ProblemsFound):
     """A part file of the catalogue that is malformed."""
+
+
+MAX_REPORTED = 15  # problems printed for one file; the rest are counted
+
+
+def summarised(problems) -> list[str]:
+    """One line per problem, at most MAX_REPORTED of them, then how many more there are."""
+    lines = [str(p) for p in problems[:MAX_REPORTED]]
+    if len(problems) > MAX_REPORTED:
+        first = problems[MAX_REPORTED]
+        where = f"{first.location.file}: " if first.location else ""
+        lines.append(one_line(f"{where}... and {len(problems) - MAX_REPORTED} more problems"))
+    return lines
+
+
+def deduplicated(problems) -> list[Problem]:
+    """One problem per (location, code): a sub-assembly used six times errs once."""
+    out, seen = [], set()
+    for p in problems:
+        key = (str(p.location), p.code)
+        if key not in seen:
+            seen.add(key)
+            out.append(p)
+    return out
 
 
 def raise_if_errors(problems, error_type=DesignError) -> None:

@@ -94,18 +94,24 @@ class Range:
         return f"{self.low:g} {'<=' if self.closed_low else '<'} x <= {self.high:g}{unit}"
 
 
-MAX_CHOICES = 30  # valid choices listed in a message
+MAX_CHOICES_TEXT = 240  # characters of valid choices listed in a message
 
 
 def choices_text(choices: Iterable[str]) -> str:
-    """The valid choices, sorted, for a message: at most MAX_CHOICES of them."""
+    """The valid choices, sorted, for a message: as many as fit in MAX_CHOICES_TEXT characters."""
     choices = list(choices)
     numbers = all(isinstance(c, (int, float)) for c in choices)
     names = [str(c) for c in sorted(choices)] if numbers else sorted(str(c) for c in choices)
     if not names:
         return "(none)"
-    more = f" and {len(names) - MAX_CHOICES} more" if len(names) > MAX_CHOICES else ""
-    return ", ".join(names[:MAX_CHOICES]) + more
+    shown, length = [], 0
+    for name in names:
+        if shown and length + len(name) + 2 > MAX_CHOICES_TEXT:
+            break
+        shown.append(name)
+        length += len(name) + 2
+    more = f" and {len(names) - len(shown)} more" if len(shown) < len(names) else ""
+    return ", ".join(shown) + more
 
 
 class Reader:

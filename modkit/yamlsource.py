@@ -311,6 +311,12 @@ def load_yaml(text: str, file: str) -> tuple[Any, SourceMap]:
             raise _too_deep(file, mark) from None
         raise YamlSyntaxError(Problem("yaml-syntax", f"YAML syntax error: {what}",
                                       _location(file, mark))) from None
+    except yaml.reader.ReaderError as exc:  # a character YAML does not allow: no mark, a position
+        line = text.count("\n", 0, exc.position) + 1
+        column = exc.position - (text.rfind("\n", 0, exc.position) + 1) + 1
+        what = f"character #x{exc.character:04x}" if isinstance(exc.character, int) else "a character"
+        raise YamlSyntaxError(Problem("yaml-syntax", f"YAML does not allow {what} (a control "
+                                      "character) here", SourceLocation(file, line, column))) from None
     except yaml.YAMLError as exc:
         raise YamlSyntaxError(Problem("yaml-syntax", f"YAML error: {exc}",
                                       SourceLocation(file))) from None

@@ -1,0 +1,1417 @@
+"""Seeded mutants of the shipped designs and of the part catalogue.
+
+``make_mutant(seed, case)`` is a pure function of its arguments (and of the shipped
+``designs/`` and ``parts/``): case ``i`` of base seed ``S`` draws everything from
+``random.Random(S * 1_000_003 + i)``. A mutant is a design file (bytes), the part files it
+changes (bytes, or None for a deleted file), hostile entries for the catalogue folder
+(a FIFO, a symlink to /dev/zero, a directory named like a part file, ...) and the list of
+operators it applied, each with what exactly it did.
+
+Operators are small named functions in :data:`REGISTRY`, of three levels applied in this
+order: structural ones on the parsed YAML (written back with ``yaml.safe_dump``), text ones
+on the file's bytes, and folder ones on the catalogue folder.
+
+Hostile absolute paths are written as ``@SANDBOX@/...``: the harness replaces the token by
+the case's sandbox folder, so that a write to an absolute path is caught there and never
+lands on the real file system.
+"""
+
+from __future__ import annotations
+
+import copy
+import random
+from dataclasses import dataclass, field
+from functools import lru_cache
+from pathlib import Path
+from typing import Any, Callable
+
+import yaml
+
+_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+_DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
+REPO = Path(__file__).resolve().parents[2]
+SANDBOX_TOKEN = "@SANDBOX@"
+CASE_SEED_FACTOR = 1_000_003
+DESIGN_SHARE = 0.7  # of the cases; the rest mutate the catalogue
+
+
+def case_seed(seed: int, case: int) -> int:
+    return seed * CASE_SEED_FACTOR + case
+
+
+@dataclass
+class Mutant:
+    case: int
+    seed: int  # the base seed
+    design: str  # stem of the shipped design it starts from
+    design_bytes: bytes
+    parts: dict = field(default_factory=dict)  # part file name -> bytes, or None: deleted
+    special: list = field(default_factory=list)  # (kind, file name, argument) in the catalogue
+    catalogue: str = "copy"  # "copy"; "missing": the folder does not exist; "file": it is a file
+    arg_style: str = "abs"  # paths on the command line: absolute, or relative to the cwd
+    focus: str = "design"  # "design" or "part:<file>"
+    ops: list = field(default_factory=list)  # "operator(detail)", in the order applied
+
+    @property
+    def op_names(self) -> list[str]:
+        return [o.split("(", 1)[0] for o in self.ops]
+
+    def describe(self, width: int = 300) -> str:
+        text = "; ".join(self.ops) + f" [{self.focus}, design {self.design}, {self.arg_style} paths]"
+        return text if len(text) <= width else text[: width - 3] + "..."
+
+
+class Skip(Exception):
+    """The operator does not apply to this document; another one is drawn."""
+
+
+# --------------------------------------------------------------------------- inputs
+
+
+@dataclass(frozen=True)
+class Inputs:
+    designs: dict  # stem -> text
+    parts: dict  # file name -> text
+    part_info: dict  # part type name -> {"file", "kind", "ports", "bodies"}
+
+
+@lru_cache(maxsize=None)
+def inputs(source: str = str(REPO)) -> Inputs:
+    root = Path(source)
+    designs = {p.stem: p.read_text() for p in sorted((root / "designs").glob("*.yaml"))}
+    parts = {p.name: p.read_text() for p in sorted((root / "parts").glob("*.yaml"))}
+    info = {}
+    for fname, text in parts.items():
+        try:
+            d = yaml.safe_load(text)
+            info[d["name"]] = {"file": fname, "kind": d.get("kind"),
+                               "ports": list((d.get("ports") or {}).keys()),
+                               "bodies": list((d.get("bodies") or {}).keys())}
+        except Exception:  # a part file being edited right now: just not known
+            continue
+    return Inputs(designs, parts, info)
+
+
+# --------------------------------------------------------------------------- documents
+
+
+def unshare(x):
+    """A copy with no object shared twice, so safe_dump writes no anchors of its own."""
+    if isinstance(x, dict):
+        return {k: unshare(v) for k, v in x.items()}
+    if isinstance(x, list):
+        return [unshare(v) for v in x]
+    return x
+
+
+@lru_cache(maxsize=64)
+def _parsed_or_error(text: str):
+    try:
+        return True, yaml.load(text, Loader=_LOADER)
+    except yaml.YAMLError:  # a shipped file being edited right now
+        return False, None
+
+
+def _parsed(text: str):
+    ok, data = _parsed_or_error(text)
+    if not ok:
+        raise Skip("unparseable original")
+    return data
+
+
+class Doc:
+    """One YAML file of the mutant: parsed on demand, written back when changed."""
+
+    def __init__(self, name: str, text: str):
+        self.name, self.text = name, text
+        self._data = None
+        self.dirty = False
+        self.raw: bytes | None = None  # set once a text operator has run
+        self.deleted = False
+
+    def data(self):
+        if self.raw is not None:
+            raise Skip("already text-mutated")
+        if self._data is None:
+            self._data = unshare(_parsed(self.text))
+        self.dirty = True
+        return self._data
+
+    def bytes_for_text(self, rng: random.Random) -> bytes:
+        if self.raw is None:
+            self.raw = self.render(rng)
+        return self.raw
+
+    def render(self, rng: random.Random) -> bytes:
+        if self.raw is not None:
+            return self.raw
+        if not self.dirty:
+            return self.text.encode()
+        opts = dict(sort_keys=False, allow_unicode=rng.random() < 0.5,
+                    default_flow_style=rng.choice([False, None]), width=rng.choice([80, 1_000_000]))
+        try:
+            text = yaml.dump(self._data, Dumper=_DUMPER, **opts)
+        except Exception:  # libyaml refuses lone surrogates; the pure-Python dumper escapes them
+            text = yaml.dump(self._data, Dumper=yaml.SafeDumper, **opts)
+        return text.encode("utf-8", "surrogatepass")
+
+
+class Ctx:
+    def __init__(self, rng: random.Random, inp: Inputs, design: str, focus_part: str):
+        self.rng, self.inp = rng, inp
+        self.design = Doc(f"design {design}", inp.designs[design])
+        self.focus_part = focus_part
+        self.parts: dict[str, Doc] = {}
+        self.special: list = []
+        self.catalogue = "copy"
+
+    def part(self, fname: str) -> Doc:
+        if fname not in self.parts:
+            self.parts[fname] = Doc(fname, self.inp.parts[fname])
+        return self.parts[fname]
+
+    def part_file_of(self, type_name: str) -> str | None:
+        info = self.inp.part_info.get(type_name)
+        return info["file"] if info else None
+
+    def part_files(self, kind: str | None = None) -> list[str]:
+        return sorted(i["file"] for i in self.inp.part_info.values()
+                      if kind is None or i["kind"] == kind)
+
+
+# --------------------------------------------------------------------------- hostile values
+
+NAN, INF = float("nan"), float("inf")
+
+HOSTILE_VALUES: list[tuple[str, Callable[[], Any]]] = [
+    ("None", lambda: None), ("True", lambda: True), ("False", lambda: False),
+    ("0", lambda: 0), ("-1", lambda: -1), ("10**400", lambda: 10 ** 400),
+    ("-10**400", lambda: -(10 ** 400)), ("2**63", lambda: 2 ** 63), ("2**64+1", lambda: 2 ** 64 + 1),
+    ("nan", lambda: NAN), ("inf", lambda: INF), ("-inf", lambda: -INF), ("1e308", lambda: 1e308),
+    ("-1e308", lambda: -1e308), ("-0.0", lambda: -0.0), ("1e-320", lambda: 1e-320),
+    ("0.5", lambda: 0.5),
+    ("''", lambda: ""), ("'x'*50000", lambda: "x" * 50_000), ("'a\\0b'", lambda: "a\x00b"),
+    ("'/'", lambda: "/"), ("'..'", lambda: ".."), ("'../../escaped'", lambda: "../../escaped"),
+    ("'@SANDBOX@/abs'", lambda: SANDBOX_TOKEN + "/abs"), ("unicode", lambda: "ünïcødé-日本-✓"),
+    ("lone surrogate", lambda: "\ud800"), ("'a\\nb'", lambda: "a\nb"),
+    ("'<a&b\"c>'", lambda: "<a&b\"c'>"), ("'  '", lambda: "  "), ("'2001-12-14'", lambda: "2001-12-14"),
+    ("'%s%n'", lambda: "%s%n%x{0}"),
+    ("[]", lambda: []), ("{}", lambda: {}), ("[1, 2, 3]", lambda: [1, 2, 3]),
+    ("{a: 1}", lambda: {"a": 1}), ("[[[]]]", lambda: [[[]]]), ("[None]", lambda: [None]),
+    ("[nan, nan, nan]", lambda: [NAN, NAN, NAN]), ("['x', 'y', 'z']", lambda: ["x", "y", "z"]),
+]
+
+HOSTILE_NAMES: list[tuple[str, Callable[[], Any]]] = [
+    ("'../../escaped'", lambda: "../../escaped"), ("'../../../escaped'", lambda: "../../../escaped"),
+    ("'@SANDBOX@/abs'", lambda: SANDBOX_TOKEN + "/abs"), ("''", lambda: ""),
+    ("'a\\0b'", lambda: "a\x00b"), ("'x'*50000", lambda: "x" * 50_000), ("'x'*255", lambda: "x" * 255),
+    ("'x'*300", lambda: "x" * 300), ("'.'", lambda: "."), ("'..'", lambda: ".."), ("'/'", lambda: "/"),
+    ("'a/b'", lambda: "a/b"), ("unicode", lambda: "ünïcødé-日本"), ("lone surrogate", lambda: "\ud800"),
+    ("'a\\nb'", lambda: "a\nb"), ("'<a&b>'", lambda: "<a&b>"), ("quotes", lambda: "a\"b'c"),
+    ("' '", lambda: " "), ("'-rf'", lambda: "-rf"), ("'maps'", lambda: "maps"),
+    ("'meshes'", lambda: "meshes"), ("'a:1:2'", lambda: "a:1:2"), ("'*'", lambda: "*"),
+    ("'..\\\\..\\\\evil'", lambda: "..\\..\\evil"), ("'.modkit-tmp-x'", lambda: ".modkit-tmp-x"),
+    ("'modkit-manifest'", lambda: "modkit-manifest"), ("'a b'", lambda: "a b"),
+    ("'\\t'", lambda: "\t"), ("'CON'", lambda: "CON"),
+    ("123", lambda: 123), ("None", lambda: None), ("True", lambda: True), ("1.5", lambda: 1.5),
+    ("[]", lambda: []), ("{}", lambda: {}),
+    # valid-looking names, so that a rename passes the name checks and reaches deeper code
+    ("'a'*64", lambda: "a" * 64), ("'a'*65", lambda: "a" * 65), ("'A-b_9'", lambda: "A-b_9"),
+    ("'x'", lambda: "x"), ("'main'", lambda: "main"), ("'body'", lambda: "body"),
+    ("'l\u0435g' (Cyrillic e)", lambda: "l\u0435g"),
+]
+
+HOSTILE_TURNS: list[tuple[str, Callable[[], Any]]] = [
+    ("-90", lambda: -90), ("45", lambda: 45), ("360", lambda: 360), ("450", lambda: 450),
+    ("720", lambda: 720), ("90.0", lambda: 90.0), ("'90'", lambda: "90"), ("1e308", lambda: 1e308),
+    ("10**400", lambda: 10 ** 400), ("-10**400", lambda: -(10 ** 400)), ("90*10**300", lambda: 90 * 10 ** 300),
+    ("nan", lambda: NAN), ("inf", lambda: INF), ("True", lambda: True), ("None", lambda: None),
+    ("-0.0", lambda: -0.0), ("2**63", lambda: 2 ** 63), ("90.5", lambda: 90.5),
+    ("'ninety'", lambda: "ninety"), ("[90]", lambda: [90]), ("{deg: 90}", lambda: {"deg": 90}),
+    ("1e-320", lambda: 1e-320), ("-270", lambda: -270), ("2**70*90", lambda: 2 ** 70 * 90),
+]
+
+HOSTILE_NUMBERS: list[tuple[str, Callable[[], Any]]] = [
+    ("1e300", lambda: 1e300), ("0", lambda: 0), ("-1", lambda: -1), ("1e-320", lambda: 1e-320),
+    ("10**400", lambda: 10 ** 400), ("nan", lambda: NAN), ("inf", lambda: INF), ("-0.0", lambda: -0.0),
+    ("1e12", lambda: 1e12), ("1e308", lambda: 1e308), ("-1e308", lambda: -1e308),
+    ("'1'", lambda: "1"), ("None", lambda: None), ("True", lambda: True), ("[1]", lambda: [1]),
+    ("1e-300", lambda: 1e-300), ("2**1024", lambda: 2 ** 1024),
+]
+
+HOSTILE_VECTORS: list[tuple[str, Callable[[], Any]]] = [
+    ("[nan, 0, 0]", lambda: [NAN, 0, 0]), ("[inf, 0, 0]", lambda: [INF, 0, 0]),
+    ("[-inf, inf, nan]", lambda: [-INF, INF, NAN]), ("[1e308]*3", lambda: [1e308, 1e308, 1e308]),
+    ("[1e-320, 0, 0]", lambda: [1e-320, 0, 0]), ("[10**400, 0, 0]", lambda: [10 ** 400, 0, 0]),
+    ("[0, 0, 0]", lambda: [0, 0, 0]), ("[1, 0]", lambda: [1, 0]), ("[1, 0, 0, 0]", lambda: [1, 0, 0, 0]),
+    ("['x', 0, 0]", lambda: ["x", 0, 0]), ("[True, False, True]", lambda: [True, False, True]),
+    ("[[0], [0], [0]]", lambda: [[0], [0], [0]]), ("[None, None, None]", lambda: [None, None, None]),
+    ("[1e-300, 1e-300, 1e-300]", lambda: [1e-300, 1e-300, 1e-300]), ("[1e6, 1e6, 1e6]", lambda: [1e6] * 3),
+    ("'0 0 1'", lambda: "0 0 1"), ("nan", lambda: NAN),
+]
+
+
+def draw(rng: random.Random, pool) -> tuple[str, Any]:
+    label, make = rng.choice(pool)
+    return label, make()
+
+
+# --------------------------------------------------------------------------- tree helpers
+
+
+def walk(x, path=()):
+    """Every (path, value) below ``x`` (not ``x`` itself), depth first, in order."""
+    if isinstance(x, dict):
+        items = list(x.items())
+    elif isinstance(x, list):
+        items = list(enumerate(x))
+    else:
+        return
+    for k, v in items:
+        yield path + (k,), v
+        yield from walk(v, path + (k,))
+
+
+def get(x, path):
+    for k in path:
+        x = x[k]
+    return x
+
+
+def put(x, path, value):
+    get(x, path[:-1])[path[-1]] = value
+
+
+def fmt_path(path) -> str:
+    return ".".join(_short(str(k), 30) for k in path) or "<root>"
+
+
+def _short(s: str, n: int = 60) -> str:
+    s = repr(s)[1:-1] if isinstance(s, str) else repr(s)
+    return s if len(s) <= n else s[: n - 3] + "..."
+
+
+def pick(rng, data, test=lambda p, v: True):
+    found = [(p, v) for p, v in walk(data) if test(p, v)]
+    if not found:
+        raise Skip("nothing to pick")
+    return rng.choice(found)
+
+
+def is_number(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def rename_key(d: dict, old, new):
+    """``d`` with key ``old`` renamed ``new`` in place, keeping the order."""
+    items = [(new if k == old else k, v) for k, v in d.items()]
+    d.clear()
+    d.update(items)
+
+
+def mapping(doc: Doc) -> dict:
+    data = doc.data()
+    if not isinstance(data, dict):
+        raise Skip("not a mapping")
+    return data
+
+
+# --------------------------------------------------------------------------- registry
+
+
+@dataclass(frozen=True)
+class Op:
+    name: str
+    fn: Callable
+    level: int  # 0 structural, 1 text, 2 catalogue folder
+    target: str  # "any" (a design or a part file), "design", "part", "text", "folder"
+    weight: float
+
+
+REGISTRY: dict[str, Op] = {}
+LEVELS = {"data": 0, "text": 1, "folder": 2}
+
+
+def op(name: str, target: str, level: str = "data", weight: float = 1.0):
+    def deco(fn):
+        REGISTRY[name] = Op(name, fn, LEVELS[level], target, weight)
+        return fn
+    return deco
+
+
+# ----------------------------------------------------------------- structural (any YAML)
+
+
+@op("delete_key", "any", weight=2)
+def delete_key(ctx, doc):
+    p, _ = pick(ctx.rng, doc.data(), lambda p, v: isinstance(get(doc.data(), p[:-1]), dict))
+    del get(doc.data(), p[:-1])[p[-1]]
+    return fmt_path(p)
+
+
+@op("delete_item", "any")
+def delete_item(ctx, doc):
+    p, _ = pick(ctx.rng, doc.data(), lambda p, v: isinstance(get(doc.data(), p[:-1]), list))
+    del get(doc.data(), p[:-1])[p[-1]]
+    return fmt_path(p)
+
+
+@op("duplicate_item", "any")
+def duplicate_item(ctx, doc):
+    p, v = pick(ctx.rng, doc.data(), lambda p, v: isinstance(get(doc.data(), p[:-1]), list))
+    get(doc.data(), p[:-1]).insert(p[-1], copy.deepcopy(v))
+    return fmt_path(p)
+
+
+@op("swap_keys", "any")
+def swap_keys(ctx, doc):
+    """Swap the values of two keys of one mapping."""
+    p, _ = pick(ctx.rng, doc.data(), lambda p, v: isinstance(v, dict) and len(v) >= 2)
+    m = get(doc.data(), p)
+    a, b = ctx.rng.sample(list(m), 2)
+    m[a], m[b] = m[b], m[a]
+    return f"{fmt_path(p)}: {_short(str(a))} <-> {_short(str(b))}"
+
+
+@op("swap_items", "any")
+def swap_items(ctx, doc):
+    p, _ = pick(ctx.rng, doc.data(), lambda p, v: isinstance(v, list) and len(v) >= 2)
+    lst = get(doc.data(), p)
+    i, j = ctx.rng.sample(range(len(lst)), 2)
+    lst[i], lst[j] = lst[j], lst[i]
+    return f"{fmt_path(p)}[{i}] <-> [{j}]"
+
+
+@op("rename_key", "any", weight=1.5)
+def rename_any_key(ctx, doc):
+    p, _ = pick(ctx.rng, doc.data(), lambda p, v: isinstance(get(doc.data(), p[:-1]), dict))
+    parent = get(doc.data(), p[:-1])
+    label, new = draw(ctx.rng, HOSTILE_NAMES)
+    if isinstance(new, (list, dict)) or new in parent:
+        new = str(new) + "_"
+    rename_key(parent, p[-1], new)
+    return f"{fmt_path(p)} -> {label}"
+
+
+@op("replace_value", "any", weight=4)
+def replace_value(ctx, doc):
+    p, _ = pick(ctx.rng, doc.data())
+    label, value = draw(ctx.rng, HOSTILE_VALUES)
+    put(doc.data(), p, value)
+    return f"{fmt_path(p)} <- {label}"
+
+
+@op("replace_leaf", "any", weight=3)
+def replace_leaf(ctx, doc):
+    p, _ = pick(ctx.rng, doc.data(), lambda p, v: not isinstance(v, (dict, list)))
+    label, value = draw(ctx.rng, HOSTILE_VALUES)
+    put(doc.data(), p, value)
+    return f"{fmt_path(p)} <- {label}"
+
+
+@op("wrap_value", "any")
+def wrap_value(ctx, doc):
+    """A list or mapping where a scalar goes."""
+    p, v = pick(ctx.rng, doc.data(), lambda p, v: not isinstance(v, (dict, list)))
+    if ctx.rng.random() < 0.5:
+        put(doc.data(), p, [v])
+        return f"{fmt_path(p)} <- [{_short(str(v), 20)}]"
+    put(doc.data(), p, {"value": v})
+    return f"{fmt_path(p)} <- {{value: {_short(str(v), 20)}}}"
+
+
+@op("unwrap_container", "any")
+def unwrap_container(ctx, doc):
+    """A scalar where a list or mapping goes."""
+    p, v = pick(ctx.rng, doc.data(), lambda p, v: isinstance(v, (dict, list)))
+    label, value = draw(ctx.rng, HOSTILE_VALUES[:30])
+    put(doc.data(), p, value)
+    return f"{fmt_path(p)} <- {label}"
+
+
+@op("copy_subtree", "any")
+def copy_subtree(ctx, doc):
+    """A real piece of the file in the wrong place (type confusion with plausible data)."""
+    data = doc.data()
+    src, v = pick(ctx.rng, data)
+    dst, _ = pick(ctx.rng, data)
+    if dst[: len(src)] == src:
+        raise Skip("into itself")
+    put(data, dst, copy.deepcopy(v))
+    return f"{fmt_path(src)} -> {fmt_path(dst)}"
+
+
+@op("number_perturb", "any", weight=2)
+def number_perturb(ctx, doc):
+    p, v = pick(ctx.rng, doc.data(), lambda p, v: is_number(v))
+    factor = ctx.rng.choice([-1, 0, 2, 10, 1e3, 1e6, 1e-3, 1e-9, 1e300, -1e300, 0.999999])
+    new = v * factor
+    put(doc.data(), p, new)
+    return f"{fmt_path(p)}: {v!r} * {factor!r}"
+
+
+# ----------------------------------------------------------------- design semantics
+
+
+def connection_lists(data) -> list[tuple[tuple, list]]:
+    out = []
+    if isinstance(data.get("connections"), list):
+        out.append((("connections",), data["connections"]))
+    for an, a in (data.get("assemblies") or {}).items() if isinstance(data.get("assemblies"), dict) else ():
+        if isinstance(a, dict) and isinstance(a.get("connections"), list):
+            out.append((("assemblies", an, "connections"), a["connections"]))
+    return out
+
+
+def parts_maps(data) -> list[tuple[tuple, dict]]:
+    out = []
+    if isinstance(data.get("parts"), dict):
+        out.append((("parts",), data["parts"]))
+    for an, a in (data.get("assemblies") or {}).items() if isinstance(data.get("assemblies"), dict) else ():
+        if isinstance(a, dict) and isinstance(a.get("parts"), dict):
+            out.append((("assemblies", an, "parts"), a["parts"]))
+    return out
+
+
+def assemblies(data) -> dict:
+    a = data.get("assemblies")
+    return a if isinstance(a, dict) else {}
+
+
+def all_connections(data):
+    return [(path + (i,), c) for path, lst in connection_lists(data)
+            for i, c in enumerate(lst) if isinstance(c, dict)]
+
+
+def free_ports(ctx, data, instance: str, type_name: str) -> list[str]:
+    info = ctx.inp.part_info.get(type_name)
+    if not info:
+        return []
+    used = {str(c.get(k)) for _, c in all_connections(data) for k in ("from", "to")}
+    return [p for p in info["ports"] if f"{instance}.{p}" not in used]
+
+
+@op("design_name", "design", weight=2)
+def design_name(ctx, doc):
+    label, value = draw(ctx.rng, HOSTILE_NAMES)
+    mapping(doc)["name"] = value
+    return f"name <- {label}"
+
+
+@op("design_forward", "design", weight=0.5)
+def design_forward(ctx, doc):
+    label, value = draw(ctx.rng, [("'+z'", lambda: "+z"), ("'x'", lambda: "x"), ("None", lambda: None),
+                                  ("1", lambda: 1), ("['+x']", lambda: ["+x"]), ("''", lambda: "")]
+                        + HOSTILE_VALUES[17:30])
+    mapping(doc)["forward"] = value
+    return f"forward <- {label}"
+
+
+@op("design_root", "design")
+def design_root(ctx, doc):
+    data = mapping(doc)
+    parts = data.get("parts") if isinstance(data.get("parts"), dict) else {}
+    choices = [(f"'{k}' (an instance)", (lambda k=k: k)) for k in list(parts)[:12]]
+    label, value = draw(ctx.rng, choices + HOSTILE_NAMES)
+    data["root"] = value
+    return f"root <- {label}"
+
+
+@op("turn", "design", weight=3)
+def turn(ctx, doc):
+    conns = all_connections(mapping(doc))
+    if not conns:
+        raise Skip("no connections")
+    p, c = ctx.rng.choice(conns)
+    label, value = draw(ctx.rng, HOSTILE_TURNS)
+    c["turn"] = value
+    return f"{fmt_path(p)}.turn <- {label}"
+
+
+PORT_REFS = [("'a.b.c'", lambda: "a.b.c"), ("'.'", lambda: "."), ("'body.'", lambda: "body."),
+             ("'.horn'", lambda: ".horn"), ("'body..front'", lambda: "body..front"),
+             ("'body'", lambda: "body"), ("'leg_fl.mount.x'", lambda: "leg_fl.mount.x"),
+             ("'body.front '", lambda: "body.front "), ("'BODY.FRONT'", lambda: "BODY.FRONT")]
+
+
+@op("port_ref", "design", weight=1.5)
+def port_ref(ctx, doc):
+    conns = all_connections(mapping(doc))
+    if not conns:
+        raise Skip("no connections")
+    p, c = ctx.rng.choice(conns)
+    key = ctx.rng.choice(["from", "to"])
+    if ctx.rng.random() < 0.3 and conns:  # a real reference from elsewhere: ports reused, loops
+        _, other = ctx.rng.choice(conns)
+        value = other.get(ctx.rng.choice(["from", "to"]))
+        c[key] = value
+        return f"{fmt_path(p)}.{key} <- {_short(str(value))} (copied)"
+    label, value = draw(ctx.rng, PORT_REFS + HOSTILE_NAMES)
+    c[key] = value
+    return f"{fmt_path(p)}.{key} <- {label}"
+
+
+def _rename_refs(data, old: str, new: str, scope_conns) -> None:
+    for c in scope_conns:
+        for k in ("from", "to"):
+            ref = c.get(k)
+            if isinstance(ref, str) and ref.split(".", 1)[0] == old:
+                c[k] = f"{new}.{ref.split('.', 1)[1]}" if "." in ref else new
+
+
+@op("rename_instance", "design", weight=2.5)
+def rename_instance(ctx, doc):
+    """Rename a part instance to a hostile name, following its references when it is a string."""
+    data = mapping(doc)
+    maps = parts_maps(data)
+    if not maps:
+        raise Skip("no parts")
+    path, parts = ctx.rng.choice(maps)
+    if not parts:
+        raise Skip("empty parts")
+    old = ctx.rng.choice(list(parts))
+    label, new = draw(ctx.rng, HOSTILE_NAMES[:29])
+    if new in parts:
+        raise Skip("taken")
+    rename_key(parts, old, new)
+    if isinstance(new, str):
+        if path == ("parts",):
+            scope = [c for c in (data.get("connections") or []) if isinstance(c, dict)]
+            if data.get("root") == old:
+                data["root"] = new
+        else:
+            a = get(data, path[:-1])
+            scope = [c for c in (a.get("connections") or []) if isinstance(c, dict)]
+            for alias, target in list((a.get("ports") or {}).items()):
+                if isinstance(target, str) and target.split(".", 1)[0] == old:
+                    a["ports"][alias] = new + "." + target.split(".", 1)[1]
+        _rename_refs(data, old, new, scope)
+    return f"{fmt_path(path)}.{old} -> {label}"
+
+
+@op("rename_assembly", "design")
+def rename_assembly(ctx, doc):
+    data = mapping(doc)
+    asm = assemblies(data)
+    if not asm:
+        raise Skip("no assemblies")
+    old = ctx.rng.choice(list(asm))
+    label, new = draw(ctx.rng, HOSTILE_NAMES[:29])
+    if new in asm:
+        raise Skip("taken")
+    rename_key(asm, old, new)
+    for _, parts in parts_maps(data):
+        for k, v in list(parts.items()):
+            if v == old:
+                parts[k] = new
+    return f"assemblies.{old} -> {label}"
+
+
+@op("rename_port_alias", "design")
+def rename_port_alias(ctx, doc):
+    data = mapping(doc)
+    cands = [(an, a) for an, a in assemblies(data).items()
+             if isinstance(a, dict) and isinstance(a.get("ports"), dict) and a["ports"]]
+    if not cands:
+        raise Skip("no port aliases")
+    an, a = ctx.rng.choice(cands)
+    old = ctx.rng.choice(list(a["ports"]))
+    label, new = draw(ctx.rng, HOSTILE_NAMES[:29])
+    if new in a["ports"]:
+        raise Skip("taken")
+    rename_key(a["ports"], old, new)
+    users = [k for k, v in (data.get("parts") or {}).items() if v == an]
+    if isinstance(new, str):
+        for c in data.get("connections") or []:
+            for key in ("from", "to"):
+                if isinstance(c, dict) and c.get(key) in {f"{u}.{old}" for u in users}:
+                    c[key] = c[key].rsplit(".", 1)[0] + "." + new
+    return f"assemblies.{an}.ports.{old} -> {label}"
+
+
+@op("self_assembly", "design")
+def self_assembly(ctx, doc):
+    """An assembly that contains itself, directly or through another one."""
+    data = mapping(doc)
+    asm = assemblies(data)
+    if not asm:
+        raise Skip("no assemblies")
+    an = ctx.rng.choice(list(asm))
+    a = asm[an]
+    if not isinstance(a, dict) or not isinstance(a.get("parts"), dict):
+        raise Skip("odd assembly")
+    if ctx.rng.random() < 0.5:
+        a["parts"]["again"] = an
+        return f"assemblies.{an}.parts.again = {an}"
+    asm["other_" + str(an)] = {"parts": {"inner": an}, "ports": {"mount": "inner.mount"}}
+    a["parts"]["back"] = "other_" + str(an)
+    return f"{an} contains other_{an} contains {an}"
+
+
+def _wrap_target(ctx, data):
+    """An instance of the top-level parts to wrap, and the (alias -> port) map it exposes."""
+    parts = data.get("parts")
+    if not isinstance(parts, dict) or not parts:
+        raise Skip("no parts")
+    asm = assemblies(data)
+    root = data.get("root")
+    cands = [k for k in parts if k != root and isinstance(parts[k], str)]
+    if not cands:
+        raise Skip("nothing to wrap")
+    inst = ctx.rng.choice(cands)
+    t = parts[inst]
+    if t in asm and isinstance(asm[t], dict):
+        aliases = list((asm[t].get("ports") or {}).keys())
+    else:
+        aliases = list((ctx.inp.part_info.get(t) or {}).get("ports", []))
+    return inst, t, [a for a in aliases if isinstance(a, str)]
+
+
+@op("deep_assemblies", "design", weight=1.5)
+def deep_assemblies(ctx, doc):
+    """Wrap one instance in a chain of ``depth`` sub-assemblies, each exposing the ports."""
+    data = mapping(doc)
+    inst, t, aliases = _wrap_target(ctx, data)
+    depth = ctx.rng.choice([50, 400, 999, 1000, 1001, 3000])
+    asm = data.setdefault("assemblies", {})
+    if not isinstance(asm, dict):
+        raise Skip("odd assemblies")
+    for k in range(depth):
+        inner = f"nest_{k + 1}" if k + 1 < depth else t
+        asm[f"nest_{k}"] = {"parts": {"inner": inner},
+                            "ports": {a: f"inner.{a}" for a in aliases}}
+    data["parts"][inst] = "nest_0"
+    return f"{inst} ({t}) inside {depth} nested assemblies"
+
+
+@op("many_parts", "design", weight=1.5)
+def many_parts(ctx, doc):
+    data = mapping(doc)
+    parts = data.get("parts")
+    if not isinstance(parts, dict):
+        raise Skip("no parts")
+    n = ctx.rng.choice([500, 2000, 2000])
+    style = ctx.rng.choice(["loose", "chain", "chain", "legs"])
+    if style == "legs" and assemblies(data):
+        an = ctx.rng.choice(list(assemblies(data)))
+        for k in range(n):
+            parts[f"extra_{k}"] = an
+        return f"{n} unconnected instances of assembly {an}"
+    types = sorted(t for t, i in ctx.inp.part_info.items() if i["kind"] != "connector")
+    if style in ("loose", "legs"):
+        for k in range(n):
+            parts[f"extra_{k}"] = ctx.rng.choice(types)
+        return f"{n} unconnected parts"
+    root = data.get("root")
+    free = free_ports(ctx, data, root, parts.get(root)) if isinstance(root, str) else []
+    if not free:
+        raise Skip("no free root port")
+    start = ctx.rng.choice(free)
+    conns = data.setdefault("connections", [])
+    if not isinstance(conns, list):
+        raise Skip("odd connections")
+    beam = ctx.rng.choice(["beam_40", "beam_80"])
+    prev = f"{root}.{start}"
+    for k in range(n):
+        parts[f"chain_{k}"] = beam
+        conns.append({"from": prev, "to": f"chain_{k}.end_a"})
+        prev = f"chain_{k}.end_b"
+    return f"a chain of {n} {beam} from {root}.{start}"
+
+
+@op("many_connections", "design", weight=0.5)
+def many_connections(ctx, doc):
+    data = mapping(doc)
+    conns = [c for _, c in all_connections(data)]
+    if not conns or not isinstance(data.get("connections"), list):
+        raise Skip("no connections")
+    n = ctx.rng.choice([100, 2000])
+    c = ctx.rng.choice(conns)
+    data["connections"].extend(copy.deepcopy(c) for _ in range(n))
+    return f"one connection repeated {n} times"
+
+
+@op("connector_part", "design")
+def connector_part(ctx, doc):
+    """A design instance of the catalogue's connector (or of another part of the wrong kind)."""
+    data = mapping(doc)
+    maps = parts_maps(data)
+    if not maps:
+        raise Skip("no parts")
+    path, parts = ctx.rng.choice(maps)
+    if not parts:
+        raise Skip("empty")
+    inst = ctx.rng.choice(list(parts))
+    wrong = ctx.rng.choice(["connector", "connector", "foot", "load_cell", "spine", "ax12a", "hub"])
+    parts[inst] = wrong
+    return f"{fmt_path(path)}.{inst} <- {wrong}"
+
+
+@op("servo_override", "design")
+def servo_override(ctx, doc):
+    data = mapping(doc)
+    parts = data.get("parts") if isinstance(data.get("parts"), dict) else {}
+    servos = [k for k, v in parts.items() if v == "ax12a"] or ["hip_fl"]
+    name = ctx.rng.choice(servos + ["leg_fl.knee", "nope", "leg_fl", "", "a" * 5000])
+    o = {}
+    r = ctx.rng.random()
+    if r < 0.4:
+        label, o["sign"] = draw(ctx.rng, [("1.0", lambda: 1.0), ("True", lambda: True), ("2", lambda: 2),
+                                          ("-1.0", lambda: -1.0), ("nan", lambda: NAN), ("'1'", lambda: "1"),
+                                          ("None", lambda: None), ("10**400", lambda: 10 ** 400),
+                                          ("[1]", lambda: [1])])
+    elif r < 0.8:
+        label, o["role"] = draw(ctx.rng, [("'lift'", lambda: "lift"), ("'LIFT'", lambda: "LIFT"),
+                                          ("1", lambda: 1), ("None", lambda: None), ("[]", lambda: [])]
+                                + HOSTILE_NAMES[:8])
+    else:
+        label, o = draw(ctx.rng, HOSTILE_VALUES)
+    servos_map = data.get("servos")
+    if not isinstance(servos_map, dict):
+        servos_map = data["servos"] = {}
+    servos_map[name] = o
+    return f"servos.{_short(name, 20)} <- {label}"
+
+
+@op("instance_collision", "design", weight=0.7)
+def instance_collision(ctx, doc):
+    """A top-level instance named like a part that an assembly expands to ('leg_fl.knee')."""
+    data = mapping(doc)
+    parts = data.get("parts")
+    asm = assemblies(data)
+    users = [(k, v) for k, v in (parts or {}).items() if isinstance(v, str) and v in asm] \
+        if isinstance(parts, dict) else []
+    if not users:
+        raise Skip("no assembly instances")
+    inst, an = ctx.rng.choice(users)
+    inner = list((asm[an].get("parts") or {}) if isinstance(asm[an], dict) else {})
+    if not inner:
+        raise Skip("empty assembly")
+    name = f"{inst}.{ctx.rng.choice(inner)}"
+    parts[name] = ctx.rng.choice(sorted(t for t, i in ctx.inp.part_info.items() if i["kind"] != "connector"))
+    return f"parts.{name} <- {parts[name]}"
+
+
+@op("identity", "design", weight=0.4)
+def identity(ctx, doc):
+    """No change at all (the design should compile: a check of the checker)."""
+    return "unchanged"
+
+
+# ----------------------------------------------------------------- part semantics
+
+
+def _part_doc(ctx, kind=None, prefer_focus=True) -> tuple[str, Doc]:
+    files = ctx.part_files(kind)
+    if not files:
+        raise Skip("no such part")
+    fname = ctx.focus_part if prefer_focus and ctx.focus_part in files else ctx.rng.choice(files)
+    return fname, ctx.part(fname)
+
+
+def _bodies(data) -> dict:
+    b = data.get("bodies")
+    if not isinstance(b, dict) or not b:
+        raise Skip("no bodies")
+    return b
+
+
+@op("part_name", "part", weight=2)
+def part_name(ctx, doc):
+    """Rename a part type (to '../../evil', '', ...), and its uses in the design when a string."""
+    fname, pdoc = _part_doc(ctx)
+    data = mapping(pdoc)
+    old = data.get("name")
+    label, new = draw(ctx.rng, [("'../../evil'", lambda: "../../evil")] + HOSTILE_NAMES)
+    data["name"] = new
+    follow = isinstance(new, str) and ctx.rng.random() < 0.7
+    if follow:
+        d = ctx.design.data()
+        for _, parts in parts_maps(d) if isinstance(d, dict) else ():
+            for k, v in list(parts.items()):
+                if v == old:
+                    parts[k] = new
+    return f"{fname}: name {old} -> {label}{' (design follows)' if follow else ''}"
+
+
+@op("part_kind", "part")
+def part_kind(ctx, doc):
+    fname, pdoc = _part_doc(ctx)
+    data = mapping(pdoc)
+    new = ctx.rng.choice(["servo", "connector", "load_cell", "foot", "body", "structure", "Servo", ""])
+    old = data.get("kind")
+    data["kind"] = new
+    return f"{fname}: kind {old} -> {new}"
+
+
+@op("mass", "part", weight=2)
+def mass(ctx, doc):
+    fname, pdoc = _part_doc(ctx)
+    bodies = _bodies(mapping(pdoc))
+    b = ctx.rng.choice(list(bodies))
+    label, value = draw(ctx.rng, HOSTILE_NUMBERS)
+    if not isinstance(bodies[b], dict) or not isinstance(bodies[b].get("mass"), dict):
+        raise Skip("odd body")
+    bodies[b]["mass"]["value"] = value
+    return f"{fname}: bodies.{b}.mass <- {label}"
+
+
+SERVO_FIELDS = ["kp", "damping", "armature", "frictionloss", "stall_torque", "no_load_speed",
+                "resolution", "range", "point"]
+
+
+@op("servo_gain", "part", weight=2)
+def servo_gain(ctx, doc):
+    fname, pdoc = _part_doc(ctx, "servo")
+    servo = mapping(pdoc).get("servo")
+    if not isinstance(servo, dict):
+        raise Skip("no servo")
+    key = ctx.rng.choice(SERVO_FIELDS + ["axis"])
+    if key == "range":
+        label, value = draw(ctx.rng, [("[3, -3]", lambda: [3, -3]), ("[0, 0]", lambda: [0, 0]),
+                                      ("[-1e308, 1e308]", lambda: [-1e308, 1e308]),
+                                      ("[-100, 100]", lambda: [-100, 100]), ("[nan, 1]", lambda: [NAN, 1]),
+                                      ("[1]", lambda: [1]), ("[-inf, inf]", lambda: [-INF, INF])])
+    elif key == "point":
+        label, value = draw(ctx.rng, HOSTILE_VECTORS)
+    elif key == "axis":
+        label, value = draw(ctx.rng, HOSTILE_VECTORS)
+        servo["axis"] = value
+        return f"{fname}: servo.axis <- {label}"
+    else:
+        label, value = draw(ctx.rng, HOSTILE_NUMBERS)
+    if not isinstance(servo.get(key), dict):
+        raise Skip("odd field")
+    servo[key]["value"] = value
+    return f"{fname}: servo.{key} <- {label}"
+
+
+COLORS = [("['red', 1, 1, 1]", lambda: ["red", 1, 1, 1]), ("'red'", lambda: "red"),
+          ("[nan]*4", lambda: [NAN] * 4), ("[1e308]*4", lambda: [1e308] * 4),
+          ("[-1, 2, 3, 4]", lambda: [-1, 2, 3, 4]), ("[1, 1, 1]", lambda: [1, 1, 1]),
+          ("None", lambda: None), ("[[1], [2], [3], [4]]", lambda: [[1], [2], [3], [4]]),
+          ("[True]*4", lambda: [True] * 4), ("[10**400]*4", lambda: [10 ** 400] * 4),
+          ("[None]*4", lambda: [None] * 4), ("['0x10', 0, 0, 1]", lambda: ["0x10", 0, 0, 1]),
+          ("[inf, 0, 0, 1]", lambda: [INF, 0, 0, 1]), ("{r: 1}", lambda: {"r": 1})]
+
+
+@op("color", "part", weight=1.5)
+def color(ctx, doc):
+    fname, pdoc = _part_doc(ctx)
+    label, value = draw(ctx.rng, COLORS)
+    mapping(pdoc)["color"] = value
+    return f"{fname}: color <- {label}"
+
+
+@op("vector", "part", weight=2)
+def vector(ctx, doc):
+    """NaN, inf, huge, zero or malformed vectors in ports, shapes, sensor and IMU sites."""
+    fname, pdoc = _part_doc(ctx)
+    data = mapping(pdoc)
+    cands = [p for p, v in walk(data)
+             if isinstance(v, list) and len(v) == 3 and all(is_number(x) for x in v)
+             and p[-1] in ("pos", "normal", "ref", "site", "box", "value", "axis")]
+    if not cands:
+        raise Skip("no vectors")
+    p = ctx.rng.choice(cands)
+    label, value = draw(ctx.rng, HOSTILE_VECTORS)
+    put(data, p, value)
+    return f"{fname}: {fmt_path(p)} <- {label}"
+
+
+@op("shape_size", "part", weight=1.5)
+def shape_size(ctx, doc):
+    fname, pdoc = _part_doc(ctx)
+    data = mapping(pdoc)
+    cands = [p for p, v in walk(data) if p[-1] in ("radius", "length", "box") and p[0] != "servo"]
+    if not cands:
+        raise Skip("no shapes")
+    p = ctx.rng.choice(cands)
+    if p[-1] == "box":
+        label, value = draw(ctx.rng, [("[1e308]*3", lambda: [1e308] * 3), ("[1e-320]*3", lambda: [1e-320] * 3),
+                                      ("[1e6]*3", lambda: [1e6] * 3), ("[-1, 1, 1]", lambda: [-1, 1, 1]),
+                                      ("[10**400, 1, 1]", lambda: [10 ** 400, 1, 1]),
+                                      ("[0.001, 1e9, 0.001]", lambda: [0.001, 1e9, 0.001])])
+    else:
+        label, value = draw(ctx.rng, HOSTILE_NUMBERS)
+    put(data, p, value)
+    return f"{fname}: {fmt_path(p)} <- {label}"
+
+
+@op("connector", "part", weight=1.5)
+def connector(ctx, doc):
+    """The catalogue's connector made hostile: wrong kind, odd length, or a stand-in of another kind."""
+    fname = ctx.part_file_of("connector") or "connector.yaml"
+    if fname not in ctx.inp.parts:
+        raise Skip("no connector")
+    data = mapping(ctx.part(fname))
+    r = ctx.rng.random()
+    if r < 0.35:
+        kind = ctx.rng.choice(["structure", "foot", "servo", "body", "load_cell"])
+        data["kind"] = kind
+        return f"{fname}: kind <- {kind}"
+    if r < 0.7:
+        label, value = draw(ctx.rng, HOSTILE_NUMBERS)
+        if isinstance(data.get("length"), dict):
+            data["length"]["value"] = value
+        else:
+            data["length"] = {"value": value, "source": "fuzz"}
+        return f"{fname}: length <- {label}"
+    # the connector renamed away and another part (of another kind) named 'connector'
+    data["name"] = "connector_old"
+    other = ctx.rng.choice([f for f in ctx.part_files() if f != fname])
+    mapping(ctx.part(other))["name"] = "connector"
+    return f"{fname} renamed; {other} is now named 'connector'"
+
+
+@op("body_name", "part")
+def body_name(ctx, doc):
+    """Rename a body (meshes are named after part and body) and the ports that use it."""
+    fname, pdoc = _part_doc(ctx)
+    data = mapping(pdoc)
+    bodies = _bodies(data)
+    old = ctx.rng.choice(list(bodies))
+    label, new = draw(ctx.rng, HOSTILE_NAMES[:29])
+    if new in bodies:
+        raise Skip("taken")
+    rename_key(bodies, old, new)
+    for p in (data.get("ports") or {}).values():
+        if isinstance(p, dict) and p.get("body") == old:
+            p["body"] = new
+    for k in ("sensor", "imu"):
+        if isinstance(data.get(k), dict) and data[k].get("body") == old:
+            data[k]["body"] = new
+    return f"{fname}: bodies.{old} -> {label}"
+
+
+@op("mesh_collision", "part", weight=0.7)
+def mesh_collision(ctx, doc):
+    """Two part types whose '<part>_<body>' mesh names coincide ('beam_80' + 'x_main' and
+    'beam_80_x' + 'main'), both used by the design."""
+    used = [t for t in _design_part_types(ctx.inp.designs[_stem(ctx)]) if t in ctx.inp.part_info
+            and ctx.inp.part_info[t]["kind"] in ("structure", "foot")
+            and len(ctx.inp.part_info[t]["bodies"]) == 1]
+    if len(used) < 2:
+        raise Skip("too few single-body parts")
+    a, b = ctx.rng.sample(used, 2)
+    da, db = mapping(ctx.part(ctx.part_file_of(a))), mapping(ctx.part(ctx.part_file_of(b)))
+    new_a = f"{b}_x"
+    da["name"] = new_a
+    bodies_b = _bodies(db)
+    old_body = next(iter(bodies_b))
+    body_a = next(iter(_bodies(da)))
+    rename_key(bodies_b, old_body, f"x_{body_a}")
+    for p in (db.get("ports") or {}).values():
+        if isinstance(p, dict) and p.get("body") == old_body:
+            p["body"] = f"x_{body_a}"
+    d = ctx.design.data()
+    for _, parts in parts_maps(d) if isinstance(d, dict) else ():
+        for k, v in list(parts.items()):
+            if v == a:
+                parts[k] = new_a
+    return f"{a} renamed {new_a} (body {body_a}); {b}'s body {old_body} renamed x_{body_a}"
+
+
+def _stem(ctx) -> str:
+    return ctx.design.name.split(" ", 1)[1]
+
+
+@op("port_name", "part")
+def port_name(ctx, doc):
+    fname, pdoc = _part_doc(ctx)
+    ports = mapping(pdoc).get("ports")
+    if not isinstance(ports, dict) or not ports:
+        raise Skip("no ports")
+    old = ctx.rng.choice(list(ports))
+    label, new = draw(ctx.rng, HOSTILE_NAMES)
+    if isinstance(new, (list, dict)) or new in ports:
+        raise Skip("unusable")
+    rename_key(ports, old, new)
+    return f"{fname}: ports.{old} -> {label}"
+
+
+@op("many_ports", "part", weight=0.5)
+def many_ports(ctx, doc):
+    fname, pdoc = _part_doc(ctx)
+    data = mapping(pdoc)
+    ports = data.get("ports")
+    if not isinstance(ports, dict) or not ports:
+        raise Skip("no ports")
+    first = next(iter(ports.values()))
+    n = ctx.rng.choice([9, 100, 5000])
+    for k in range(n):
+        ports[f"extra_{k}"] = copy.deepcopy(first)
+    return f"{fname}: {n} more ports"
+
+
+@op("many_shapes", "part", weight=0.5)
+def many_shapes(ctx, doc):
+    fname, pdoc = _part_doc(ctx)
+    bodies = _bodies(mapping(pdoc))
+    b = ctx.rng.choice(list(bodies))
+    try:
+        shapes = bodies[b]["geometry"]["shapes"]
+        first = shapes[0]
+    except (KeyError, IndexError, TypeError):
+        raise Skip("odd body") from None
+    n = ctx.rng.choice([100, 2000])
+    shapes.extend(copy.deepcopy(first) for _ in range(n))
+    return f"{fname}: bodies.{b}: {n} more shapes"
+
+
+@op("description", "part", weight=0.5)
+def description(ctx, doc):
+    fname, pdoc = _part_doc(ctx)
+    label, value = draw(ctx.rng, HOSTILE_VALUES[17:])
+    mapping(pdoc)["description"] = value
+    return f"{fname}: description <- {label}"
+
+
+# ----------------------------------------------------------------- text level
+
+
+def _positions(rng, n: int, k: int) -> list[int]:
+    return sorted(rng.randrange(n + 1) for _ in range(k))
+
+
+@op("truncate", "text", "text", weight=2)
+def truncate(ctx, doc):
+    b = doc.bytes_for_text(ctx.rng)
+    at = ctx.rng.randrange(len(b) + 1)
+    doc.raw = b[:at]
+    return f"at byte {at} of {len(b)}"
+
+
+@op("flip_bytes", "text", "text", weight=2)
+def flip_bytes(ctx, doc):
+    b = bytearray(doc.bytes_for_text(ctx.rng))
+    if not b:
+        raise Skip("empty")
+    at = []
+    for _ in range(ctx.rng.randint(1, 8)):
+        i = ctx.rng.randrange(len(b))
+        b[i] ^= ctx.rng.randrange(1, 256)
+        at.append(i)
+    doc.raw = bytes(b)
+    return "at " + ",".join(map(str, sorted(at)))
+
+
+INSERT_BYTES = [b"\x00", b"\xff", b"\xfe\xff", b"\x80", b"\t", b"\r", b"\x1b[31m", b"\xef\xbb\xbf",
+                b"\xc3", b"\xed\xa0\x80", b"\x0b", b"\x85", b"\xe2\x80\xa8", b"\x7f"]
+
+
+@op("insert_bytes", "text", "text", weight=2)
+def insert_bytes(ctx, doc):
+    b = doc.bytes_for_text(ctx.rng)
+    out, done, last = [], [], 0
+    for i in _positions(ctx.rng, len(b), ctx.rng.randint(1, 4)):
+        chunk = ctx.rng.choice(INSERT_BYTES) if ctx.rng.random() < 0.7 else bytes(
+            ctx.rng.randrange(256) for _ in range(ctx.rng.randint(1, 8)))
+        out += [b[last:i], chunk]
+        done.append(f"{chunk!r}@{i}")
+        last = i
+    out.append(b[last:])
+    doc.raw = b"".join(out)
+    return ", ".join(done)
+
+
+YAML_SNIPPETS = [
+    "&a ", "*a ", "*undefined ", "!!python/object/apply:os.system ['touch @SANDBOX@/pwned'] ",
+    "!!python/name:os.system ", "!!binary aGVsbG8= ", "!!set {a, b} ", "!!omap [a: 1] ",
+    "!!timestamp 2001-12-14 ", "2001-12-14 ", "<<: *x\n", "\t", "? [a, b]\n: c\n", "---\n", "...\n",
+    "%YAML 1.1\n---\n", "%TAG ! tag:evil,2000:\n---\n", "!!float ", "!local ", "{", "}", "[", "]",
+    ": ", "- ", "|\n", ">-\n", "'", '"', "# ", "&r [*r] ", "!!int ", "!!str ", "0x1F ", "0o17 ",
+    "1_000 ", ".inf ", ".nan ", "=", "~ ", "null ", "yes ", "on ", "? ", "!!merge ", "<< ",
+]
+
+
+@op("insert_yaml", "text", "text", weight=3)
+def insert_yaml(ctx, doc):
+    text = doc.bytes_for_text(ctx.rng).decode("utf-8", "surrogateescape")
+    snippet = ctx.rng.choice(YAML_SNIPPETS)
+    lines = text.split("\n")
+    i = ctx.rng.randrange(len(lines))
+    line = lines[i]
+    if ctx.rng.random() < 0.5:  # after the key of a line, where a value starts
+        colon = line.find(": ")
+        at = colon + 2 if colon >= 0 else ctx.rng.randrange(len(line) + 1)
+    else:
+        at = ctx.rng.randrange(len(line) + 1)
+    lines[i] = line[:at] + snippet + line[at:]
+    doc.raw = "\n".join(lines).encode("utf-8", "surrogateescape")
+    return f"{snippet!r} at line {i + 1} col {at + 1}"
+
+
+@op("merge_keys", "text", "text", weight=0.7)
+def merge_keys(ctx, doc):
+    """YAML merge keys, anchors and aliases used at the top level."""
+    text = doc.bytes_for_text(ctx.rng).decode("utf-8", "surrogateescape")
+    snippet = ctx.rng.choice([
+        "\nextra: &x {a: 1}\nmore:\n  <<: *x\n",
+        "\nbase: &b\n  name: x\nover:\n  <<: [*b, *b]\n",
+        "\n<<: {name: merged}\n",
+        "\nself: &s [1, *s]\n",
+        "\nalias_of_nothing: *nothing\n",
+    ])
+    doc.raw = (text + snippet).encode("utf-8", "surrogateescape")
+    return repr(snippet.strip())
+
+
+@op("alias_bomb", "text", "text", weight=0.6)
+def alias_bomb(ctx, doc):
+    """The billion laughs: 9 levels of 9 aliases, appended as one top-level key."""
+    levels, width = 9, 9
+    lines = ["bomb:", "  l0: &a0 [" + ", ".join(["lol"] * width) + "]"]
+    for k in range(1, levels):
+        lines.append(f"  l{k}: &a{k} [" + ", ".join([f"*a{k - 1}"] * width) + "]")
+    text = doc.bytes_for_text(ctx.rng).rstrip(b"\n") + b"\n" + "\n".join(lines).encode() + b"\n"
+    doc.raw = text
+    return f"{levels} levels of {width}"
+
+
+@op("deep_nesting", "text", "text", weight=1)
+def deep_nesting(ctx, doc):
+    depth = ctx.rng.choice([1000, 5000, 5000, 50_000])
+    style = ctx.rng.choice(["open", "balanced", "maps", "block"])
+    if style == "open":
+        body = "[" * depth
+    elif style == "balanced":
+        body = "[" * depth + "]" * depth
+    elif style == "maps":
+        body = "{a: " * depth + "1" + "}" * depth
+    else:
+        depth = min(depth, 2000)
+        body = "\n" + "".join("  " * (k + 1) + "- \n" for k in range(depth))
+    b = doc.bytes_for_text(ctx.rng)
+    if ctx.rng.random() < 0.5:
+        doc.raw = b.rstrip(b"\n") + b"\ndeep: " + body.encode() + b"\n"
+    else:
+        doc.raw = body.encode()
+    return f"{style} x{depth}"
+
+
+@op("non_utf8", "text", "text", weight=1)
+def non_utf8(ctx, doc):
+    text = doc.bytes_for_text(ctx.rng).decode("utf-8", "surrogateescape")
+    r = ctx.rng.random()
+    if r < 0.4:  # latin-1 text with an accented character in a comment or value
+        i = ctx.rng.randrange(len(text) + 1)
+        doc.raw = (text[:i] + "é" + text[i:]).encode("latin-1", "replace")
+        return f"latin-1 with e-acute at char {i}"
+    if r < 0.7:
+        doc.raw = b"\xff\xfe\xfd" + text.encode("utf-8", "surrogateescape")
+        return "leading 0xff 0xfe 0xfd"
+    i = ctx.rng.randrange(len(text) + 1)
+    doc.raw = (text[:i] + "‘quoted’" + text[i:]).encode("cp1252", "replace")
+    return f"cp1252 quotes at char {i}"
+
+
+@op("utf16", "text", "text", weight=0.7)
+def utf16(ctx, doc):
+    text = doc.bytes_for_text(ctx.rng).decode("utf-8", "replace")
+    enc = ctx.rng.choice(["utf-16", "utf-16-le", "utf-16-be", "utf-32"])
+    doc.raw = text.encode(enc)
+    return enc
+
+
+@op("bom_crlf", "text", "text", weight=0.7)
+def bom_crlf(ctx, doc):
+    """Harmless variants (BOM, CRLF, trailing spaces): the design should still compile."""
+    b = doc.bytes_for_text(ctx.rng)
+    r = ctx.rng.choice(["bom", "crlf", "cr", "bom+crlf", "trailing-space"])
+    if "bom" in r:
+        b = b"\xef\xbb\xbf" + b
+    if "crlf" in r:
+        b = b.replace(b"\n", b"\r\n")
+    if r == "cr":
+        b = b.replace(b"\n", b"\r")
+    if r == "trailing-space":
+        b = b.replace(b"\n", b"   \n")
+    doc.raw = b
+    return r
+
+
+@op("line_edit", "text", "text", weight=2)
+def line_edit(ctx, doc):
+    lines = doc.bytes_for_text(ctx.rng).split(b"\n")
+    i = ctx.rng.randrange(len(lines))
+    what = ctx.rng.choice(["duplicate", "delete", "swap", "indent", "dedent"])
+    if what == "duplicate":
+        lines.insert(i, lines[i])
+    elif what == "delete":
+        del lines[i]
+    elif what == "swap":
+        j = ctx.rng.randrange(len(lines))
+        lines[i], lines[j] = lines[j], lines[i]
+        what += f" with {j + 1}"
+    elif what == "indent":
+        lines[i] = b" " * ctx.rng.randint(1, 3) + lines[i]
+    else:
+        lines[i] = lines[i][ctx.rng.randint(1, 3):]
+    doc.raw = b"\n".join(lines)
+    return f"{what} line {i + 1}"
+
+
+WHOLE = [b"", b"   \n\n", b"# only a comment\n", b"null\n", b"~\n", b"[]\n", b"42\n", b"---\n---\n",
+         b"name: x\n---\nname: y\n", b"'just a string'\n", b"!!binary aGVsbG8=\n", b"{}\n",
+         b"name: [unclosed\n", b"\x00", b"- a\n- b\n", b"? a\n", b"&a a\n"]
+
+
+@op("whole_file", "text", "text", weight=1)
+def whole_file(ctx, doc):
+    doc.raw = ctx.rng.choice(WHOLE)
+    return repr(doc.raw)
+
+
+@op("long_line", "text", "text", weight=0.5)
+def long_line(ctx, doc):
+    n = ctx.rng.choice([50_000, 1_000_000])
+    b = doc.bytes_for_text(ctx.rng)
+    where = ctx.rng.choice(["comment", "key", "value"])
+    extra = {"comment": b"# " + b"x" * n, "key": b"k" * n + b": 1",
+             "value": b"long_value: " + b"v" * n}[where]
+    doc.raw = b.rstrip(b"\n") + b"\n" + extra + b"\n"
+    return f"a {where} of {n} chars"
+
+
+# ----------------------------------------------------------------- catalogue folder
+
+
+@op("fifo", "folder", "folder", weight=0.4)
+def fifo(ctx, doc):
+    ctx.special.append(("fifo", "x.yaml", ""))
+    return "x.yaml is a FIFO"
+
+
+@op("symlink_dev_zero", "folder", "folder", weight=0.4)
+def symlink_dev_zero(ctx, doc):
+    ctx.special.append(("symlink", "y.yaml", "/dev/zero"))
+    return "y.yaml -> /dev/zero"
+
+
+@op("dir_yaml", "folder", "folder", weight=0.7)
+def dir_yaml(ctx, doc):
+    ctx.special.append(("dir", "z.yaml", ""))
+    return "z.yaml is a directory"
+
+
+@op("dangling_symlink", "folder", "folder", weight=0.5)
+def dangling_symlink(ctx, doc):
+    if ctx.rng.random() < 0.5:
+        ctx.special.append(("symlink", "w.yaml", "does-not-exist.yaml"))
+        return "w.yaml -> does-not-exist.yaml"
+    ctx.special.append(("symlink", "loop.yaml", "loop.yaml"))
+    return "loop.yaml -> loop.yaml"
+
+
+@op("odd_file", "folder", "folder", weight=1)
+def odd_file(ctx, doc):
+    """A part file under an odd name: empty, a copy of another part, with a newline in its name..."""
+    name = ctx.rng.choice(["empty.yaml", "copy.yaml", "new\nline.yaml", "ünï.yaml", "a:1:2.yaml",
+                           "-x.yaml", ".hidden.yaml", " .yaml", "UPPER.YAML", "x.yml", "x.yaml.bak"])
+    content = ctx.rng.choice(["empty", "copy", "garbage"])
+    if content == "empty":
+        data = b""
+    elif content == "copy":
+        data = ctx.inp.parts[ctx.rng.choice(sorted(ctx.inp.parts))].encode()
+    else:
+        data = b"\xff\x00garbage: [\n"
+    ctx.special.append(("file", name, data))
+    return f"{name!r} holds {content}"
+
+
+@op("delete_file", "folder", "folder", weight=1)
+def delete_file(ctx, doc):
+    r = ctx.rng.random()
+    if r < 0.15:
+        for f in sorted(ctx.inp.parts):
+            ctx.part(f).deleted = True
+        return "every part file deleted"
+    if r < 0.35:
+        f = ctx.part_file_of("connector") or "connector.yaml"
+    else:
+        f = ctx.rng.choice(sorted(ctx.inp.parts))
+    ctx.part(f).deleted = True
+    return f"{f} deleted"
+
+
+@op("catalogue_path", "folder", "folder", weight=0.3)
+def catalogue_path(ctx, doc):
+    ctx.catalogue = ctx.rng.choice(["missing", "file"])
+    return {"missing": "--catalogue names a folder that does not exist",
+            "file": "--catalogue names a file"}[ctx.catalogue]
+
+
+# --------------------------------------------------------------------------- cases
+
+
+def _weighted(rng, ops: list[Op]) -> Op:
+    total = sum(o.weight for o in ops)
+    x = rng.random() * total
+    for o in ops:
+        x -= o.weight
+        if x < 0:
+            return o
+    return ops[-1]
+
+
+@lru_cache(maxsize=64)
+def _design_part_types(text: str) -> tuple[str, ...]:
+    try:
+        data = _parsed(text)
+        return tuple(sorted({v for _, m in parts_maps(data) for v in m.values() if isinstance(v, str)}))
+    except Exception:
+        return ()
+
+
+def make_mutant(seed: int, case: int, source: str | Path = REPO) -> Mutant:
+    rng = random.Random(case_seed(seed, case))
+    inp = inputs(str(source))
+    design = rng.choice(sorted(inp.designs))
+    mode = "design" if rng.random() < DESIGN_SHARE else "catalogue"
+    used = [inp.part_info[t]["file"] for t in _design_part_types(inp.designs[design])
+            if t in inp.part_info]
+    files = sorted(inp.parts)
+    focus_part = rng.choice(used) if used and rng.random() < 0.8 else rng.choice(files)
+    ctx = Ctx(rng, inp, design, focus_part)
+    if mode == "design":
+        pool = [o for o in REGISTRY.values() if o.target in ("design", "any", "text")]
+        doc = ctx.design
+        focus = "design"
+    else:
+        pool = [o for o in REGISTRY.values() if o.target in ("part", "any", "text", "folder")]
+        doc = ctx.part(focus_part)
+        focus = f"part:{focus_part}"
+    n = rng.choices([1, 2, 3], weights=[0.6, 0.25, 0.15])[0]
+    chosen = sorted((_weighted(rng, pool) for _ in range(n)), key=lambda o: o.level)
+    applied = []
+    for o in chosen:
+        for _attempt in range(12):
+            try:
+                detail = o.fn(ctx, doc)
+                applied.append(f"{o.name}({detail})")
+                break
+            except Skip:
+                # draw a replacement of the same level, so the order stays structural-text-folder
+                o = _weighted(rng, [p for p in pool if p.level == o.level])
+    if not applied:
+        applied.append("identity(no operator applied)")
+    arg_style = rng.choice(["abs", "rel"])
+    parts = {}
+    for fname, pdoc in ctx.parts.items():
+        if pdoc.deleted:
+            parts[fname] = None
+        elif pdoc.dirty or pdoc.raw is not None:
+            parts[fname] = pdoc.render(rng)
+    return Mutant(case=case, seed=seed, design=design, design_bytes=ctx.design.render(rng),
+                  parts=parts, special=list(ctx.special), catalogue=ctx.catalogue,
+                  arg_style=arg_style, focus=focus, ops=applied)
+
+
+def list_operators() -> str:
+    rows = []
+    for o in sorted(REGISTRY.values(), key=lambda o: (o.level, o.target, o.name)):
+        doc = (o.fn.__doc__ or "").strip().split("\n")[0]
+        rows.append(f"{o.name:20} {['structural', 'text', 'folder'][o.level]:10} {o.target:7} "
+                    f"w={o.weight:<4} {doc}")
+    return "\n".join(rows)

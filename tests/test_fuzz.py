@@ -1,0 +1,40 @@
+"""Fuzzing: a design (or part catalogue) either compiles, or fails with located messages;
+never a traceback, a hang, a file outside the output folder, or a partial output.
+
+~300 seeded mutants of every shipped design and of the catalogue (tests/fuzz/mutate.py),
+each compiled in a sandbox by a pool of 2 worker processes (tests/fuzz/harness.py). On a
+failure the message lists every violating case with the command that reproduces it::
+
+    python tests/fuzz/run_fuzz.py --only CASE --seed SEED -v
+
+More cases: ``python tests/fuzz/run_fuzz.py --cases 2000 --seed 0 --workers 2``.
+Deselect with ``-m "not fuzz"``.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))  # tests/, for the 'fuzz' package
+
+from fuzz import harness  # noqa: E402
+
+SEED = 0
+CASES = 300
+WORKERS = 2
+TIMEOUT = 15.0  # s per case; a hang costs this much, so keep it below the script's 20 s
+
+
+@pytest.mark.fuzz
+def test_compile_either_succeeds_or_fails_with_located_messages():
+    cfg = harness.Config(seed=SEED, timeout=TIMEOUT)
+    try:
+        result = harness.run(range(CASES), cfg, workers=WORKERS)
+    except harness.ModkitImportError as exc:
+        pytest.fail(str(exc), pytrace=False)
+    assert len(result.records) == CASES
+    if result.violations:
+        pytest.fail(harness.failure_message(result), pytrace=False)
