@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import CatalogueError, Problem, SourceLocation, raise_if_errors
-from .schema import Range, Reader, choices_text, did_you_mean, quote
+from .schema import Range, Reader, choices_text, did_you_mean, name_error, quote
 from .shipped import data_dir
 from .shapes import MassProperties, Shape, ShapeKind, mass_properties
 from .userfiles import MAX_YAML_BYTES, UserFileError, read_text
@@ -34,8 +34,8 @@ class PartKind(str, Enum):
 
 # The valid range of every number in a part file (SI units): wide enough for any kit part,
 # narrow enough that a typo (a mass in grams, a gain of 1e12) is caught with its line.
-MASS = Range(0.0, 10.0, "kg", closed_low=False)
-SIZE = Range(0.0, 1.0, "m", closed_low=False)  # shape extents, radii, lengths; connector length
+MASS = Range(1e-4, 10.0, "kg")  # 0.1 g to 10 kg
+SIZE = Range(1e-4, 1.0, "m")  # 0.1 mm to 1 m: shape extents, radii, lengths; connector length
 POSITION = Range(-1.0, 1.0, "m")  # each coordinate of a point in the part frame
 DIRECTION = Range(-100.0, 100.0)  # each coordinate of a direction (normalised after reading)
 SERVO_RANGES = {
@@ -381,7 +381,8 @@ def _read_part(path: Path, problems: list[Problem]) -> PartType | None:
             continue
         if mass is not None:
             bodies.append(PartBody(str(bname), mass, shapes, gsource))
-    body_names = [str(b) for b in raw_bodies]  # also those with a problem: one message each
+    # every well-named body, also one with another problem: a port on it gets no second message
+    body_names = [str(b) for b in raw_bodies if not name_error(b, "")]
 
     ports = []
     raw_ports = r.field(data, (), "ports", "mapping", default={}) or {}

@@ -102,6 +102,7 @@ def choices_text(choices: Iterable[str]) -> str:
     choices = list(choices)
     numbers = all(isinstance(c, (int, float)) for c in choices)
     names = [str(c) for c in sorted(choices)] if numbers else sorted(str(c) for c in choices)
+    names = [excerpt(n) for n in names]
     if not names:
         return "(none)"
     shown, length = [], 0

@@ -159,9 +159,10 @@ def test_hostile_values_in_a_design(sandbox, capsys, old, new, words):
 
 
 @pytest.mark.parametrize("old,new,words", [
-    ("value: 0.0526", "value: 1.0e+300", ["'mass' is 1e+300", "0 < x <= 10 kg"]),
+    ("value: 0.0526", "value: 1.0e+300", ["'mass' is 1e+300", "0.0001 <= x <= 10 kg"]),
     ("value: 0.0526", "value: .nan", ["'mass' value must be a number"]),
-    ("value: 0.0526", "value: 0", ["'mass' is 0", "0 < x <= 10 kg"]),
+    ("value: 0.0526", "value: 0", ["'mass' is 0", "0.0001 <= x <= 10 kg"]),
+    ("radius: 0.011", "radius: 1.0e-320", ["shape sizes are 9.99989e-321", "0.0001 <= x <= 1 m"]),
     ("kp: {value: 9.2", "kp: {value: 1.0e+12", ["'kp' is 1e+12", "N m/rad"]),
     ("pos: [0, 0.0135, 0.024]", "pos: [0, .inf, 0.024]", ["'pos' must be a list of 3 numbers"]),
     ("pos: [0, 0.0135, 0.024]", "pos: [0, 1.0e+308, 0.024]", ["'pos' coordinate is 1e+308"]),
