@@ -296,7 +296,7 @@ def _run(args, out: Console, kind: str, with_model: bool) -> int:
     compiled = _compiled(args)
     coefficients, phases = _walk_inputs(args, compiled)
     with OutputFolder.claim(_run_folder(args, compiled), kind, force=args.force) as folder:
-        stage = "learning"
+        stage = "learning by twitching"
         try:
             if with_model:
                 compiled.write_into(folder, "model")
@@ -307,8 +307,12 @@ def _run(args, out: Console, kind: str, with_model: bool) -> int:
             return _walk_and_report(args, out, compiled, coefficients, phases, learning, figs, folder)
         except BaseException as exc:
             status = Status.INTERRUPTED if isinstance(exc, KeyboardInterrupt) else Status.FAILED
-            folder.write_text("summary.json", json.dumps(
+            summary = folder.write_text("summary.json", json.dumps(
                 pipeline.stopped_document(compiled, status.value, stage, exc), indent=1) + "\n")
+            if isinstance(exc, ModkitError):  # e.g. the robot fell while twitching
+                folder.finish(Status.FAILED)
+                raise pipeline.RunError(f"{compiled.name}: {stage} failed: {exc} (summary: "
+                                        f"{summary})") from None
             raise
 
 

@@ -16,7 +16,7 @@ from .errors import ModkitError
 from .learning import OMEGA, LearningResult, versions
 from .options import PHASE, numbers
 from .outputs import OutputFolder
-from .schema import Range, quote
+from .schema import Range, excerpt, quote
 from .userfiles import read_json
 from .walking import WalkRecord, WalkSummary
 
@@ -136,7 +136,8 @@ def stopped_document(compiled: CompiledRobot, status: str, stage: str, exc: Base
     """The ``summary.json`` of a run that did not come to its end: while ``stage``, ``exc``."""
     return {"format": "modkit-walk/2", "status": status, "design": compiled.name,
             "failure": {"reason": f"{status} while {stage}: "
-                        f"{quote(str(exc) or type(exc).__name__, 300)}", "time": None},
+                        f"{excerpt(str(exc) or type(exc).__name__, 300)}",
+                        "time": getattr(exc, "time", None)},
             "versions": versions()}
 
 

@@ -242,3 +242,37 @@ def test_a_walk_that_never_lifts_a_foot_or_leans_over_fails():
                                                                        summary)
     assert "leaned 31 degrees" in walk_failure(record(31.0, stepping), summary)
     assert walk_failure(record(10.0, stepping), summary) is None
+
+
+def test_reproduce_refuses_a_folder_of_the_users_before_any_work(tmp_path, capsys):
+    (tmp_path / "paper.tex").write_text("mine")
+    start = time.perf_counter()
+    assert main(["reproduce", "-o", str(tmp_path / "reproduction.md")]) == 1
+    assert time.perf_counter() - start < 10, "it walked before it checked the folder"
+    assert "not a folder modkit made" in capsys.readouterr().err
+    assert [p.name for p in tmp_path.iterdir()] == ["paper.tex"]
+
+
+def test_a_run_whose_robot_falls_while_twitching_says_so(tmp_path, capsys):
+    """Two legs side by side: the robot tips over as soon as a servo twitches."""
+    from test_malformed import LEG
+
+    second = "".join(f"  {n}2: {t}\n" for n, t in (("hip", "ax12a"), ("knee", "ax12a"), ("hub", "hub"),
+                     ("femur", "beam_80"), ("ankle", "hub"), ("cell", "load_cell"), ("foot", "foot")))
+    design = tmp_path / "biped.yaml"
+    design.write_text(LEG.replace("name: probe", "name: biped").replace(
+        "  foot: foot\n", "  foot: foot\n" + second) + """\
+  - {from: body.right_mid, to: hip2.bottom, turn: 180}
+  - {from: hip2.horn, to: knee2.right, turn: 90}
+  - {from: knee2.horn, to: hub2.nx}
+  - {from: hub2.pz, to: femur2.end_a}
+  - {from: femur2.end_b, to: ankle2.ny}
+  - {from: ankle2.nx, to: cell2.top}
+  - {from: cell2.bottom, to: foot2.mount}
+""")
+    out = tmp_path / "run"
+    assert main(["run", str(design), "--no-video", "-q", "-o", str(out)]) == 1
+    assert "learning by twitching failed" in capsys.readouterr().err
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "failed" and "fell over" in summary["failure"]["reason"]
+    assert summary["failure"]["time"] > 0 and manifest(out)["status"] == "failed"
