@@ -179,8 +179,8 @@ def check_references(design: Design, catalogue: Catalogue) -> list[Problem]:
     used: dict[tuple[str, str], Connection] = {}
     for c in design.connections:
         if isinstance(c.turn, bool) or c.turn not in TURNS:
-            problems.append(Problem("bad-turn", f"turn {quote(c.turn)} of {c.a} - {c.b} is not one "
-                                    "of the connector's steps; valid: 0, 90, 180, 270 (degrees)",
+            problems.append(Problem("bad-turn", f"the turn of {c.a} - {c.b} is {quote(c.turn)}, not "
+                                    "one of the connector's steps; valid: 0, 90, 180, 270 (degrees)",
                                     c.location, subject=quote(c.turn),
                                     valid=tuple(str(t) for t in TURNS)))
         if c.a.part == c.b.part:

@@ -207,6 +207,9 @@ def load_catalogue(directory: str | Path | None = None) -> Catalogue:
         return _CATALOGUES[key]
     problems: list[Problem] = []
     parts: dict[str, PartType] = {}
+    if not directory.is_dir():
+        raise CatalogueError((Problem("no-catalogue", "not a folder: a catalogue is a folder of "
+                                      "part files (*.yaml)", SourceLocation(str(directory))),))
     files = sorted(directory.glob("*.yaml"))
     if len(files) > MAX_PART_FILES:
         raise CatalogueError((Problem("too-many-parts", f"{len(files)} part files in {directory}; a "
@@ -298,7 +301,7 @@ def _read_shape(r: Reader, raw, path: tuple) -> Shape | None:
     if kind is ShapeKind.BOX:
         if not r.check_type(spec, "vec3", path + ("box",), "box extents"):
             return None
-        size = tuple(float(x) for x in spec)
+        size = tuple(spec)
     elif kind is ShapeKind.CYLINDER:
         if not r.check_type(spec, "mapping", path + ("cylinder",), "cylinder"):
             return None
@@ -306,21 +309,21 @@ def _read_shape(r: Reader, raw, path: tuple) -> Shape | None:
         length = r.field(spec, path + ("cylinder",), "length", "number")
         if rad is None or length is None:
             return None
-        size = (float(rad), float(length))
+        size = (rad, length)
     else:
         if not r.check_type(spec, "mapping", path + (kind.value,), kind.value):
             return None
         rad = r.field(spec, path + (kind.value,), "radius", "number")
         if rad is None:
             return None
-        size = (float(rad),)
+        size = (rad,)
     if not all(x in SIZE for x in size):
         r.problem("bad-shape", f"shape sizes are {', '.join(quote(x) for x in size)}; valid: {SIZE}",
                   path, valid=(str(SIZE),))
         return None
     if pos is None or axis is None:
         return None
-    return Shape(kind, size, pos, axis)
+    return Shape(kind, tuple(float(x) for x in size), pos, axis)
 
 
 def _read_part(path: Path, problems: list[Problem]) -> PartType | None:

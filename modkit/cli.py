@@ -296,16 +296,19 @@ def _run(args, out: Console, kind: str, with_model: bool) -> int:
     compiled = _compiled(args)
     coefficients, phases = _walk_inputs(args, compiled)
     with OutputFolder.claim(_run_folder(args, compiled), kind, force=args.force) as folder:
-        stage = "learning by twitching"
+        stage = "writing the model"
         try:
             if with_model:
                 compiled.write_into(folder, "model")
             learning, figs = None, []
             if coefficients is None and not args.fixed:
+                stage = "learning by twitching"
                 learning, figs = _learning_for(args, compiled, folder, out)
             stage = "walking"
             return _walk_and_report(args, out, compiled, coefficients, phases, learning, figs, folder)
         except BaseException as exc:
+            if folder.status is not Status.RUNNING:  # it had finished: its summary stands
+                raise
             status = Status.INTERRUPTED if isinstance(exc, KeyboardInterrupt) else Status.FAILED
             summary = folder.write_text("summary.json", json.dumps(
                 pipeline.stopped_document(compiled, status.value, stage, exc), indent=1) + "\n")
@@ -442,6 +445,14 @@ def parser() -> argparse.ArgumentParser:
 
 EXIT_INTERRUPTED = {signal.SIGINT: 130, signal.SIGTERM: 143}  # 128 + the signal, as shells do
 EXIT_INTERNAL = 70  # a bug in modkit (EX_SOFTWARE)
+WHAT_AN_INTERRUPT_LEAVES = {
+    "compile": "; the output folder is as it was",
+    "learn": "; its folder's manifest says so",
+    "walk": "; its summary.json and manifest say so",
+    "run": "; its summary.json and manifest say so",
+    "experiment": "; nothing is written before every walk has ended",
+    "reproduce": "; nothing is written before every walk has ended",
+}
 
 
 def _stop_on(signum, frame) -> None:
@@ -473,8 +484,8 @@ def main(argv: list[str] | None = None) -> int:
         return 1
     except KeyboardInterrupt as exc:
         signum = getattr(exc, "signum", signal.SIGINT)
-        out.error(f"modkit {args.command}: interrupted ({signal.Signals(signum).name}); "
-                  "what was written is marked so in its folder")
+        out.error(f"modkit {args.command}: interrupted ({signal.Signals(signum).name})"
+                  + WHAT_AN_INTERRUPT_LEAVES.get(args.command, ""))
         return EXIT_INTERRUPTED[signum]
     except BrokenPipeError:  # the reader of our output went away (e.g. `| head`)
         sys.stderr.close()

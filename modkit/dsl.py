@@ -116,8 +116,8 @@ def _servos(r: Reader, raw, path: tuple) -> list[ServoOverride]:
         r.only_keys(o, opath, ("role", "sign"), "a servo override")
         role = r.field(o, opath, "role", "str", default=None, choices=[x.value for x in Role])
         sign = o.get("sign")
-        if sign is not None and sign not in (1, -1):
-            r.problem("bad-sign", f"'sign' must be 1 or -1, not {sign!r}", opath + ("sign",))
+        if sign is not None and (isinstance(sign, bool) or sign not in (1, -1)):
+            r.problem("bad-sign", f"'sign' must be 1 or -1, not {quote(sign)}", opath + ("sign",))
             sign = None
         out.append(ServoOverride(str(name), Role(role) if role else None, sign,
                                  r.source.key_at(*opath)))

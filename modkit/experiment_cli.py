@@ -52,9 +52,10 @@ def add_arguments(s: argparse.ArgumentParser) -> None:
 DEFAULT_LENGTH = {"push": 0.3, "block": 3.0}  # s
 
 
-def build_cases(args, compiled, learning) -> list[Case]:
+def build_cases(args, compiled, tegotae: tuple) -> list[Case]:
+    """The experiment's walks, with ``tegotae`` = (K, sigma, label); RunError for bad options."""
     labels = tuple(l.label for l in compiled.limb_map.limbs)
-    K, sigma, label = coefficients(args.coefficients, compiled, learning)
+    K, sigma, label = tegotae
     k = tuple(map(tuple, np.asarray(K)))
     design = str(compiled.robot.design.file)
     zero = tuple(np.zeros(len(labels)))
@@ -128,14 +129,12 @@ def cmd_experiment(args, out, compiled) -> int:
     from .learning import learn
 
     folder_path = Path(args.output or Path("runs") / f"{compiled.name}-{args.kind}")
-    if args.kind == "sweep":
-        _grid(args)  # bad values are refused before the twitching
-    if args.coefficients != "learned":
-        build_cases(args, compiled, None)  # a bad coefficient file or option, before any work
-    OutputFolder.check(folder_path, force=args.force)
-    learning = learn(compiled, seed=args.seed, record_history=False) \
-        if args.coefficients == "learned" else None
-    cases = build_cases(args, compiled, learning)
+    # bad options, a bad coefficient file or a folder in the way: refused before any work
+    given = None if args.coefficients == "learned" else coefficients(args.coefficients, compiled, None)
+    build_cases(args, compiled, given or coefficients("simple", compiled, None))
+    OutputFolder.check(folder_path, f"experiment {args.kind}", force=args.force)
+    learning = learn(compiled, seed=args.seed, record_history=False) if given is None else None
+    cases = build_cases(args, compiled, given or coefficients("learned", compiled, learning))
     outcomes = run_cases(cases, args.workers)
     extra = {"learned": None if learning is None else {"k": learning.k.tolist(), "sigma": learning.sigma}}
     notes = sweep_table(outcomes, args) if args.kind == "sweep" else []

@@ -28,10 +28,10 @@ PHASE = Range(-2 * math.pi, 2 * math.pi, "rad")
 
 
 def _range_text(valid: Range, kind) -> str:
-    what = "an integer" if kind is int else "a number"
-    low = f"{valid.low:g}" if valid.closed_low else f"more than {valid.low:g}"
+    what, number = ("an integer", "{:d}") if kind is int else ("a number", "{:g}")
+    low = number.format(valid.low) if valid.closed_low else f"more than {number.format(valid.low)}"
     unit = f" ({valid.unit})" if valid.unit else ""
-    return f"{what} from {low} to {valid.high:g}{unit}"
+    return f"{what} from {low} to {number.format(valid.high)}{unit}"
 
 
 def number(kind, valid: Range):

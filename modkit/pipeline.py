@@ -15,7 +15,7 @@ from .compiler import CompiledRobot
 from .errors import ModkitError
 from .learning import OMEGA, LearningResult, versions
 from .options import PHASE, numbers
-from .outputs import OutputFolder
+from .outputs import OutputFolder, OutputRefused
 from .schema import Range, excerpt, quote
 from .userfiles import read_json
 from .walking import WalkRecord, WalkSummary
@@ -54,7 +54,7 @@ def coefficients(mode: str, compiled: CompiledRobot, learning: LearningResult | 
         raise RunError(f"{path}: 'limbs' must be a list of limb labels such as "
                        f"{', '.join(labels)}, not {quote(limbs)}")
     if limbs != labels:
-        raise RunError(f"{path}: 'k' is for the limbs {quote(', '.join(limbs), 80)}, "
+        raise RunError(f"{path}: 'k' is for the limbs {excerpt(', '.join(limbs))}, "
                        f"but {m.robot} has {', '.join(labels)}")
     sigma = doc.get("sigma")
     if sigma is None:
@@ -117,10 +117,8 @@ def walk_document(record: WalkRecord, summary: WalkSummary | None, coefficient_l
         "design": record.design,
         "coefficients": coefficient_label,
         **(summary.to_dict() if summary is not None and failure is None else {}),
-        "failure": None if failure is None else {
-            "reason": failure,
-            "time": record.failure_time if record.failure else
-            (summary.measured_from if summary is not None else None)},
+        "failure": None if failure is None else {  # the time when the simulation stopped
+            "reason": failure, "time": record.failure_time if record.failure else None},
         "limbs": list(record.limbs),
         "k": None if record.k is None else record.k.tolist(),
         "sigma": record.sigma,
@@ -148,8 +146,11 @@ def make_video(compiled: CompiledRobot, record: WalkRecord,
     if record.qpos is None or len(record.qpos) < 2:
         return None, "no frames were recorded"
     try:
-        return render_walk(compiled, record.qpos, record.times[1] - record.times[0],
-                           folder.path_for("walk.mp4")), ""
+        target = folder.path_for("walk.mp4")
+    except OutputRefused as exc:  # a file of the user's by that name: kept, no video
+        return None, exc.reason
+    try:
+        return render_walk(compiled, record.qpos, record.times[1] - record.times[0], target), ""
     except NoVideo as exc:
         return None, str(exc)
 
@@ -183,9 +184,8 @@ def summary_rows(doc: dict) -> list[tuple[str, str]]:
 
 
 def failure_text(doc: dict) -> str:
-    """What happened to a failed walk, and when."""
-    f = doc["failure"]
-    return f["reason"] if f["time"] is None else f"at {f['time']:.2f} s: {f['reason']}"
+    """What happened to a failed walk, and when (the reason says when)."""
+    return doc["failure"]["reason"]
 
 
 def write_report(folder: OutputFolder, compiled: CompiledRobot, learning: LearningResult | None,

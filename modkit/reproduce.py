@@ -128,7 +128,7 @@ def reproduce(path: Path, workers: int | None = None, progress: bool = False,
     why = name_error(path.stem, "the report's name")
     if path.suffix != ".md" or why:
         raise RunError(f"{quote(str(path))}: the report must be a .md file; {why or ''}".rstrip("; "))
-    OutputFolder.check(path.parent, force=force)  # before minutes of walking, not after
+    OutputFolder.check(path.parent, "reproduce", force=force)  # before minutes of walking, not after
     start = time.perf_counter()
     results, learned = {}, {}
     cases = []

@@ -80,8 +80,9 @@ def read_json(path, what: str, max_bytes: int = MAX_JSON_BYTES, max_depth: int =
         line, col = _text_line_col(text, at) if at is not None else (None, None)
         raise _error("json-not-finite", file, f"'{literal}' is not a finite number; "
                      f"{what} must hold finite numbers", line, col) from None
-    except ValueError as exc:  # e.g. an integer with more digits than Python converts
-        raise _error("json-syntax", file, f"cannot read the JSON: {exc}") from None
+    except ValueError:  # an integer with more digits than Python converts (its advice is not ours)
+        raise _error("json-syntax", file, "a number has too many digits; the JSON must hold "
+                     "ordinary numbers") from None
 
 
 class _NotFinite(Exception):

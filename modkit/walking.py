@@ -218,8 +218,8 @@ def walk_failure(record: WalkRecord, summary: WalkSummary) -> str | None:
     cycle (judged on walks of two cycles or more), or the body leaned over where the speed is
     measured (from convergence on); else None."""
     settled = record.times > record.cycle
-    duty = controller.duty_factors(record.normal_forces[settled], stance_threshold(record.normal_forces))
-    if record.times[-1] >= 2 * record.cycle and float(np.min(duty)) >= LIFTED_DUTY:
+    if record.times[-1] >= 2 * record.cycle and float(np.min(controller.duty_factors(
+            record.normal_forces[settled], stance_threshold(record.normal_forces)))) >= LIFTED_DUTY:
         return (f"no foot lifted off the ground after {record.times[settled][0]:.1f} s (every limb "
                 f"in stance at least {100 * LIFTED_DUTY:.0f} % of the time)")
     if record.tilt is not None and len(record.tilt) == len(record.times):

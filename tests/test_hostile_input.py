@@ -144,7 +144,8 @@ def test_assemblies_that_multiply_to_many_parts_are_refused(sandbox, capsys):
 
 @pytest.mark.parametrize("old,new,words", [
     ("turn: 90", "turn: " + "9" * 400, ["a number may have at most 100 characters"]),
-    ("turn: 90", "turn: " + "9" * 99, ["turn an integer of 99 digits", "0, 90, 180, 270"]),
+    ("turn: 90", "turn: " + "9" * 99, ["turn of hip.horn - knee.left is an integer of 99 digits",
+                                       "0, 90, 180, 270"]),
     ("turn: 90", "turn: 90.0", ["'turn' (degrees) must be an integer"]),
     ("turn: 90", "turn: '90'", ["'turn' (degrees) must be an integer"]),
     ("hip.horn, to", "hip.horn\0, to", ["design.yaml:14:20: a NUL byte"]),

@@ -44,9 +44,9 @@ CASES = [
      .replace("  foot: foot\n", "  foot: foot\n  extra: hub\n"),
      "port-used-twice", "20:5", ["ankle.px is used twice", "first at", "19:5"]),
     ("turn not a multiple of 90", LEG.replace("to: knee.left, turn: 90", "to: knee.left, turn: 45"),
-     "bad-turn", "14:5", ["turn 45 of hip.horn - knee.left", "connector's steps", "0, 90, 180, 270"]),
+     "bad-turn", "14:5", ["turn of hip.horn - knee.left is 45", "connector's steps", "0, 90, 180, 270"]),
     *[(f"turn {t}", LEG.replace("to: knee.left, turn: 90", f"to: knee.left, turn: {t}"),
-       "bad-turn", "14:5", [f"turn {t} of", "0, 90, 180, 270"]) for t in (-90, 360, 450, 720)],
+       "bad-turn", "14:5", [f"knee.left is {t},", "0, 90, 180, 270"]) for t in (-90, 360, 450, 720)],
     ("part not connected", LEG.replace("  foot: foot\n", "  foot: foot\n  stray: beam_40\n"),
      "disconnected", "12:10", ["'stray' is not connected to the root 'body'"]),
     ("closed loop", LEG.replace("  foot: foot\n", "  foot: foot\n  bar: beam_80\n")
@@ -116,7 +116,7 @@ def test_validate_reports_every_problem_and_exits_non_zero(tmp_path, capsys):
                     .replace("cell.bottom, to", "cell.botom, to"))
     assert main(["validate", str(path)]) == 1
     err = capsys.readouterr().err
-    assert "unknown part type 'hubb'" in err and "turn 45" in err and "no port 'botom'" in err
+    assert "unknown part type 'hubb'" in err and "knee.left is 45" in err and "no port 'botom'" in err
     assert "Traceback" not in err
     assert "3 error(s)" in err
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -136,7 +137,7 @@ def test_the_manifest_lists_every_file_with_its_hash_and_the_summary_comes_last(
 
 def test_output_names_never_leave_the_folder(tmp_path):
     folder = OutputFolder.claim(tmp_path / "out", "test")
-    for bad in ("../x", "/etc/x", "a/../../x", "", ".", "a//b", "x\0y", ".modkit-tmp-1", "a" * 200):
+    for bad in ("../x", "/etc/x", "a/../../x", "", ".", "a//b", "x\0y", ".modkit-tmp-1", "a" * 300):
         with pytest.raises(ValueError, match="not a relative path of plain names"):
             folder.path_for(bad)
     (tmp_path / "elsewhere").mkdir()
@@ -154,8 +155,9 @@ def test_a_manifest_from_a_stranger_cannot_delete_outside_the_folder(tmp_path):
     out.mkdir()
     (out / MANIFEST).write_text(json.dumps({"format": "modkit-manifest/1", "kind": "run",
                                             "files": [{"path": "../victim.txt"}]}))
-    with pytest.raises(OutputRefused, match="not a folder modkit made"):
-        OutputFolder.claim(out, "test")  # an invalid manifest: the folder is not modkit's
+    for force in (False, True):  # an invalid manifest is not modkit's, and never replaced
+        with pytest.raises(OutputRefused, match="holds a modkit-manifest.json that modkit did not"):
+            OutputFolder.claim(out, "test", force=force)
     assert victim.read_text() == "mine"
 
 
@@ -276,3 +278,105 @@ def test_a_run_whose_robot_falls_while_twitching_says_so(tmp_path, capsys):
     summary = json.loads((out / "summary.json").read_text())
     assert summary["status"] == "failed" and "fell over" in summary["failure"]["reason"]
     assert summary["failure"]["time"] > 0 and manifest(out)["status"] == "failed"
+
+
+def test_a_video_that_was_never_made_is_not_listed_and_a_users_file_there_survives(tmp_path,
+                                                                                   monkeypatch):
+    from modkit import video
+
+    def no_gl(*args, **kwargs):
+        raise video.NoVideo("no OpenGL here")
+
+    monkeypatch.setattr(video, "render_walk", no_gl)
+    out = tmp_path / "run"
+    walk = ["walk", "quadruped", "--coefficients", "simple", "--duration", "2", "-q", "-o", str(out)]
+    assert main(walk) == 0
+    assert "walk.mp4" not in listed(out)
+    (out / "walk.mp4").write_text("my own video")
+    assert main([*walk, "--force"]) == 0
+    assert (out / "walk.mp4").read_text() == "my own video"
+
+
+def test_a_listed_file_behind_a_link_is_never_deleted(tmp_path, capsys):
+    """A manifest from a stranger naming a file, with its right hash, behind a linked folder."""
+    import hashlib
+
+    outside = tmp_path / "outside"
+    outside.mkdir()
+    secret = outside / "secret.txt"
+    secret.write_text("mine")
+    out = tmp_path / "out"
+    out.mkdir()
+    os.symlink(outside, out / "link")
+    entry = {"path": "link/secret.txt", "bytes": 4, "sha256": hashlib.sha256(b"mine").hexdigest()}
+    (out / MANIFEST).write_text(json.dumps({"format": "modkit-manifest/1", "kind": "compile",
+                                            "status": "complete", "files": [entry]}))
+    assert main(["compile", "quadruped", "-o", str(out), "--force"]) == 1
+    assert "changed since: link/secret.txt" in capsys.readouterr().err
+    assert secret.read_text() == "mine"
+
+
+def test_nothing_is_made_through_a_linked_folder(tmp_path, capsys):
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    out = tmp_path / "out"
+    out.mkdir()
+    os.symlink(elsewhere, out / "model")
+    assert main(["run", "quadruped", "--duration", "2", "--no-video", "-q", "-o", str(out),
+                 "--force"]) == 1
+    assert "which is not a folder of modkit's (a link or a file)" in capsys.readouterr().err
+    assert list(elsewhere.iterdir()) == []
+
+
+def test_a_failed_compile_keeps_the_previous_compile(tmp_path, monkeypatch):
+    out = tmp_path / "out"
+    assert main(["compile", "quadruped", "-o", str(out)]) == 0
+    before = snapshot(out)
+    real = OutputFolder.write_bytes
+
+    def failing(self, rel, data):
+        if rel.endswith(".urdf"):
+            raise OSError(28, "No space left on device")
+        return real(self, rel, data)
+
+    monkeypatch.setattr(OutputFolder, "write_bytes", failing)
+    assert main(["compile", "quadruped", "-o", str(out)]) == 1
+    assert snapshot(out) == before
+
+
+def test_outputs_are_ordinary_files_and_names_up_to_the_limits_fit(tmp_path):
+    """Files get the umask's mode, not mkstemp's 0600; a part and a body of 64 characters each
+    make a mesh file name that fits."""
+    parts = tmp_path / "parts"
+    shutil.copytree(REPO / "parts", parts)
+    long_part, long_body = "h" * 64, "m" * 64
+    text = (parts / "hub.yaml").read_text().replace("name: hub", f"name: {long_part}")
+    (parts / "hub.yaml").write_text(text.replace("  main:", f"  {long_body}:", 1)
+                                    .replace("body: main", f"body: {long_body}"))
+    design = tmp_path / "d.yaml"
+    from test_malformed import LEG
+
+    design.write_text(LEG.replace(": hub\n", f": {long_part}\n"))
+    out = tmp_path / "out"
+    assert main(["compile", str(design), "-o", str(out), "--catalogue", str(parts)]) == 0
+    assert (out / "meshes" / f"{long_part}.{long_body}.stl").is_file()
+    mask = os.umask(0)
+    os.umask(mask)
+    assert {p.stat().st_mode & 0o777 for p in out.rglob("*") if p.is_file()} == {0o666 & ~mask}
+
+
+def test_two_modkits_never_write_into_one_folder_at_once(tmp_path, capsys):
+    out = tmp_path / "out"
+    with OutputFolder.claim(out, "compile"):
+        assert main(["compile", "quadruped", "-o", str(out)]) == 1
+        assert "another modkit is writing into this folder now" in capsys.readouterr().err
+    assert main(["compile", "quadruped", "-o", str(out)]) == 0
+
+
+def test_another_commands_folder_is_replaced_only_with_force(tmp_path, capsys):
+    out = tmp_path / "out"
+    assert main([*WRITERS["walk"], "-o", str(out)]) == 0
+    assert main(["compile", "quadruped", "-o", str(out)]) == 1
+    assert "holds the output of `modkit walk`" in capsys.readouterr().err
+    assert main(["compile", "quadruped", "-o", str(out), "--force"]) == 0
+    assert manifest(out)["kind"] == "compile" and not (out / "summary.json").exists()
