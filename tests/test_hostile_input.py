@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 
 from modkit.cli import main
-from test_malformed import LEG
+from test_malformed import LEG, with_second_leg
 
 REPO = Path(__file__).resolve().parent.parent
 
@@ -255,18 +255,8 @@ def test_a_coefficient_file_nested_100000_deep(tmp_path, capsys):
 
 def test_a_foot_off_the_floor_at_the_neutral_pose_is_a_warning(tmp_path, capsys):
     """A second leg, its femur turned sideways: its foot hangs in the air (it passed before)."""
-    second = {"hip": "ax12a", "knee": "ax12a", "hub": "hub", "femur": "beam_40", "ankle": "hub",
-              "cell": "load_cell", "foot": "foot"}
-    text = LEG.replace("  foot: foot\n", "  foot: foot\n" + "".join(
-        f"  {n}2: {t}\n" for n, t in second.items())) + """\
-  - {from: body.right_mid, to: hip2.bottom, turn: 90}
-  - {from: hip2.horn, to: knee2.left, turn: 270}
-  - {from: knee2.horn, to: hub2.nx}
-  - {from: hub2.pz, to: femur2.end_a}
-  - {from: femur2.end_b, to: ankle2.ny}
-  - {from: ankle2.px, to: cell2.top}
-  - {from: cell2.bottom, to: foot2.mount}
-"""
+    text = with_second_leg(femur="beam_40", hip_turn=90, knee_port="left", knee_turn=270,
+                           ankle_port="px")
     path = tmp_path / "two.yaml"
     path.write_text(text)
     code = main(["validate", str(path)])

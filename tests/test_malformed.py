@@ -29,6 +29,25 @@ connections:
   - {from: cell.bottom, to: foot.mount}
 """
 
+
+
+def with_second_leg(femur: str = "beam_80", hip_turn: int = 180, knee_port: str = "right",
+                    knee_turn: int = 90, ankle_port: str = "nx") -> str:
+    """LEG with a second leg on the body's right side (instances named like the first, with 2)."""
+    types = {"hip": "ax12a", "knee": "ax12a", "hub": "hub", "femur": femur, "ankle": "hub",
+             "cell": "load_cell", "foot": "foot"}
+    parts = "".join(f"  {name}2: {kind}\n" for name, kind in types.items())
+    return LEG.replace("  foot: foot\n", "  foot: foot\n" + parts) + f"""\
+  - {{from: body.right_mid, to: hip2.bottom, turn: {hip_turn}}}
+  - {{from: hip2.horn, to: knee2.{knee_port}, turn: {knee_turn}}}
+  - {{from: knee2.horn, to: hub2.nx}}
+  - {{from: hub2.pz, to: femur2.end_a}}
+  - {{from: femur2.end_b, to: ankle2.ny}}
+  - {{from: ankle2.{ankle_port}, to: cell2.top}}
+  - {{from: cell2.bottom, to: foot2.mount}}
+"""
+
+
 # (case, text, expected code, "line:column", words the message must contain)
 CASES = [
     ("yaml syntax", LEG.replace("{from: hip.horn, to: knee.left, turn: 90}",

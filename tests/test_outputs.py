@@ -257,21 +257,10 @@ def test_reproduce_refuses_a_folder_of_the_users_before_any_work(tmp_path, capsy
 
 def test_a_run_whose_robot_falls_while_twitching_says_so(tmp_path, capsys):
     """Two legs side by side: the robot tips over as soon as a servo twitches."""
-    from test_malformed import LEG
+    from test_malformed import with_second_leg
 
-    second = "".join(f"  {n}2: {t}\n" for n, t in (("hip", "ax12a"), ("knee", "ax12a"), ("hub", "hub"),
-                     ("femur", "beam_80"), ("ankle", "hub"), ("cell", "load_cell"), ("foot", "foot")))
     design = tmp_path / "biped.yaml"
-    design.write_text(LEG.replace("name: probe", "name: biped").replace(
-        "  foot: foot\n", "  foot: foot\n" + second) + """\
-  - {from: body.right_mid, to: hip2.bottom, turn: 180}
-  - {from: hip2.horn, to: knee2.right, turn: 90}
-  - {from: knee2.horn, to: hub2.nx}
-  - {from: hub2.pz, to: femur2.end_a}
-  - {from: femur2.end_b, to: ankle2.ny}
-  - {from: ankle2.nx, to: cell2.top}
-  - {from: cell2.bottom, to: foot2.mount}
-""")
+    design.write_text(with_second_leg().replace("name: probe", "name: biped"))
     out = tmp_path / "run"
     assert main(["run", str(design), "--no-video", "-q", "-o", str(out)]) == 1
     assert "learning by twitching failed" in capsys.readouterr().err
