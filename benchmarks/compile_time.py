@@ -18,13 +18,13 @@ from pathlib import Path
 import mujoco
 
 import modkit
-from modkit.assembly import assemble
-from modkit.limbs import derive_limb_map
-from modkit.meshes import robot_meshes
-from modkit.mjcf import build_spec
-from modkit.overlap import find_overlaps
+from modkit.build.assembly import assemble
+from modkit.build.limbs import derive_limb_map
+from modkit.build.meshes import robot_meshes
+from modkit.export.mjcf import build_spec
+from modkit.export.overlap import find_overlaps
 from modkit.shipped import shipped_designs
-from modkit.urdf import build_urdf, urdf_xml
+from modkit.export.urdf import build_urdf, urdf_xml
 
 
 def median_ms(fn, repeat: int) -> float:

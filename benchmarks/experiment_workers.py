@@ -15,8 +15,8 @@ import time
 import numpy as np
 
 import modkit
-from modkit.experiments import Case, run_cases
-from modkit.learning import learn
+from modkit.runs.experiments import Case, run_cases
+from modkit.sim.learning import learn
 from modkit.shipped import shipped_designs
 
 

@@ -22,9 +22,9 @@ import mujoco
 import numpy as np
 
 import modkit
-from modkit.learning import learn, learning_settings
-from modkit.runtime import RuntimeSettings, Simulation
-from modkit.walking import WalkSettings, walk
+from modkit.sim.learning import learn, learning_settings
+from modkit.sim.runtime import RuntimeSettings, Simulation
+from modkit.sim.walking import WalkSettings, walk
 
 
 def best_of(repeat: int, run):
@@ -52,9 +52,9 @@ def replayed_twitching(compiled) -> tuple[float, float]:
     """Seconds to step the same twitching (the routine's targets and compliance, computed
     beforehand) with ``mj_step(nstep=10)`` per tick: the physics alone, without sensing,
     filtering or the controller. Returns (seconds, simulated seconds)."""
-    from controller.probing import TwitchRoutine
-    from controller.twitch import TwitchProtocol
-    from modkit.learning import TWITCH_COMPLIANCE_MARGIN
+    from modkit.controller.probing import TwitchRoutine
+    from modkit.controller.twitch import TwitchProtocol
+    from modkit.sim.learning import TWITCH_COMPLIANCE_MARGIN
 
     sim = Simulation(compiled, learning_settings())
     routine = TwitchRoutine(TwitchProtocol(), sim.n_motors, TWITCH_COMPLIANCE_MARGIN)

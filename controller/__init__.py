@@ -6,9 +6,9 @@ can drive a simulated robot or real servos. Equation numbers refer to the source
 Units: radians, seconds, newtons.
 """
 
-from controller.errors import ControllerError, DivergentLearningRate, ShapeError
-from controller.filters import MovingAverage, cumulative_integral, derivative, moving_average
-from controller.gait import (
+from .errors import ControllerError, DivergentLearningRate, ShapeError
+from .filters import MovingAverage, cumulative_integral, derivative, moving_average
+from .gait import (
     Circle,
     Gait,
     classify_gait,
@@ -22,7 +22,7 @@ from controller.gait import (
     speed_along,
     stance_mask,
 )
-from controller.hebbian import (
+from .hebbian import (
     HebbianConfig,
     HebbianLearner,
     TwitchJacobian,
@@ -30,8 +30,8 @@ from controller.hebbian import (
     eta_for_convergence,
     learn_twitch_jacobian,
 )
-from controller.phase import circular_mean, wrap_difference, wrap_phase
-from controller.tegotae import (
+from .phase import circular_mean, wrap_difference, wrap_phase
+from .tegotae import (
     BIPOD,
     TRIPOD,
     TROT,
@@ -53,7 +53,7 @@ from controller.tegotae import (
     tripod_offsets,
     trot_offsets,
 )
-from controller.twitch import SensorLayout, TwitchProtocol, twitch_rates
+from .twitch import SensorLayout, TwitchProtocol, twitch_rates
 
 __all__ = [
     "BIPOD", "TRIPOD", "TROT",

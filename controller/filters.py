@@ -12,7 +12,7 @@ from collections import deque
 
 import numpy as np
 
-from controller.errors import ControllerError, checked_array
+from .errors import ControllerError, checked_array
 
 
 def _check_size(size: int) -> None:

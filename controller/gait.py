@@ -15,8 +15,8 @@ from itertools import combinations
 
 import numpy as np
 
-from controller.errors import ControllerError, checked_array
-from controller.phase import TWO_PI, circular_mean, wrap_difference, wrap_phase
+from .errors import ControllerError, checked_array
+from .phase import TWO_PI, circular_mean, wrap_difference, wrap_phase
 
 
 def limb_pairs(n_limbs: int) -> tuple[tuple[int, int], ...]:

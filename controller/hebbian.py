@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from controller.errors import ControllerError, DivergentLearningRate, checked_array
+from .errors import ControllerError, DivergentLearningRate, checked_array
 
 
 @dataclass(frozen=True)

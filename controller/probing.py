@@ -26,10 +26,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from controller.frame import SensorFrame
-from controller.hebbian import (HebbianConfig, TwitchJacobian, TwitchRecord, eta_for_convergence,
+from .frame import SensorFrame
+from .hebbian import (HebbianConfig, TwitchJacobian, TwitchRecord, eta_for_convergence,
                                 learn_twitch_jacobian)
-from controller.twitch import TwitchProtocol, twitch_rates
+from .twitch import TwitchProtocol, twitch_rates
 
 PRE_SAMPLES = 5  # still samples recorded before each ramp: the moving average's length
 # The frame received at a ramp's first tick still shows the robot at rest (its target was

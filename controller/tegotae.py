@@ -21,8 +21,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from controller.errors import ControllerError, checked_array
-from controller.phase import TWO_PI, wrap_phase
+from .errors import ControllerError, checked_array
+from .phase import TWO_PI, wrap_phase
 
 
 @dataclass(frozen=True, eq=False)

@@ -11,8 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from controller.errors import ControllerError, checked_array
-from controller.filters import cumulative_integral, derivative, moving_average
+from .errors import ControllerError, checked_array
+from .filters import cumulative_integral, derivative, moving_average
 
 
 @dataclass(frozen=True)

@@ -11,8 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from controller.frame import SensorFrame
-from controller.tegotae import MotorMap, TegotaeConfig, motor_targets
+from .frame import SensorFrame
+from .tegotae import MotorMap, TegotaeConfig, motor_targets
 
 
 class TegotaeWalker:

@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 
 from modkit import geometry as geo
-from modkit.assembly import assemble
-from modkit.catalogue import PartKind, load_catalogue
-from modkit.design import DesignBuilder
-from modkit.shapes import Shape, ShapeKind, mass_properties
+from modkit.build.assembly import assemble
+from modkit.catalogue.parts import PartKind, load_catalogue
+from modkit.design.graph import DesignBuilder
+from modkit.catalogue.shapes import Shape, ShapeKind, mass_properties
 
 
 def sourced_fields(part):

@@ -5,8 +5,8 @@ from __future__ import annotations
 import networkx as nx
 
 import modkit
-from modkit.design import AssemblyConnection, DesignBuilder, PartInstance, SubAssembly
-from modkit.dsl import design_to_yaml, load_design, parse_design
+from modkit.design.graph import AssemblyConnection, DesignBuilder, PartInstance, SubAssembly
+from modkit.design.dsl import design_to_yaml, load_design, parse_design
 from modkit.shipped import shipped_designs
 
 from conftest import DESIGNS, REPO

@@ -8,12 +8,12 @@ import math
 import numpy as np
 import pytest
 
-import controller
-from modkit import events as ev
+from modkit import controller
+from modkit.sim import events as ev
 from modkit.cli import main
-from modkit.events import EventSchedule, UnknownLimb
-from modkit.experiments import Case, run_case, run_cases
-from modkit.runtime import Simulation
+from modkit.sim.events import EventSchedule, UnknownLimb
+from modkit.runs.experiments import Case, run_case, run_cases
+from modkit.sim.runtime import Simulation
 
 from conftest import compiled
 
@@ -131,7 +131,7 @@ def test_experiment_errors_are_one_message(capsys):
 
 
 def test_reproduce_covers_every_result_of_the_paper(tmp_path, monkeypatch):
-    import modkit.reproduce as rep
+    import modkit.runs.reproduce as rep
 
     monkeypatch.setattr(rep, "RANDOM_STARTS", 1)
     monkeypatch.setattr(rep, "QUAD_S", 10.0)

@@ -17,11 +17,11 @@ from pathlib import Path
 import pytest
 import yaml
 
-from modkit import yamlsource
+from modkit.io import yamlsource
 from modkit.errors import ModkitError, Problem, SourceLocation
-from modkit.userfiles import (MAX_JSON_BYTES, MAX_YAML_BYTES, UserFileError, read_json,
+from modkit.io.userfiles import (MAX_JSON_BYTES, MAX_YAML_BYTES, UserFileError, read_json,
                               read_text)
-from modkit.yamlsource import MAX_DEPTH, MAX_VALUES, YamlSyntaxError, load_yaml
+from modkit.io.yamlsource import MAX_DEPTH, MAX_VALUES, YamlSyntaxError, load_yaml
 
 REPO = Path(__file__).resolve().parent.parent
 SHIPPED = sorted(REPO.glob("designs/*.yaml")) + sorted(REPO.glob("parts/*.yaml"))

@@ -8,11 +8,11 @@ import math
 import numpy as np
 import pytest
 
-from controller.frame import SensorFrame
-from controller.probing import STILL_FRAMES, TwitchRoutine
-from controller.twitch import TwitchProtocol
+from modkit.controller.frame import SensorFrame
+from modkit.controller.probing import STILL_FRAMES, TwitchRoutine
+from modkit.controller.twitch import TwitchProtocol
 from modkit.cli import main
-from modkit.learning import learn
+from modkit.sim.learning import learn
 
 from conftest import compiled
 
@@ -85,9 +85,9 @@ def test_learn_command_writes_the_result_and_figures(tmp_path, capsys):
 def test_limb_table_gives_the_own_cell_against_the_best_other():
     from types import SimpleNamespace
 
-    from modkit.cli import _limb_table
+    from modkit.cli.commands import _limb_table
 
-    from modkit.learning import LearningResult
+    from modkit.sim.learning import LearningResult
 
     result = SimpleNamespace(limbs=("R1", "L1"), motors=("a", "b"), structural_limb=("R1", "L1"),
                              assigned_limb=("R1", "R1"), impact=np.array([[12.0, 10.0], [8.0, 9.0]]))

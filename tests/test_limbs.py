@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import modkit
-from modkit.design import DesignBuilder, Role
+from modkit.design.graph import DesignBuilder, Role
 
 from conftest import compiled
 

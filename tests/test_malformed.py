@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from modkit.cli import main
-from modkit.compiler import validate
+from modkit.export.compiler import validate
 
 LEG = """\
 name: probe

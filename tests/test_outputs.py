@@ -14,9 +14,9 @@ from pathlib import Path
 
 import pytest
 
-from modkit import outputs
+from modkit.io import outputs
 from modkit.cli import main
-from modkit.outputs import MANIFEST, OutputFolder, OutputRefused, Status
+from modkit.io.outputs import MANIFEST, OutputFolder, OutputRefused, Status
 
 REPO = Path(__file__).resolve().parent.parent
 QUICK_WALK = ["--coefficients", "simple", "--duration", "2", "--no-video", "-q"]
@@ -164,7 +164,7 @@ def test_a_manifest_from_a_stranger_cannot_delete_outside_the_folder(tmp_path):
 def test_a_failed_compile_write_leaves_nothing(tmp_path, monkeypatch):
     """Stopped while writing (here: the third file), a compile removes what it wrote; SIGTERM
     and Ctrl-C arrive as KeyboardInterrupt and end the same way, with their exit codes."""
-    from modkit.cli import Interrupted
+    from modkit.cli.commands import Interrupted
 
     real = OutputFolder.write_bytes
     calls = []
@@ -210,7 +210,8 @@ def test_a_walk_stopped_by_a_signal_says_so_and_leaves_no_temporary_files(tmp_pa
 def test_a_walk_whose_robot_falls_exits_1_and_reports_the_fall_not_a_gait(tmp_path, monkeypatch, capsys):
     import functools
 
-    from modkit import runtime, walking
+    from modkit.sim import runtime
+    from modkit.sim import walking
 
     # any tilt counts as a fall
     monkeypatch.setattr(walking, "RuntimeSettings", functools.partial(runtime.RuntimeSettings,
@@ -230,7 +231,7 @@ def test_a_walk_whose_robot_falls_exits_1_and_reports_the_fall_not_a_gait(tmp_pa
 def test_a_walk_that_never_lifts_a_foot_or_leans_over_fails():
     import numpy as np
 
-    from modkit.walking import WalkRecord, WalkSettings, WalkSummary, walk_failure
+    from modkit.sim.walking import WalkRecord, WalkSettings, WalkSummary, walk_failure
 
     t = np.arange(1, 501) * 0.02
     summary = WalkSummary("(R1)(L1)", (("R1",), ("L1",)), 1.0, 0.0, 1.0, 0.0,
@@ -271,7 +272,7 @@ def test_a_run_whose_robot_falls_while_twitching_says_so(tmp_path, capsys):
 
 def test_a_video_that_was_never_made_is_not_listed_and_a_users_file_there_survives(tmp_path,
                                                                                    monkeypatch):
-    from modkit import video
+    from modkit.report import video
 
     def no_gl(*args, **kwargs):
         raise video.NoVideo("no OpenGL here")

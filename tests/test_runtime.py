@@ -10,7 +10,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from modkit.runtime import RuntimeSettings, Simulation, SimulationError
+from modkit.sim.runtime import RuntimeSettings, Simulation, SimulationError
 
 from conftest import REPO, compiled
 

@@ -7,8 +7,8 @@ import math
 
 import numpy as np
 
-from controller.twitch import TwitchProtocol
-from modkit.learning import learn
+from modkit.controller.twitch import TwitchProtocol
+from modkit.sim.learning import learn
 
 from conftest import compiled
 

@@ -8,11 +8,11 @@ import math
 import numpy as np
 import pytest
 
-import controller
+from modkit import controller
 from modkit.cli import main
-from modkit.learning import learn
-from modkit.pipeline import RunError, coefficients, initial_phases
-from modkit.walking import WalkRecord, WalkSettings, motor_map, summarize, walk
+from modkit.sim.learning import learn
+from modkit.runs.pipeline import RunError, coefficients, initial_phases
+from modkit.sim.walking import WalkRecord, WalkSettings, motor_map, summarize, walk
 
 from conftest import compiled
 

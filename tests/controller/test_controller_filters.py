@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from controller import ControllerError, MovingAverage, cumulative_integral, derivative, moving_average
+from modkit.controller import ControllerError, MovingAverage, cumulative_integral, derivative, moving_average
 
 RNG = np.random.default_rng(7)
 

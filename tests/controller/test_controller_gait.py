@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from controller import (
+from modkit.controller import (
     ControllerError,
     bipod_offsets,
     classify_gait,

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from controller import (
+from modkit.controller import (
     ControllerError,
     DivergentLearningRate,
     HebbianConfig,

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from controller import ControllerError, SensorLayout, TwitchProtocol, twitch_rates
+from modkit.controller import ControllerError, SensorLayout, TwitchProtocol, twitch_rates
 
 
 def test_sensor_layout_matches_fig3_rows():

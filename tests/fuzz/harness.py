@@ -513,7 +513,7 @@ def _read_fd_file(fd: int) -> str:
 def _reset_modkit_caches() -> None:
     """modkit caches catalogues by folder; sandboxes are new folders, but keep memory flat."""
     try:
-        from modkit import catalogue
+        from modkit.catalogue import parts as catalogue
     except Exception:
         return
     cache = getattr(catalogue, "_CATALOGUES", None)
@@ -589,7 +589,7 @@ def _worker_main(conn, wid: int, cfg: Config, run_root: str) -> None:
     # package that shadows the real one when tests/ is on the path, as it is for 'fuzz')
     sys.path.insert(0, cfg.source)
     try:
-        import modkit.cli  # noqa: F401  (imported once, reused by every case)
+        import modkit.cli.commands  # noqa: F401  (imported once, reused by every case)
     except BaseException:
         conn.send(("import-error", traceback.format_exc()))
         return

@@ -174,6 +174,10 @@ class Ctx:
         info = self.inp.part_info.get(type_name)
         return info["file"] if info else None
 
+    def placeable_types(self) -> list[str]:
+        """The part type names a design can place (all but connectors), sorted."""
+        return sorted(t for t, i in self.inp.part_info.items() if i["kind"] != "connector")
+
     def part_files(self, kind: str | None = None) -> list[str]:
         return sorted(i["file"] for i in self.inp.part_info.values()
                       if kind is None or i["kind"] == kind)
@@ -220,6 +224,9 @@ HOSTILE_NAMES: list[tuple[str, Callable[[], Any]]] = [
     ("'x'", lambda: "x"), ("'main'", lambda: "main"), ("'body'", lambda: "body"),
     ("'l\u0435g' (Cyrillic e)", lambda: "l\u0435g"),
 ]
+# the hostile strings alone (not the other types, nor the valid-looking names): for renaming
+# a key that other places refer to by name
+HOSTILE_KEY_NAMES = HOSTILE_NAMES[:29]
 
 HOSTILE_TURNS: list[tuple[str, Callable[[], Any]]] = [
     ("-90", lambda: -90), ("45", lambda: 45), ("360", lambda: 360), ("450", lambda: 450),
@@ -309,6 +316,15 @@ def rename_key(d: dict, old, new):
     d.update(items)
 
 
+def pick_child(rng, data, container: type):
+    """A (path, value) picked among those whose parent is a ``container`` (dict or list)."""
+    return pick(rng, data, lambda p, v: isinstance(get(data, p[:-1]), container))
+
+
+def is_leaf(path, value) -> bool:
+    return not isinstance(value, (dict, list))
+
+
 def mapping(doc: Doc) -> dict:
     data = doc.data()
     if not isinstance(data, dict):
@@ -342,32 +358,35 @@ def op(name: str, target: str, level: str = "data", weight: float = 1.0):
 # ----------------------------------------------------------------- structural (any YAML)
 
 
+def _delete_child(ctx, doc, container: type) -> str:
+    data = doc.data()
+    p, _ = pick_child(ctx.rng, data, container)
+    del get(data, p[:-1])[p[-1]]
+    return fmt_path(p)
+
+
 @op("delete_key", "any", weight=2)
 def delete_key(ctx, doc):
-    p, _ = pick(ctx.rng, doc.data(), lambda p, v: isinstance(get(doc.data(), p[:-1]), dict))
-    del get(doc.data(), p[:-1])[p[-1]]
-    return fmt_path(p)
+    return _delete_child(ctx, doc, dict)
 
 
 @op("delete_item", "any")
 def delete_item(ctx, doc):
-    p, _ = pick(ctx.rng, doc.data(), lambda p, v: isinstance(get(doc.data(), p[:-1]), list))
-    del get(doc.data(), p[:-1])[p[-1]]
-    return fmt_path(p)
+    return _delete_child(ctx, doc, list)
 
 
 @op("duplicate_item", "any")
 def duplicate_item(ctx, doc):
-    p, v = pick(ctx.rng, doc.data(), lambda p, v: isinstance(get(doc.data(), p[:-1]), list))
-    get(doc.data(), p[:-1]).insert(p[-1], copy.deepcopy(v))
+    data = doc.data()
+    p, v = pick_child(ctx.rng, data, list)
+    get(data, p[:-1]).insert(p[-1], copy.deepcopy(v))
     return fmt_path(p)
 
 
 @op("swap_keys", "any")
 def swap_keys(ctx, doc):
     """Swap the values of two keys of one mapping."""
-    p, _ = pick(ctx.rng, doc.data(), lambda p, v: isinstance(v, dict) and len(v) >= 2)
-    m = get(doc.data(), p)
+    p, m = pick(ctx.rng, doc.data(), lambda p, v: isinstance(v, dict) and len(v) >= 2)
     a, b = ctx.rng.sample(list(m), 2)
     m[a], m[b] = m[b], m[a]
     return f"{fmt_path(p)}: {_short(str(a))} <-> {_short(str(b))}"
@@ -375,8 +394,7 @@ def swap_keys(ctx, doc):
 
 @op("swap_items", "any")
 def swap_items(ctx, doc):
-    p, _ = pick(ctx.rng, doc.data(), lambda p, v: isinstance(v, list) and len(v) >= 2)
-    lst = get(doc.data(), p)
+    p, lst = pick(ctx.rng, doc.data(), lambda p, v: isinstance(v, list) and len(v) >= 2)
     i, j = ctx.rng.sample(range(len(lst)), 2)
     lst[i], lst[j] = lst[j], lst[i]
     return f"{fmt_path(p)}[{i}] <-> [{j}]"
@@ -384,8 +402,9 @@ def swap_items(ctx, doc):
 
 @op("rename_key", "any", weight=1.5)
 def rename_any_key(ctx, doc):
-    p, _ = pick(ctx.rng, doc.data(), lambda p, v: isinstance(get(doc.data(), p[:-1]), dict))
-    parent = get(doc.data(), p[:-1])
+    data = doc.data()
+    p, _ = pick_child(ctx.rng, data, dict)
+    parent = get(data, p[:-1])
     label, new = draw(ctx.rng, HOSTILE_NAMES)
     if isinstance(new, (list, dict)) or new in parent:
         new = str(new) + "_"
@@ -393,26 +412,29 @@ def rename_any_key(ctx, doc):
     return f"{fmt_path(p)} -> {label}"
 
 
+def _replace_picked(ctx, doc, pool, test=lambda p, v: True) -> str:
+    """Replace a value picked among those passing ``test`` by one drawn from ``pool``."""
+    data = doc.data()
+    p, _ = pick(ctx.rng, data, test)
+    label, value = draw(ctx.rng, pool)
+    put(data, p, value)
+    return f"{fmt_path(p)} <- {label}"
+
+
 @op("replace_value", "any", weight=4)
 def replace_value(ctx, doc):
-    p, _ = pick(ctx.rng, doc.data())
-    label, value = draw(ctx.rng, HOSTILE_VALUES)
-    put(doc.data(), p, value)
-    return f"{fmt_path(p)} <- {label}"
+    return _replace_picked(ctx, doc, HOSTILE_VALUES)
 
 
 @op("replace_leaf", "any", weight=3)
 def replace_leaf(ctx, doc):
-    p, _ = pick(ctx.rng, doc.data(), lambda p, v: not isinstance(v, (dict, list)))
-    label, value = draw(ctx.rng, HOSTILE_VALUES)
-    put(doc.data(), p, value)
-    return f"{fmt_path(p)} <- {label}"
+    return _replace_picked(ctx, doc, HOSTILE_VALUES, is_leaf)
 
 
 @op("wrap_value", "any")
 def wrap_value(ctx, doc):
     """A list or mapping where a scalar goes."""
-    p, v = pick(ctx.rng, doc.data(), lambda p, v: not isinstance(v, (dict, list)))
+    p, v = pick(ctx.rng, doc.data(), is_leaf)
     if ctx.rng.random() < 0.5:
         put(doc.data(), p, [v])
         return f"{fmt_path(p)} <- [{_short(str(v), 20)}]"
@@ -423,10 +445,7 @@ def wrap_value(ctx, doc):
 @op("unwrap_container", "any")
 def unwrap_container(ctx, doc):
     """A scalar where a list or mapping goes."""
-    p, v = pick(ctx.rng, doc.data(), lambda p, v: isinstance(v, (dict, list)))
-    label, value = draw(ctx.rng, HOSTILE_VALUES[:30])
-    put(doc.data(), p, value)
-    return f"{fmt_path(p)} <- {label}"
+    return _replace_picked(ctx, doc, HOSTILE_VALUES[:30], lambda p, v: not is_leaf(p, v))
 
 
 @op("copy_subtree", "any")
@@ -453,29 +472,34 @@ def number_perturb(ctx, doc):
 # ----------------------------------------------------------------- design semantics
 
 
-def connection_lists(data) -> list[tuple[tuple, list]]:
-    out = []
-    if isinstance(data.get("connections"), list):
-        out.append((("connections",), data["connections"]))
-    for an, a in (data.get("assemblies") or {}).items() if isinstance(data.get("assemblies"), dict) else ():
-        if isinstance(a, dict) and isinstance(a.get("connections"), list):
-            out.append((("assemblies", an, "connections"), a["connections"]))
-    return out
-
-
-def parts_maps(data) -> list[tuple[tuple, dict]]:
-    out = []
-    if isinstance(data.get("parts"), dict):
-        out.append((("parts",), data["parts"]))
-    for an, a in (data.get("assemblies") or {}).items() if isinstance(data.get("assemblies"), dict) else ():
-        if isinstance(a, dict) and isinstance(a.get("parts"), dict):
-            out.append((("assemblies", an, "parts"), a["parts"]))
-    return out
-
-
 def assemblies(data) -> dict:
     a = data.get("assemblies")
     return a if isinstance(a, dict) else {}
+
+
+def sections(data, key: str, kind: type) -> list[tuple[tuple, Any]]:
+    """(path, value) of ``key`` where it is a ``kind``: the design's own, then each assembly's."""
+    out = []
+    if isinstance(data.get(key), kind):
+        out.append(((key,), data[key]))
+    for an, a in assemblies(data).items():
+        if isinstance(a, dict) and isinstance(a.get(key), kind):
+            out.append((("assemblies", an, key), a[key]))
+    return out
+
+
+def connection_lists(data) -> list[tuple[tuple, list]]:
+    return sections(data, "connections", list)
+
+
+def parts_maps(data) -> list[tuple[tuple, dict]]:
+    return sections(data, "parts", dict)
+
+
+def top_parts(data) -> dict:
+    """The design's own parts map ({} when there is none)."""
+    parts = data.get("parts")
+    return parts if isinstance(parts, dict) else {}
 
 
 def all_connections(data):
@@ -489,6 +513,52 @@ def free_ports(ctx, data, instance: str, type_name: str) -> list[str]:
         return []
     used = {str(c.get(k)) for _, c in all_connections(data) for k in ("from", "to")}
     return [p for p in info["ports"] if f"{instance}.{p}" not in used]
+
+
+def retype_instances(data, old, new) -> None:
+    """Every instance of part type (or assembly) ``old``, anywhere in the design, made a ``new``."""
+    for _, parts in parts_maps(data):
+        for k, v in list(parts.items()):
+            if v == old:
+                parts[k] = new
+
+
+def pick_instance(ctx, data) -> tuple[tuple, dict, str]:
+    """A parts map of the design (its own or an assembly's), its path, and one of its instances."""
+    maps = parts_maps(data)
+    if not maps:
+        raise Skip("no parts")
+    path, parts = ctx.rng.choice(maps)
+    if not parts:
+        raise Skip("empty parts")
+    return path, parts, ctx.rng.choice(list(parts))
+
+
+def pick_assembly(ctx, data) -> tuple[dict, str]:
+    """The design's assemblies and the name of one of them."""
+    asm = assemblies(data)
+    if not asm:
+        raise Skip("no assemblies")
+    return asm, ctx.rng.choice(list(asm))
+
+
+def pick_connection(ctx, data) -> tuple[list, tuple, dict]:
+    """Every connection of the design (as ``all_connections``) and one of them: path, mapping."""
+    conns = all_connections(data)
+    if not conns:
+        raise Skip("no connections")
+    p, c = ctx.rng.choice(conns)
+    return conns, p, c
+
+
+def rename_to_hostile(ctx, keys: dict, old, pool=None) -> tuple[str, Any]:
+    """Rename key ``old`` of ``keys`` to a name drawn from ``pool`` (HOSTILE_KEY_NAMES by default);
+    the (label, new name). Skip when the new name is a list or mapping or is taken."""
+    label, new = draw(ctx.rng, HOSTILE_KEY_NAMES if pool is None else pool)
+    if isinstance(new, (list, dict)) or new in keys:
+        raise Skip("unusable or taken")
+    rename_key(keys, old, new)
+    return label, new
 
 
 @op("design_name", "design", weight=2)
@@ -510,7 +580,7 @@ def design_forward(ctx, doc):
 @op("design_root", "design")
 def design_root(ctx, doc):
     data = mapping(doc)
-    parts = data.get("parts") if isinstance(data.get("parts"), dict) else {}
+    parts = top_parts(data)
     choices = [(f"'{k}' (an instance)", (lambda k=k: k)) for k in list(parts)[:12]]
     label, value = draw(ctx.rng, choices + HOSTILE_NAMES)
     data["root"] = value
@@ -519,10 +589,7 @@ def design_root(ctx, doc):
 
 @op("turn", "design", weight=3)
 def turn(ctx, doc):
-    conns = all_connections(mapping(doc))
-    if not conns:
-        raise Skip("no connections")
-    p, c = ctx.rng.choice(conns)
+    _, p, c = pick_connection(ctx, mapping(doc))
     label, value = draw(ctx.rng, HOSTILE_TURNS)
     c["turn"] = value
     return f"{fmt_path(p)}.turn <- {label}"
@@ -536,10 +603,7 @@ PORT_REFS = [("'a.b.c'", lambda: "a.b.c"), ("'.'", lambda: "."), ("'body.'", lam
 
 @op("port_ref", "design", weight=1.5)
 def port_ref(ctx, doc):
-    conns = all_connections(mapping(doc))
-    if not conns:
-        raise Skip("no connections")
-    p, c = ctx.rng.choice(conns)
+    conns, p, c = pick_connection(ctx, mapping(doc))
     key = ctx.rng.choice(["from", "to"])
     if ctx.rng.random() < 0.3 and conns:  # a real reference from elsewhere: ports reused, loops
         _, other = ctx.rng.choice(conns)
@@ -563,17 +627,8 @@ def _rename_refs(data, old: str, new: str, scope_conns) -> None:
 def rename_instance(ctx, doc):
     """Rename a part instance to a hostile name, following its references when it is a string."""
     data = mapping(doc)
-    maps = parts_maps(data)
-    if not maps:
-        raise Skip("no parts")
-    path, parts = ctx.rng.choice(maps)
-    if not parts:
-        raise Skip("empty parts")
-    old = ctx.rng.choice(list(parts))
-    label, new = draw(ctx.rng, HOSTILE_NAMES[:29])
-    if new in parts:
-        raise Skip("taken")
-    rename_key(parts, old, new)
+    path, parts, old = pick_instance(ctx, data)
+    label, new = rename_to_hostile(ctx, parts, old)
     if isinstance(new, str):
         if path == ("parts",):
             scope = [c for c in (data.get("connections") or []) if isinstance(c, dict)]
@@ -592,18 +647,9 @@ def rename_instance(ctx, doc):
 @op("rename_assembly", "design")
 def rename_assembly(ctx, doc):
     data = mapping(doc)
-    asm = assemblies(data)
-    if not asm:
-        raise Skip("no assemblies")
-    old = ctx.rng.choice(list(asm))
-    label, new = draw(ctx.rng, HOSTILE_NAMES[:29])
-    if new in asm:
-        raise Skip("taken")
-    rename_key(asm, old, new)
-    for _, parts in parts_maps(data):
-        for k, v in list(parts.items()):
-            if v == old:
-                parts[k] = new
+    asm, old = pick_assembly(ctx, data)
+    label, new = rename_to_hostile(ctx, asm, old)
+    retype_instances(data, old, new)
     return f"assemblies.{old} -> {label}"
 
 
@@ -616,10 +662,7 @@ def rename_port_alias(ctx, doc):
         raise Skip("no port aliases")
     an, a = ctx.rng.choice(cands)
     old = ctx.rng.choice(list(a["ports"]))
-    label, new = draw(ctx.rng, HOSTILE_NAMES[:29])
-    if new in a["ports"]:
-        raise Skip("taken")
-    rename_key(a["ports"], old, new)
+    label, new = rename_to_hostile(ctx, a["ports"], old)
     users = [k for k, v in (data.get("parts") or {}).items() if v == an]
     if isinstance(new, str):
         for c in data.get("connections") or []:
@@ -632,11 +675,7 @@ def rename_port_alias(ctx, doc):
 @op("self_assembly", "design")
 def self_assembly(ctx, doc):
     """An assembly that contains itself, directly or through another one."""
-    data = mapping(doc)
-    asm = assemblies(data)
-    if not asm:
-        raise Skip("no assemblies")
-    an = ctx.rng.choice(list(asm))
+    asm, an = pick_assembly(ctx, mapping(doc))
     a = asm[an]
     if not isinstance(a, dict) or not isinstance(a.get("parts"), dict):
         raise Skip("odd assembly")
@@ -697,7 +736,7 @@ def many_parts(ctx, doc):
         for k in range(n):
             parts[f"extra_{k}"] = an
         return f"{n} unconnected instances of assembly {an}"
-    types = sorted(t for t, i in ctx.inp.part_info.items() if i["kind"] != "connector")
+    types = ctx.placeable_types()
     if style in ("loose", "legs"):
         for k in range(n):
             parts[f"extra_{k}"] = ctx.rng.choice(types)
@@ -734,14 +773,7 @@ def many_connections(ctx, doc):
 @op("connector_part", "design")
 def connector_part(ctx, doc):
     """A design instance of the catalogue's connector (or of another part of the wrong kind)."""
-    data = mapping(doc)
-    maps = parts_maps(data)
-    if not maps:
-        raise Skip("no parts")
-    path, parts = ctx.rng.choice(maps)
-    if not parts:
-        raise Skip("empty")
-    inst = ctx.rng.choice(list(parts))
+    path, parts, inst = pick_instance(ctx, mapping(doc))
     wrong = ctx.rng.choice(["connector", "connector", "foot", "load_cell", "spine", "ax12a", "hub"])
     parts[inst] = wrong
     return f"{fmt_path(path)}.{inst} <- {wrong}"
@@ -750,7 +782,7 @@ def connector_part(ctx, doc):
 @op("servo_override", "design")
 def servo_override(ctx, doc):
     data = mapping(doc)
-    parts = data.get("parts") if isinstance(data.get("parts"), dict) else {}
+    parts = top_parts(data)
     servos = [k for k, v in parts.items() if v == "ax12a"] or ["hip_fl"]
     name = ctx.rng.choice(servos + ["leg_fl.knee", "nope", "leg_fl", "", "a" * 5000])
     o = {}
@@ -777,10 +809,9 @@ def servo_override(ctx, doc):
 def instance_collision(ctx, doc):
     """A top-level instance named like a part that an assembly expands to ('leg_fl.knee')."""
     data = mapping(doc)
-    parts = data.get("parts")
+    parts = top_parts(data)
     asm = assemblies(data)
-    users = [(k, v) for k, v in (parts or {}).items() if isinstance(v, str) and v in asm] \
-        if isinstance(parts, dict) else []
+    users = [(k, v) for k, v in parts.items() if isinstance(v, str) and v in asm]
     if not users:
         raise Skip("no assembly instances")
     inst, an = ctx.rng.choice(users)
@@ -788,7 +819,7 @@ def instance_collision(ctx, doc):
     if not inner:
         raise Skip("empty assembly")
     name = f"{inst}.{ctx.rng.choice(inner)}"
-    parts[name] = ctx.rng.choice(sorted(t for t, i in ctx.inp.part_info.items() if i["kind"] != "connector"))
+    parts[name] = ctx.rng.choice(ctx.placeable_types())
     return f"parts.{name} <- {parts[name]}"
 
 

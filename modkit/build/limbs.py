@@ -1,0 +1,276 @@
+"""The limb/sensor map, derived from the assembled robot's geometry.
+
+One limb per foot: the servos on the path from the body to that foot, and the
+load cell on that path. Each servo's role comes from the kinematic Jacobian of
+the foot's ground-contact point at the neutral pose, column by column:
+
+    v_j = a_j x (p_foot - p_j)          (foot velocity per rad of servo j)
+
+split into its vertical, forward and lateral parts. The servo with the largest
+vertical part among those whose vertical part dominates is the limb's
+**lift** servo, its sign the sign of that part (positive lift raises the
+foot); likewise the **swing** servo for the forward part (positive swing moves
+the foot forward). A limb that points along the forward axis (front and rear
+limbs of radial designs) has no servo whose motion is mostly forward; there the
+other servo with the largest forward part becomes the swing servo, provided
+that part is at least ``SWING_MIN_SHARE`` of its motion. Everything else is
+**other**.
+
+Labels: with the forward axis f and up z, left is z x f. When every foot lies
+clearly on one side (|lateral| > 1 cm) and both sides have as many feet,
+limbs are R1..Rk and L1..Lk, front to back. Otherwise (radially symmetric
+designs) they are P1..Pn counter-clockwise seen from above, P1 the first foot at
+or counter-clockwise of the forward axis. ``ccw_index`` is the paper's
+numbering: counter-clockwise from above, starting just after straight behind,
+so a quadruped gets 1 = R2, 2 = R1, 3 = L1, 4 = L2.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, field, replace
+
+import numpy as np
+
+from modkit.build.assembly import Robot
+from modkit.design.graph import Role
+from modkit.errors import Problem, Severity, raise_if_errors
+
+SIDE_TOLERANCE = 0.01  # m: a foot closer than this to the forward axis is on neither side
+SWING_MIN_SHARE = 0.25  # fraction of a servo's foot motion that must be forward to swing
+UP = np.array([0.0, 0.0, 1.0])
+
+
+@dataclass(frozen=True)
+class ServoRole:
+    name: str
+    limb: str | None
+    role: Role
+    sign: int
+    overridden: bool
+    foot_velocity: tuple[float, float, float]  # (vertical, forward, lateral) m/rad
+
+
+@dataclass(frozen=True)
+class LoadCellMap:
+    """A limb's load cell. Its MuJoCo ``force`` sensor reads, in the site frame,
+    the force between the two halves; the ground's normal reaction on the foot
+    at rest is ``-up_sign * reading[up_axis] + mass_below * g`` (the sensor
+    does not carry the half-cell and foot hanging below it)."""
+
+    part: str
+    sensor: str  # name of the force sensor in the MJCF
+    site: str
+    up_axis: int  # which axis of the sensor site points most nearly up at the neutral pose
+    up_sign: int
+    mass_below: float  # kg of robot below the sensing plane
+
+    def normal_force(self, reading, g: float = 9.81) -> float:
+        return float(-self.up_sign * reading[self.up_axis] + self.mass_below * g)
+
+
+@dataclass(frozen=True)
+class Limb:
+    label: str
+    ccw_index: int
+    foot: str
+    foot_position: tuple[float, float, float]  # world, neutral pose, standing
+    servos: tuple[str, ...]  # body to foot
+    lift: str | None
+    swing: str | None
+    load_cell: LoadCellMap | None
+
+
+@dataclass(frozen=True)
+class Addresses:
+    """Where things are in the compiled MuJoCo model (filled by the MJCF writer)."""
+
+    actuators: dict = field(default_factory=dict)  # servo -> actuator id
+    qpos: dict = field(default_factory=dict)  # servo -> qpos address
+    sensors: dict = field(default_factory=dict)  # sensor name -> (adr, dim)
+
+
+@dataclass(frozen=True)
+class LimbMap:
+    robot: str
+    forward: tuple[float, float, float]
+    labelling: str  # "sides" or "radial"
+    limbs: tuple[Limb, ...]  # sorted by ccw_index
+    servos: tuple[ServoRole, ...]  # in actuator order
+    mass: float
+    weight: float
+    imu_site: str
+    addresses: Addresses = field(default_factory=Addresses)
+
+    def limb(self, label: str) -> Limb:
+        return next(l for l in self.limbs if l.label == label)
+
+    def require_drivable(self, location=None) -> None:
+        """Raise DesignError unless every limb has a lift and a swing servo and a load cell,
+        which twitch learning and the Tegotae controller need."""
+        problems = [Problem("not-drivable", f"limb {l.label} (foot '{l.foot}') has no {what}: "
+                            "twitch learning and the Tegotae controller need a lift servo, a "
+                            "swing servo and a load cell in every limb", location, subject=l.label)
+                    for l in self.limbs for what, have in (("lift servo", l.lift),
+                                                           ("swing servo", l.swing),
+                                                           ("load cell", l.load_cell))
+                    if have is None]
+        if not self.limbs:
+            problems.append(Problem("not-drivable", "the robot has no limbs", location))
+        raise_if_errors(problems)
+
+    def servo(self, name: str) -> ServoRole:
+        return next(s for s in self.servos if s.name == name)
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        for s in d["servos"]:
+            s["role"] = s["role"].value if isinstance(s["role"], Role) else s["role"]
+        d["addresses"]["sensors"] = {k: list(v) for k, v in self.addresses.sensors.items()}
+        return d
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "LimbMap":
+        limbs = tuple(Limb(**{**l, "foot_position": tuple(l["foot_position"]),
+                              "servos": tuple(l["servos"]),
+                              "load_cell": LoadCellMap(**l["load_cell"]) if l["load_cell"] else None})
+                      for l in d["limbs"])
+        servos = tuple(ServoRole(**{**s, "role": Role(s["role"]),
+                                    "foot_velocity": tuple(s["foot_velocity"])})
+                       for s in d["servos"])
+        a = d.get("addresses", {})
+        addresses = Addresses(a.get("actuators", {}), a.get("qpos", {}),
+                              {k: tuple(v) for k, v in a.get("sensors", {}).items()})
+        return cls(d["robot"], tuple(d["forward"]), d["labelling"], limbs, servos, d["mass"],
+                   d["weight"], d["imu_site"], addresses)
+
+
+def _labels(robot: Robot, feet: list[str]) -> tuple[str, dict, dict]:
+    f = robot.forward()
+    left = np.cross(UP, f)
+    origin = robot.links[0].world[:3, 3]
+    pos = {foot: robot.lowest_point(foot) - origin for foot in feet}
+    fwd = {k: float(p @ f) for k, p in pos.items()}
+    lat = {k: float(p @ left) for k, p in pos.items()}
+    angle = {k: math.atan2(lat[k], fwd[k]) for k in feet}
+    ccw_key = {k: (a if a < math.pi - 1e-9 else -math.pi) for k, a in angle.items()}
+    ccw = {k: i + 1 for i, k in enumerate(sorted(feet, key=lambda k: (ccw_key[k], k)))}
+    lefts = [k for k in feet if lat[k] > SIDE_TOLERANCE]
+    rights = [k for k in feet if lat[k] < -SIDE_TOLERANCE]
+    if len(lefts) + len(rights) == len(feet) and len(lefts) == len(rights) and feet:
+        labels = {}
+        for side, group in (("L", lefts), ("R", rights)):
+            for i, k in enumerate(sorted(group, key=lambda k: (-fwd[k], k))):
+                labels[k] = f"{side}{i + 1}"
+        return "sides", labels, ccw
+    order = sorted(feet, key=lambda k: (angle[k] % (2 * math.pi), k))
+    return "radial", {k: f"P{i + 1}" for i, k in enumerate(order)}, ccw
+
+
+def derive_limb_map(robot: Robot) -> tuple[LimbMap, list[Problem]]:
+    """The limb/sensor map of ``robot`` and the problems found while deriving it."""
+    problems: list[Problem] = []
+    f = robot.forward()
+    left = np.cross(UP, f)
+    locations = {p.name: p.location for p in robot.design.parts}
+    overrides = {o.servo: o for o in robot.design.overrides}
+    feet = list(robot.feet)
+    if not feet:
+        problems.append(Problem("no-feet", "the design has no foot: nothing to walk on",
+                                robot.design.location))
+    labelling, labels, ccw = _labels(robot, feet)
+    owners: dict[str, list[str]] = {}
+    limb_of: dict[str, str] = {}
+    raw_limbs = []
+    for foot in feet:
+        path = robot.link_path(robot.bodies_of(foot)[0].link)
+        servos = [j.name for j in path if j.revolute]
+        for s in servos:
+            owners.setdefault(s, []).append(foot)
+        cells = [j.part for j in path if not j.revolute]
+        if not cells:
+            problems.append(Problem("foot-without-load-cell", f"foot '{foot}' has no load cell "
+                                    "between it and the body: its limb gets no force feedback",
+                                    locations[foot], subject=foot, severity=Severity.WARNING))
+        raw_limbs.append((foot, servos, cells[-1] if cells else None))
+    for s in robot.servos:
+        if s not in owners:
+            problems.append(Problem("limb-without-foot", f"servo '{s}' leads to no foot: every "
+                                    "limb needs a foot at its end", locations[s], subject=s))
+    roles: dict[str, ServoRole] = {}
+    limbs = []
+    for foot, servos, cell in raw_limbs:
+        label = labels[foot]
+        contact = robot.lowest_point(foot)
+        own = [s for s in servos if len(owners[s]) == 1]
+        velocity = {}
+        for s in servos:
+            point, axis = robot.joint_world(robot.joint(s))
+            v = np.cross(axis, contact - point)
+            velocity[s] = (float(v @ UP), float(v @ f), float(v @ left))
+        def pick(component: int) -> str | None:
+            dominant = [s for s in own
+                        if np.argmax(np.abs(velocity[s])) == component and abs(velocity[s][component]) > 1e-6]
+            return max(dominant, key=lambda s: abs(velocity[s][component]), default=None)
+        lift, swing = pick(0), pick(1)
+        if swing is None:
+            share = {s: abs(velocity[s][1]) / max(np.linalg.norm(velocity[s]), 1e-12)
+                     for s in own if s != lift}
+            swing = max((s for s in share if share[s] >= SWING_MIN_SHARE),
+                        key=lambda s: share[s], default=None)
+        for s in servos:
+            if len(owners[s]) > 1:
+                continue
+            role = Role.LIFT if s == lift else Role.SWING if s == swing else Role.OTHER
+            component = {Role.LIFT: 0, Role.SWING: 1}.get(role, int(np.argmax(np.abs(velocity[s]))))
+            sign = 1 if velocity[s][component] >= 0 else -1
+            o = overrides.get(s)
+            if o is not None:
+                role = o.role or role
+                sign = o.sign or sign
+            roles[s] = ServoRole(s, label, role, sign, o is not None, velocity[s])
+            limb_of[s] = label
+        lift = next((s for s in servos if s in roles and roles[s].role is Role.LIFT), None)
+        swing = next((s for s in servos if s in roles and roles[s].role is Role.SWING), None)
+        for role, chosen in ((Role.LIFT, lift), (Role.SWING, swing)):
+            n = sum(1 for s in servos if s in roles and roles[s].role is role)
+            if n > 1:
+                problems.append(Problem("duplicate-role", f"limb {label} has {n} {role.value} servos "
+                                        "after the design's overrides; it needs exactly one",
+                                        locations[foot], subject=label))
+            elif chosen is None and servos:
+                problems.append(Problem(f"no-{role.value}", f"limb {label} (foot '{foot}') has no "
+                                        f"{role.value} servo: none of its servos moves the foot "
+                                        f"mostly {'vertically' if role is Role.LIFT else 'forward'}"
+                                        " at the neutral pose", locations[foot], subject=label,
+                                        severity=Severity.WARNING))
+        load = None
+        if cell is not None:
+            site_rot = robot.link(f"{cell}.sensor").world[:3, :3]
+            up = site_rot.T @ UP
+            axis = int(np.argmax(np.abs(up)))
+            below = robot.subtree(f"{cell}.sensor")
+            mass_below = sum(float(b.body.mass.value) for b in robot.bodies + robot.connectors
+                             if b.link in below)
+            load = LoadCellMap(cell, f"{cell}.force", f"{cell}.site", axis,
+                               1 if up[axis] > 0 else -1, mass_below)
+        limbs.append(Limb(label, ccw[foot], foot, tuple(float(x) for x in contact), tuple(servos),
+                          lift, swing, load))
+    for s in robot.servos:
+        if s not in roles:
+            shared = len(owners.get(s, [])) > 1
+            roles[s] = ServoRole(s, None, Role.OTHER, 1, False, (0.0, 0.0, 0.0))
+            if shared:
+                problems.append(Problem("shared-servo", f"servo '{s}' moves {len(owners[s])} feet; "
+                                        "it belongs to no limb and is held at 0 while walking",
+                                        locations[s], subject=s, severity=Severity.WARNING))
+    mass = robot.total_mass
+    limb_map = LimbMap(robot.design.name, tuple(float(x) for x in f), labelling,
+                       tuple(sorted(limbs, key=lambda l: l.ccw_index)),
+                       tuple(roles[s] for s in robot.servos), mass, mass * 9.81,
+                       f"{robot.root_part}.imu")
+    return limb_map, problems
+
+
+def with_addresses(limb_map: LimbMap, addresses: Addresses) -> LimbMap:
+    return replace(limb_map, addresses=addresses)

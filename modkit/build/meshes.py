@@ -1,0 +1,22 @@
+"""STL meshes of the catalogue's part bodies, made once per part type."""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+from modkit.build.assembly import Robot
+from modkit.catalogue.shapes import Shape, union_mesh
+
+
+@lru_cache(maxsize=None)
+def stl_bytes(shapes: tuple[Shape, ...]) -> bytes:
+    return union_mesh(shapes).export(file_type="stl")
+
+
+def robot_meshes(robot: Robot) -> dict[str, bytes]:
+    """Mesh name -> binary STL for every part body the robot uses."""
+    out = {}
+    for b in robot.bodies + robot.connectors:
+        if b.mesh_name not in out:
+            out[b.mesh_name] = stl_bytes(b.body.shapes)
+    return out

@@ -1,0 +1,452 @@
+"""The part catalogue: one YAML file per kit part type in ``parts/``.
+
+Every physical number in a part file is written as ``{value: ..., source: ...}``
+so that where it comes from (datasheet, derivation, or "estimate") stays next
+to it. Ports carry a frame: a position, an outward normal and a reference
+direction, so that a connection and its turn fix the child's pose exactly.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from enum import Enum
+from pathlib import Path
+
+import numpy as np
+
+from modkit.errors import CatalogueError, Problem, SourceLocation, raise_if_errors
+from modkit.io.schema import Range, Reader, choices_text, did_you_mean, name_error, quote
+from modkit.shipped import data_dir
+from modkit.catalogue.shapes import MassProperties, Shape, ShapeKind, mass_properties
+from modkit.io.userfiles import MAX_YAML_BYTES, UserFileError, read_text
+from modkit.io.yamlsource import YamlSyntaxError, load_yaml
+
+
+class PartKind(str, Enum):
+    SERVO = "servo"
+    CONNECTOR = "connector"
+    LOAD_CELL = "load_cell"
+    FOOT = "foot"
+    BODY = "body"
+    STRUCTURE = "structure"
+
+
+# The valid range of every number in a part file (SI units): wide enough for any kit part,
+# narrow enough that a typo (a mass in grams, a gain of 1e12) is caught with its line.
+MASS = Range(1e-4, 10.0, "kg")  # 0.1 g to 10 kg
+SIZE = Range(1e-4, 1.0, "m")  # 0.1 mm to 1 m: shape extents, radii, lengths; connector length
+POSITION = Range(-1.0, 1.0, "m")  # each coordinate of a point in the part frame
+DIRECTION = Range(-100.0, 100.0)  # each coordinate of a direction (normalised after reading)
+SERVO_RANGES = {
+    "point": POSITION,
+    "range": Range(-math.pi, math.pi, "rad"),
+    "resolution": Range(0.0, 0.1, "rad", closed_low=False),
+    "stall_torque": Range(0.0, 100.0, "N m", closed_low=False),
+    "no_load_speed": Range(0.0, 100.0, "rad/s", closed_low=False),
+    "kp": Range(0.0, 1000.0, "N m/rad", closed_low=False),
+    "damping": Range(0.0, 100.0, "N m s/rad"),
+    "armature": Range(0.0, 1.0, "kg m^2"),
+    "frictionloss": Range(0.0, 10.0, "N m"),
+}
+CONTACT_RANGES = {  # MuJoCo's meaning: solref (time constant, damping ratio), solimp (dmin, dmax, width)
+    "friction": (Range(0.0, 10.0), Range(0.0, 1.0, "m"), Range(0.0, 1.0, "m")),
+    "solref": (Range(0.0, 1.0, "s", closed_low=False), Range(0.0, 10.0, closed_low=False)),
+    "solimp": (Range(0.0, 1.0, closed_low=False), Range(0.0, 1.0, closed_low=False),
+               Range(0.0, 1.0, "m", closed_low=False)),
+}
+COLOUR = Range(0.0, 1.0)
+
+MAX_PART_FILES = 200
+MAX_SHAPES = 64  # primitive shapes in one body (the shipped parts use at most 3)
+
+MAX_PORTS = {PartKind.SERVO: 5, PartKind.BODY: 8, PartKind.STRUCTURE: 8,
+             PartKind.LOAD_CELL: 2, PartKind.FOOT: 1, PartKind.CONNECTOR: 0}
+BODY_NAMES = {PartKind.SERVO: ("case", "horn"), PartKind.LOAD_CELL: ("top", "bottom")}
+
+
+@dataclass(frozen=True)
+class Sourced:
+    """A number (or tuple of numbers) and where it comes from."""
+
+    value: float | tuple[float, ...]
+    source: str
+
+
+@dataclass(frozen=True)
+class Port:
+    """A connector site on a part: frame axes z = normal (outward), x = ref."""
+
+    name: str
+    body: str
+    pos: tuple[float, float, float]
+    normal: tuple[float, float, float]
+    ref: tuple[float, float, float]
+
+    def frame(self) -> np.ndarray:
+        """4x4 pose of the port frame in the part frame."""
+        from modkit.geometry import frame_from_normal_ref, transform
+
+        return transform(frame_from_normal_ref(self.normal, self.ref), self.pos)
+
+
+@dataclass(frozen=True)
+class PartBody:
+    """A rigid piece of a part; servos and load cells have two."""
+
+    name: str
+    mass: Sourced
+    shapes: tuple[Shape, ...]
+    geometry_source: str
+
+    @property
+    def mass_properties(self) -> MassProperties:
+        return mass_properties(self.shapes, float(self.mass.value))
+
+
+@dataclass(frozen=True)
+class ServoSpec:
+    """The revolute joint of a servo: horn relative to case about ``axis``."""
+
+    axis: tuple[float, float, float]
+    point: Sourced
+    range: Sourced
+    resolution: Sourced
+    stall_torque: Sourced
+    no_load_speed: Sourced
+    kp: Sourced
+    damping: Sourced
+    armature: Sourced
+    frictionloss: Sourced
+
+
+@dataclass(frozen=True)
+class ContactSpec:
+    friction: Sourced
+    solref: Sourced
+    solimp: Sourced
+
+
+@dataclass(frozen=True)
+class PartType:
+    name: str
+    kind: PartKind
+    description: str
+    color: tuple[float, float, float, float]
+    bodies: tuple[PartBody, ...]
+    ports: tuple[Port, ...]
+    file: str
+    servo: ServoSpec | None = None
+    sensor_body: str | None = None  # load cell: the body below the sensing plane
+    sensor_site: tuple[float, float, float] | None = None
+    imu_body: str | None = None
+    imu_site: tuple[float, float, float] | None = None
+    contact: ContactSpec | None = None
+    length: Sourced | None = None  # connector only
+
+    @property
+    def mass(self) -> float:
+        return sum(float(b.mass.value) for b in self.bodies)
+
+    def port(self, name: str) -> Port:
+        for p in self.ports:
+            if p.name == name:
+                return p
+        raise KeyError(name)
+
+    @property
+    def port_names(self) -> tuple[str, ...]:
+        return tuple(p.name for p in self.ports)
+
+    def body(self, name: str) -> PartBody:
+        for b in self.bodies:
+            if b.name == name:
+                return b
+        raise KeyError(name)
+
+
+@dataclass(frozen=True)
+class Catalogue:
+    """All part types, by name. ``connector`` is the one connector type."""
+
+    parts: dict = field(default_factory=dict)
+    directory: str = ""
+
+    def __getitem__(self, name: str) -> PartType:
+        return self.parts[name]
+
+    def __contains__(self, name: str) -> bool:
+        return name in self.parts
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        return tuple(sorted(self.parts))
+
+    @property
+    def connector(self) -> PartType:
+        return self.parts["connector"]
+
+    def unknown_type_message(self, name: str) -> str:
+        valid = [n for n in self.names if self.parts[n].kind is not PartKind.CONNECTOR]
+        return f"unknown part type '{name}'{did_you_mean(name, valid)}; part types: {choices_text(valid)}"
+
+
+def default_parts_dir() -> Path:
+    """``parts/`` of a source checkout, or the copy installed with the package."""
+    return data_dir("parts")
+
+
+_CATALOGUES: dict = {}
+
+
+def load_catalogue(directory: str | Path | None = None) -> Catalogue:
+    """Read every ``*.yaml`` in ``directory``; raise CatalogueError listing all problems."""
+    directory = Path(directory) if directory else default_parts_dir()
+    key = str(directory.resolve())
+    if key in _CATALOGUES:
+        return _CATALOGUES[key]
+    problems: list[Problem] = []
+    parts: dict[str, PartType] = {}
+    if not directory.is_dir():
+        raise CatalogueError((Problem("no-catalogue", "not a folder: a catalogue is a folder of "
+                                      "part files (*.yaml)", SourceLocation(str(directory))),))
+    files = sorted(directory.glob("*.yaml"))
+    if len(files) > MAX_PART_FILES:
+        raise CatalogueError((Problem("too-many-parts", f"{len(files)} part files in {directory}; a "
+                                      f"catalogue may have at most {MAX_PART_FILES}",
+                                      SourceLocation(str(directory))),))
+    if not files:
+        problems.append(Problem("empty-catalogue", f"no part files (*.yaml) in {directory}",
+                                SourceLocation(str(directory))))
+    for path in files:
+        part = _read_part(path, problems)
+        if part is None:
+            continue
+        if part.name in parts:
+            problems.append(Problem("duplicate-part", f"part type '{part.name}' is also defined in "
+                                    f"{parts[part.name].file}", SourceLocation(str(path), 1, 1)))
+        parts[part.name] = part
+    if "connector" not in parts and not problems:
+        problems.append(Problem("no-connector", "the catalogue needs a part named 'connector'",
+                                SourceLocation(str(directory))))
+    elif "connector" in parts and parts["connector"].kind is not PartKind.CONNECTOR:
+        problems.append(Problem("no-connector", f"part 'connector' is a {parts['connector'].kind.value}; "
+                                "it must be of kind connector (every connection is one)",
+                                SourceLocation(parts["connector"].file, 1, 1)))
+    raise_if_errors(problems, CatalogueError)
+    catalogue = Catalogue(parts, str(directory))
+    _CATALOGUES[key] = catalogue
+    return catalogue
+
+
+def _sourced(r: Reader, m: dict, path: tuple, key: str, n: int | None, valid) -> Sourced | None:
+    """Read ``{value, source}``; ``n`` is the vector length, None for a scalar; ``valid`` the
+    :class:`Range` of the value (or of each element, or a tuple of one per element)."""
+    raw = r.field(m, path, key, "mapping")
+    if raw is None:
+        return None
+    r.only_keys(raw, path + (key,), ("value", "source"), f"'{key}'")
+    source = r.field(raw, path + (key,), "source", "str")
+    if "value" not in raw:
+        r.problem("missing-field", f"'{key}' needs a 'value'", path + (key,))
+        return None
+    value = raw["value"]
+    vpath = path + (key, "value")
+    if n is None:
+        if not r.check_type(value, "number", vpath, f"'{key}' value") or \
+                not r.check_range(value, valid, vpath, f"'{key}'"):
+            return None
+        return Sourced(float(value), source or "")
+    if not (isinstance(value, list) and len(value) == n and all(
+            isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)):
+        r.problem("wrong-type", f"'{key}' value must be a list of {n} numbers", vpath)
+        return None
+    ranges = valid if isinstance(valid, tuple) else (valid,) * n
+    if not all([r.check_range(v, w, vpath, f"'{key}' element {i + 1}")
+                for i, (v, w) in enumerate(zip(value, ranges))]):
+        return None
+    return Sourced(tuple(float(v) for v in value), source or "")
+
+
+def _vec(r: Reader, m: dict, path: tuple, key: str, unit_length=False):
+    """A 3-vector: a position within :data:`POSITION`, or a direction (made unit length)."""
+    v = r.field(m, path, key, "vec3")
+    if v is None:
+        return None
+    valid = DIRECTION if unit_length else POSITION
+    if not all([r.check_range(x, valid, path + (key,), f"'{key}' coordinate") for x in v]):
+        return None
+    v = tuple(float(x) for x in v)
+    if unit_length:
+        n = math.sqrt(sum(x * x for x in v))
+        if n < 1e-9:
+            r.problem("zero-vector", f"'{key}' must not be zero", path + (key,))
+            return None
+        v = tuple(x / n for x in v)
+    return v
+
+
+def _read_shape(r: Reader, raw, path: tuple) -> Shape | None:
+    if not r.check_type(raw, "mapping", path, "a shape"):
+        return None
+    kinds = [k for k in raw if k in ShapeKind._value2member_map_]
+    if len(kinds) != 1:
+        r.problem("bad-shape", "a shape needs exactly one of: box, cylinder, sphere, hemisphere", path)
+        return None
+    kind = ShapeKind(kinds[0])
+    r.only_keys(raw, path, (kind.value, "pos", "axis"), "a shape")
+    pos = _vec(r, raw, path, "pos") if "pos" in raw else (0.0, 0.0, 0.0)
+    axis = r.field(raw, path, "axis", "str", default="z", choices=("x", "y", "z"))
+    spec = raw[kind.value]
+    if kind is ShapeKind.BOX:
+        if not r.check_type(spec, "vec3", path + ("box",), "box extents"):
+            return None
+        size = tuple(spec)
+    elif kind is ShapeKind.CYLINDER:
+        if not r.check_type(spec, "mapping", path + ("cylinder",), "cylinder"):
+            return None
+        rad = r.field(spec, path + ("cylinder",), "radius", "number")
+        length = r.field(spec, path + ("cylinder",), "length", "number")
+        if rad is None or length is None:
+            return None
+        size = (rad, length)
+    else:
+        if not r.check_type(spec, "mapping", path + (kind.value,), kind.value):
+            return None
+        rad = r.field(spec, path + (kind.value,), "radius", "number")
+        if rad is None:
+            return None
+        size = (rad,)
+    if not all(x in SIZE for x in size):
+        r.problem("bad-shape", f"shape sizes are {', '.join(quote(x) for x in size)}; valid: {SIZE}",
+                  path, valid=(str(SIZE),))
+        return None
+    if pos is None or axis is None:
+        return None
+    return Shape(kind, tuple(float(x) for x in size), pos, axis)
+
+
+def _read_part(path: Path, problems: list[Problem]) -> PartType | None:
+    file = str(path)
+    try:
+        data, source = load_yaml(read_text(path, "a part file", MAX_YAML_BYTES), file)
+    except (UserFileError, YamlSyntaxError) as exc:
+        problems.append(exc.problem)
+        return None
+    r = Reader(source, problems)
+    before = len(problems)
+    if not r.check_type(data, "mapping", (), "a part file"):
+        return None
+    r.only_keys(data, (), ("name", "kind", "description", "color", "bodies", "servo", "sensor",
+                           "imu", "contact", "ports", "length"), "a part file")
+    name = r.field(data, (), "name", "str")
+    kind_text = r.field(data, (), "kind", "str", choices=[k.value for k in PartKind])
+    description = r.field(data, (), "description", "str", default="")
+    color = data.get("color", [0.7, 0.7, 0.7, 1.0])
+    if not (isinstance(color, list) and len(color) == 4 and all(
+            isinstance(c, (int, float)) and not isinstance(c, bool) and c in COLOUR for c in color)):
+        r.problem("wrong-type", f"'color' must be a list of 4 numbers from 0 to 1 (red, green, "
+                  f"blue, opacity), not {quote(color)}", ("color",))
+        color = [0.7, 0.7, 0.7, 1.0]
+    if name is not None and not r.check_name(name, ("name",), "the part's name"):
+        name = None
+    if kind_text is None or name is None:
+        return None
+    kind = PartKind(kind_text)
+
+    bodies = []
+    raw_bodies = r.field(data, (), "bodies", "mapping") or {}
+    wanted = BODY_NAMES.get(kind)
+    if wanted and set(raw_bodies) != set(wanted):
+        r.problem("bad-bodies", f"a {kind.value} part has the bodies {', '.join(wanted)}", ("bodies",))
+    elif not wanted and len(raw_bodies) != 1:
+        r.problem("bad-bodies", f"a {kind.value} part has exactly one body", ("bodies",))
+    for bname, raw in raw_bodies.items():
+        bpath = ("bodies", bname)
+        if not r.check_type(raw, "mapping", bpath, f"body '{bname}'"):
+            continue
+        r.only_keys(raw, bpath, ("mass", "geometry"), f"body '{bname}'")
+        if not r.check_name(bname, bpath, "body name", at_key=True):
+            continue
+        mass = _sourced(r, raw, bpath, "mass", None, MASS)
+        geo = r.field(raw, bpath, "geometry", "mapping") or {}
+        gsource = r.field(geo, bpath + ("geometry",), "source", "str") or ""
+        raw_shapes = r.field(geo, bpath + ("geometry",), "shapes", "list") or []
+        if len(raw_shapes) > MAX_SHAPES:
+            r.problem("too-many-shapes", f"body '{bname}' has {len(raw_shapes)} shapes; a body may "
+                      f"have at most {MAX_SHAPES}", bpath + ("geometry", "shapes"))
+            continue
+        read = [_read_shape(r, raw_shape, bpath + ("geometry", "shapes", i))
+                for i, raw_shape in enumerate(raw_shapes)]
+        shapes = tuple(s for s in read if s is not None)
+        if not shapes:
+            r.problem("no-shapes", f"body '{bname}' needs at least one shape", bpath)
+            continue
+        if mass is not None:
+            bodies.append(PartBody(str(bname), mass, shapes, gsource))
+    # every well-named body, also one with another problem: a port on it gets no second message
+    body_names = [str(b) for b in raw_bodies if not name_error(b, "")]
+
+    ports = []
+    raw_ports = r.field(data, (), "ports", "mapping", default={}) or {}
+    if len(raw_ports) > MAX_PORTS[kind]:
+        r.problem("too-many-ports", f"a {kind.value} part has at most {MAX_PORTS[kind]} ports, "
+                  f"not {len(raw_ports)}", ("ports",))
+    for pname, raw in raw_ports.items():
+        ppath = ("ports", pname)
+        if not r.check_name(pname, ppath, "port name", at_key=True) or \
+                not r.check_type(raw, "mapping", ppath, f"port '{pname}'"):
+            continue
+        r.only_keys(raw, ppath, ("body", "pos", "normal", "ref"), f"port '{pname}'")
+        body = r.field(raw, ppath, "body", "str", choices=body_names)
+        pos = _vec(r, raw, ppath, "pos")
+        normal = _vec(r, raw, ppath, "normal", unit_length=True)
+        ref = _vec(r, raw, ppath, "ref", unit_length=True)
+        if None in (body, pos, normal, ref):
+            continue
+        if abs(float(np.dot(normal, ref))) > 1e-6:
+            r.problem("bad-port-frame", f"port '{pname}': 'ref' must be perpendicular to 'normal'",
+                      ppath + ("ref",))
+            continue
+        ports.append(Port(str(pname), body, pos, normal, ref))
+
+    extra: dict = {}
+    if kind is PartKind.SERVO:
+        raw = r.field(data, (), "servo", "mapping") or {}
+        sp = ("servo",)
+        axis = _vec(r, raw, sp, "axis", unit_length=True)
+        fields = {k: _sourced(r, raw, sp, k, n, SERVO_RANGES[k]) for k, n in (
+            ("point", 3), ("range", 2), ("resolution", None), ("stall_torque", None),
+            ("no_load_speed", None), ("kp", None), ("damping", None), ("armature", None),
+            ("frictionloss", None))}
+        r.only_keys(raw, sp, ("axis",) + tuple(fields), "'servo'")
+        joint_range = fields["range"]
+        if joint_range is not None and joint_range.value[0] >= joint_range.value[1]:
+            r.problem("out-of-range", f"'range' is {list(joint_range.value)}: its lower end must be "
+                      "below its upper end", sp + ("range", "value"))
+        elif axis is not None and None not in fields.values():
+            extra["servo"] = ServoSpec(axis=axis, **fields)
+        if raw_ports and not any(isinstance(p, dict) and p.get("body") == "horn"
+                                 for p in raw_ports.values()):
+            r.problem("no-horn-port", "a servo needs at least one port on its 'horn' body", ("ports",))
+    if kind is PartKind.LOAD_CELL:
+        raw = r.field(data, (), "sensor", "mapping") or {}
+        extra["sensor_body"] = r.field(raw, ("sensor",), "body", "str", choices=body_names)
+        extra["sensor_site"] = _vec(r, raw, ("sensor",), "site")
+    if kind is PartKind.BODY:
+        raw = r.field(data, (), "imu", "mapping") or {}
+        extra["imu_body"] = r.field(raw, ("imu",), "body", "str", choices=body_names)
+        extra["imu_site"] = _vec(r, raw, ("imu",), "pos")
+    if kind is PartKind.FOOT:
+        raw = r.field(data, (), "contact", "mapping") or {}
+        c = {k: _sourced(r, raw, ("contact",), k, n, CONTACT_RANGES[k])
+             for k, n in (("friction", 3), ("solref", 2), ("solimp", 3))}
+        if None not in c.values():
+            extra["contact"] = ContactSpec(**c)
+    if kind is PartKind.CONNECTOR:
+        extra["length"] = _sourced(r, data, (), "length", None, SIZE)
+    if len(problems) > before:
+        return None
+    return PartType(name=name, kind=kind, description=description,
+                    color=tuple(float(c) for c in color), bodies=tuple(bodies), ports=tuple(ports),
+                    file=file, **extra)

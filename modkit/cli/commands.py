@@ -1,0 +1,509 @@
+"""The ``modkit`` command line. ``main(argv)`` returns the exit code.
+
+Exit codes: 0 success; 1 an error in the user's input (design, catalogue, coefficients
+file, options, output folder) or a walk that failed (the robot fell, the simulation became
+unstable, no foot lifted), reported as one message each; 2 bad usage (argparse); 130 and 143
+interrupted by SIGINT (Ctrl-C) and SIGTERM; 70 an internal error (a bug: -v shows the traceback).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import signal
+import sys
+import threading
+import traceback
+from pathlib import Path
+
+from modkit._version import __version__
+from modkit.controller.errors import ControllerError
+
+from modkit.io import options as opt
+from modkit.catalogue.parts import load_catalogue
+from modkit.export.compiler import compile_design, validate
+from modkit.errors import ModkitError, ProblemsFound, deduplicated, summarised
+from modkit.io.options import number
+from modkit.io.schema import quote
+from modkit.io.outputs import OutputFolder, Status
+from modkit.shipped import resolve_design, shipped_designs
+
+
+class Console:
+    def __init__(self, verbosity: int):
+        self.verbosity = verbosity
+
+    def info(self, text: str = "") -> None:
+        if self.verbosity >= 0:
+            print(text)
+
+    def detail(self, text: str) -> None:
+        if self.verbosity > 0:
+            print(text)
+
+    @staticmethod
+    def error(text: str) -> None:
+        print(text, file=sys.stderr)
+
+
+def table(rows: list[list[str]], header: list[str]) -> str:
+    widths = [max(len(str(r[i])) for r in rows + [header]) for i in range(len(header))]
+    line = lambda r: "  ".join(str(c).ljust(w) for c, w in zip(r, widths)).rstrip()
+    return "\n".join([line(header), line(["-" * w for w in widths])] + [line(r) for r in rows])
+
+
+def _compiled(args):
+    """The design named on the command line, compiled with the chosen catalogue."""
+    return compile_design(resolve_design(args.design), load_catalogue(args.catalogue))
+
+
+def _run_folder(args, compiled) -> Path:
+    """Where a walk or run writes: ``-o DIR``, else ``runs/<name>``."""
+    return Path(args.output or Path("runs") / compiled.name)
+
+
+def cmd_parts(args, out: Console) -> int:
+    catalogue = load_catalogue(args.catalogue)
+    names = [n for n in catalogue.names if args.name in (None, n)]
+    if args.name and not names:
+        out.error(catalogue.unknown_type_message(args.name))
+        return 1
+    if args.json:
+        print(json.dumps({n: {"kind": catalogue[n].kind.value, "mass": catalogue[n].mass,
+                              "description": catalogue[n].description,
+                              "ports": {p.name: {"body": p.body, "pos": p.pos, "normal": p.normal,
+                                                 "ref": p.ref} for p in catalogue[n].ports}}
+                          for n in names}, indent=2))
+        return 0
+    if args.name is None:
+        out.info(table([[n, catalogue[n].kind.value, f"{catalogue[n].mass * 1000:.1f}",
+                         ", ".join(catalogue[n].port_names) or "-", catalogue[n].description]
+                        for n in names], ["part", "kind", "mass g", "ports", "description"]))
+        return 0
+    pt = catalogue[args.name]
+    out.info(f"{pt.name} ({pt.kind.value}): {pt.description}\nfile: {pt.file}")
+    for b in pt.bodies:
+        mp = b.mass_properties
+        out.info(f"body {b.name}: {b.mass.value * 1000:.1f} g ({b.mass.source}); centre of mass "
+                 f"{tuple(round(x * 1000, 1) for x in mp.com)} mm")
+    if pt.servo:
+        s = pt.servo
+        out.info(f"joint: axis {s.axis} through {s.point.value}, range {s.range.value} rad, "
+                 f"stall torque {s.stall_torque.value} N m, no-load speed {s.no_load_speed.value} rad/s")
+    if pt.ports:
+        out.info(table([[p.name, p.body, _vec(p.pos, 1000), _vec(p.normal), _vec(p.ref)]
+                        for p in pt.ports], ["port", "body", "position mm", "normal", "ref"]))
+    return 0
+
+
+def _vec(v, scale: float = 1.0) -> str:
+    return "(" + ", ".join(f"{round(x * scale, 1) + 0.0:g}" for x in v) + ")"
+
+
+def cmd_designs(args, out: Console) -> int:
+    designs = shipped_designs()
+    if args.json:
+        print(json.dumps({k: str(v) for k, v in designs.items()}, indent=2))
+    else:
+        out.info(table([[k, str(v)] for k, v in designs.items()], ["design", "file"]))
+    return 0
+
+
+def cmd_validate(args, out: Console) -> int:
+    status = 0
+    report = {}
+    for arg in args.designs:
+        path = resolve_design(arg)
+        problems = validate(path, load_catalogue(args.catalogue))
+        report[str(path)] = [{"code": p.code, "severity": p.severity.value, "message": p.message,
+                              "location": str(p.location) if p.location else None,
+                              "subject": p.subject, "valid": list(p.valid)} for p in problems]
+        errors = [p for p in problems if p.is_error]
+        if errors:
+            status = 1
+        if not args.json:
+            for line in summarised(errors):
+                out.error(line)
+            for line in summarised([p for p in problems if not p.is_error]):
+                out.info(line)
+            if not problems:
+                out.info(f"{path}: ok")
+            elif errors:
+                out.error(f"{path}: {len(errors)} error(s), {len(problems) - len(errors)} warning(s)")
+    if args.json:
+        print(json.dumps(report, indent=2))
+    return status
+
+
+def limb_rows(limb_map) -> list[list[str]]:
+    rows = []
+    for limb in limb_map.limbs:
+        for s in limb.servos:
+            r = limb_map.servo(s)
+            cell = limb.load_cell
+            rows.append([limb.label, str(limb.ccw_index), s, r.role.value, f"{r.sign:+d}",
+                         "yes" if r.overridden else "",
+                         _vec(r.foot_velocity, 1000),
+                         cell.sensor if cell else "-",
+                         str(limb_map.addresses.sensors.get(cell.sensor, ("-",))[0]) if cell else "-"])
+    return rows
+
+
+def cmd_show(args, out: Console) -> int:
+    compiled = _compiled(args)
+    m = compiled.limb_map
+    if args.json:
+        print(json.dumps(compiled.maps_document(), indent=2))
+        return 0
+    for w in compiled.warnings:
+        out.error(str(w))
+    out.info(f"{m.robot}: {len(m.limbs)} limbs, {len(m.servos)} servos, mass {m.mass:.3f} kg "
+             f"(weight {m.weight:.2f} N), forward {m.forward}, labels by {m.labelling}")
+    out.info(table(limb_rows(m), ["limb", "ccw", "servo", "role", "sign", "override",
+                                  "foot mm/rad (up, fwd, lat)", "load cell", "sensor adr"]))
+    imu = [f"{k} @ {v[0]}" for k, v in m.addresses.sensors.items() if k.startswith(m.imu_site.split(".")[0] + ".")]
+    out.info("IMU: " + ", ".join(imu))
+    return 0
+
+
+def cmd_compile(args, out: Console) -> int:
+    path = resolve_design(args.design)
+    compiled = compile_design(path, load_catalogue(args.catalogue))
+    out_dir = Path(args.output or Path("build") / compiled.name)
+    paths = compiled.write(out_dir, force=args.force)
+    for w in compiled.warnings:
+        out.error(str(w))
+    if args.json:
+        print(json.dumps({k: str(v) for k, v in paths.items()}, indent=2))
+        return 0
+    m = compiled.limb_map
+    out.info(f"compiled {path} -> {out_dir}/: {compiled.model.nbody - 1} bodies, "
+             f"{compiled.model.nu} servos, {len(m.limbs)} limbs, mass {m.mass:.3f} kg")
+    for kind, p in paths.items():
+        out.detail(f"  {kind}: {p}")
+    return 0
+
+
+def _limb_table(result) -> str:
+    """Eq. (7) per motor, and the own limb's cell against the strongest other cell: above 100 %
+    the motor is assigned to its own limb, and by how clear a margin; below, how near it came."""
+    rows = [[m, str(s or "-"), a, "yes" if s == a else "no", "-" if math.isnan(r) else f"{100 * r:.0f} %"]
+            for m, s, a, r in zip(result.motors, result.structural_limb, result.assigned_limb,
+                                  result.own_cell_margin)]
+    return table(rows, ["motor", "limb (map)", "limb (eq. 7)", "agree", "own / best other"])
+
+
+def cmd_learn(args, out: Console) -> int:
+    from modkit.controller.twitch import TwitchProtocol
+
+    from modkit.sim.learning import learn
+
+    compiled = _compiled(args)
+    out_dir = Path(args.output or Path("runs") / f"{compiled.name}-learn")
+    protocol = TwitchProtocol(amplitude=math.radians(args.amplitude), cycles=args.cycles)
+    with OutputFolder.claim(out_dir, "learn", force=args.force) as folder:
+        result = learn(compiled, seed=args.seed, protocol=protocol, progress=not args.quiet,
+                       compliance_margin=math.radians(args.margin))
+        paths = result.write(folder, figures=not args.no_figures)
+    if args.json:
+        print(json.dumps(result.to_dict(), indent=1))
+        return 0
+    out.info(f"{compiled.name}: twitched {len(result.motors)} servos for {result.simulated_time:.0f} s "
+             f"simulated in {result.wall_time:.1f} s; eta {result.eta:.3g}, sigma {result.sigma:.3g}")
+    out.info(_limb_table(result))
+    out.info(f"{sum(result.agreement)}/{len(result.motors)} motors assigned to their own limb by eq. (7)")
+    roles = ", ".join(f"{role} servos {r:+.2f}" for role, r in result.direction_agreement_by_role.items())
+    out.info(f"the two twitch directions agree: r = {result.direction_agreement:+.2f} ({roles}; 1 = "
+             f"linear response); feet moved at most {1000 * result.foot_drift.max():.1f} mm while twitching")
+    out.info("K (rows and columns: " + " ".join(result.limbs) + "):")
+    for label, row in zip(result.limbs, result.k):
+        out.info(f"  {label:>3} " + " ".join(f"{x:+.2f}" for x in row))
+    out.info(f"written: {out_dir}/ ({', '.join(p.name for p in paths)})")
+    return 0
+
+
+def _walk_and_report(args, out: Console, compiled, coefficients, phases, learning, learn_figs,
+                     folder: OutputFolder) -> int:
+    """Walk, then write the figures, the video, ``summary.json`` and last ``report.md``;
+    exit 1 (the summary and report say what happened, and when) if the walk failed."""
+    from modkit.runs import pipeline
+    from modkit.sim.walking import WalkSettings, summarize, walk, walk_failure
+    from modkit.report.walk_figures import walk_figures
+
+    settings = WalkSettings(duration=args.duration, seed=args.seed)
+    if args.fixed:
+        record = walk(compiled, None, 0.0, phases, settings, mode="fixed", fixed_offsets=phases,
+                      progress=not args.quiet, keep_qpos=not args.no_video)
+        label = f"hard-coded {args.fixed}"
+    else:
+        K, sigma, label = coefficients if coefficients else pipeline.coefficients(
+            "learned", compiled, learning)
+        record = walk(compiled, K, sigma, phases, settings, mode=label, progress=not args.quiet,
+                      keep_qpos=not args.no_video)
+    summary = summarize(record) if record.failure is None else None
+    failure = record.failure or walk_failure(record, summary)
+    doc = pipeline.walk_document(record, summary, label, failure)
+    figs = walk_figures(record, summary, folder) if failure is None else []
+    video, why = (None, "--no-video was given") if args.no_video else pipeline.make_video(
+        compiled, record, folder)
+    doc["video"] = video.name if video else None
+    doc["no_video_reason"] = why or None
+    folder.write_text("summary.json", json.dumps(doc, indent=1) + "\n")
+    report = pipeline.write_report(folder, compiled, learning, doc, figs, learn_figs, video, why)
+    folder.finish(Status.FAILED if failure else Status.COMPLETE)
+    if args.json:
+        print(json.dumps(doc, indent=1))
+    elif failure is None:
+        out.info(table([[k, v] for k, v in pipeline.summary_rows(doc)], [compiled.name, ""]))
+        if video is None:
+            out.info(f"no video: {why}")
+    if failure is not None:
+        out.error(f"{compiled.name}: the walk failed: {failure} (report: {report})")
+        return 1
+    out.info(f"report: {report}")
+    return 0
+
+
+def _learning_for(args, compiled, folder: OutputFolder, out: Console):
+    from modkit.sim.learning import learn
+
+    learning = learn(compiled, seed=args.seed, progress=not args.quiet)
+    figs = learning.write(folder, figures=True)[1:]
+    out.detail(f"learned: {sum(learning.agreement)}/{len(learning.motors)} motors on their own limb")
+    return learning, figs
+
+
+def _walk_inputs(args, compiled):
+    """Coefficients read from a file and the initial phases, checked before anything is written:
+    (coefficients or None when they are learned, phases)."""
+    from modkit.runs import pipeline
+
+    labels = tuple(l.label for l in compiled.limb_map.limbs)
+    if args.fixed:
+        return None, pipeline.fixed_offsets(args.fixed, labels)
+    coefficients = None if args.coefficients == "learned" else pipeline.coefficients(
+        args.coefficients, compiled, None)
+    return coefficients, pipeline.initial_phases(args.init, labels, args.seed)
+
+
+def _run(args, out: Console, kind: str, with_model: bool) -> int:
+    """``walk`` and ``run``: inputs checked, the run folder claimed, learning if the
+    coefficients are learned, the walk and its report; an interrupted or failed run leaves a
+    summary that says so."""
+    from modkit.runs import pipeline
+
+    compiled = _compiled(args)
+    coefficients, phases = _walk_inputs(args, compiled)
+    with OutputFolder.claim(_run_folder(args, compiled), kind, force=args.force) as folder:
+        stage = "writing the model"
+        try:
+            if with_model:
+                compiled.write_into(folder, "model")
+            learning, figs = None, []
+            if coefficients is None and not args.fixed:
+                stage = "learning by twitching"
+                learning, figs = _learning_for(args, compiled, folder, out)
+            stage = "walking"
+            return _walk_and_report(args, out, compiled, coefficients, phases, learning, figs, folder)
+        except BaseException as exc:
+            if folder.status is not Status.RUNNING:  # it had finished: its summary stands
+                raise
+            status = Status.INTERRUPTED if isinstance(exc, KeyboardInterrupt) else Status.FAILED
+            summary = folder.write_text("summary.json", json.dumps(
+                pipeline.stopped_document(compiled, status.value, stage, exc), indent=1) + "\n")
+            if isinstance(exc, ModkitError):  # e.g. the robot fell while twitching
+                folder.finish(Status.FAILED)
+                raise pipeline.RunError(f"{compiled.name}: {stage} failed: {exc} (summary: "
+                                        f"{summary})") from None
+            raise
+
+
+def cmd_walk(args, out: Console) -> int:
+    return _run(args, out, "walk", with_model=False)
+
+
+def cmd_run(args, out: Console) -> int:
+    args.coefficients, args.init, args.fixed = "learned", "zero", None
+    return _run(args, out, "run", with_model=True)
+
+
+def cmd_experiment_entry(args, out: Console) -> int:
+    from modkit.cli.experiment import cmd_experiment
+
+    compiled = _compiled(args)
+    return cmd_experiment(args, out, compiled)
+
+
+def cmd_reproduce(args, out: Console) -> int:
+    from modkit.runs.reproduce import reproduce
+
+    path = reproduce(Path(args.output), args.workers, progress=not args.quiet, force=args.force)
+    out.info(f"written: {path}")
+    return 0
+
+
+def _twitch_margin_deg() -> float:
+    from modkit.sim.learning import TWITCH_COMPLIANCE_MARGIN
+
+    return round(math.degrees(TWITCH_COMPLIANCE_MARGIN), 6)
+
+
+def parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="modkit", description="Author, compile and simulate modular "
+                                "legged robots built from the Robotis Bioloid kit.")
+    p.add_argument("--version", action="version", version=f"modkit {__version__}")
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument("-v", "--verbose", action="count", default=0, help="say more")
+    common.add_argument("-q", "--quiet", action="store_true", help="print only errors")
+    common.add_argument("--catalogue", metavar="DIR", help="part catalogue folder (default: "
+                        "the shipped parts/)")
+    common.add_argument("--json", action="store_true", help="machine-readable output")
+    writes = argparse.ArgumentParser(add_help=False)
+    writes.add_argument("--force", action="store_true", help="write into the output folder even "
+                        "if it holds files modkit did not write (they are kept)")
+    sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    s = sub.add_parser("compile", parents=[common, writes], help="compile a design to URDF, MJCF, "
+                       "meshes and maps.json", description="Validate DESIGN and write "
+                       "<name>.urdf, <name>.xml (MuJoCo), meshes/ and maps.json into one folder.")
+    s.add_argument("design", help="design file, or the name of a shipped design")
+    s.add_argument("-o", "--output", metavar="DIR", help="output folder (default build/<name>)")
+    s.set_defaults(func=cmd_compile)
+    s = sub.add_parser("validate", parents=[common], help="report every problem of designs",
+                       description="Check designs completely, report every problem with its "
+                       "location, and exit 1 if any has an error.")
+    s.add_argument("designs", nargs="+", metavar="DESIGN")
+    s.set_defaults(func=cmd_validate)
+    s = sub.add_parser("show", parents=[common], help="the limb/sensor map of a design as a table",
+                       description="Compile DESIGN in memory and print its derived limb map.")
+    s.add_argument("design")
+    s.set_defaults(func=cmd_show)
+    s = sub.add_parser("learn", parents=[common, writes], help="twitch in simulation and learn the "
+                       "Jacobian, the limb assignment and the Tegotae matrix",
+                       description="Compile DESIGN, twitch every servo in MuJoCo (paper III-B) and "
+                       "write learning.json and figures.")
+    s.add_argument("design")
+    s.add_argument("-o", "--output", metavar="DIR", help="output folder (default runs/<name>-learn)")
+    s.add_argument("--seed", type=number(int, opt.SEED), default=0,
+                   help="fixes the sensor noise (default 0)")
+    s.add_argument("--cycles", type=number(int, opt.CYCLES), default=5,
+                   help="twitch cycles per direction, 1-100 (default 5)")
+    s.add_argument("--amplitude", type=number(float, opt.AMPLITUDE), default=10.0, metavar="DEG",
+                   help="twitch ramp amplitude, up to 45 (default 10, the paper's)")
+    s.add_argument("--margin", type=number(float, opt.MARGIN), default=_twitch_margin_deg(), metavar="DEG",
+                   help="compliance margin of the servos that are not twitching "
+                   f"(default {_twitch_margin_deg():g})")
+    s.add_argument("--no-figures", action="store_true", help="skip the figures")
+    s.set_defaults(func=cmd_learn)
+    walk_opts = argparse.ArgumentParser(add_help=False)
+    walk_opts.add_argument("--duration", type=number(float, opt.DURATION), default=60.0,
+                           help="seconds of walking, 1-3600 (default 60)")
+    walk_opts.add_argument("--seed", type=number(int, opt.SEED), default=0,
+                           help="fixes every random choice (default 0)")
+    walk_opts.add_argument("-o", "--output", metavar="DIR", help="run folder (default runs/<name>)")
+    walk_opts.add_argument("--no-video", action="store_true", help="skip the MP4")
+    s = sub.add_parser("walk", parents=[common, writes, walk_opts], help="walk a design with the Tegotae "
+                       "controller and report the gait", description="Walk DESIGN with the "
+                       "generalized Tegotae controller (eq. 3-5) or a hard-coded gait, and write "
+                       "summary.json, report.md, figures and walk.mp4 into the run folder.")
+    s.add_argument("design")
+    s.add_argument("--coefficients", default="learned", metavar="learned|simple|FILE",
+                   help="learned by twitching now (default), simple Tegotae (eq. 1), or a JSON "
+                   "file with 'k' such as a learning.json")
+    s.add_argument("--init", default="zero", metavar="zero|random|trot|tripod|bipod|PHASES",
+                   help="initial phases (PHASES: comma-separated radians, counter-clockwise limb order)")
+    s.add_argument("--fixed", metavar="trot|tripod|bipod|PHASES",
+                   help="hard-coded gait with these phase offsets and no feedback (the baseline)")
+    s.set_defaults(func=cmd_walk)
+    s = sub.add_parser("run", parents=[common, writes, walk_opts], help="compile, learn and walk with "
+                       "defaults: the main job", description="Compile DESIGN, learn by twitching, "
+                       "walk it from phases 0 with the learned coefficients and report what emerged.")
+    s.add_argument("design")
+    s.set_defaults(func=cmd_run)
+    from modkit.cli.experiment import add_arguments
+
+    s = sub.add_parser("experiment", parents=[common, writes], help="robustness experiments: initial "
+                       "phases, push, block, load, sensor loss, amputation, parameter sweep",
+                       description="Learn once, then run the experiment's walks in parallel and "
+                       "report the gait before and after each event.")
+    add_arguments(s)
+    s.set_defaults(func=cmd_experiment_entry)
+    s = sub.add_parser("reproduce", parents=[common, writes], help="run the paper's experiments on the "
+                       "shipped quadruped and hexapod and write docs/reproduction.md")
+    s.add_argument("-o", "--output", default="docs/reproduction.md", metavar="FILE")
+    s.add_argument("--workers", type=number(int, opt.WORKERS), default=None,
+                   help="processes (default: every core)")
+    s.set_defaults(func=cmd_reproduce)
+    s = sub.add_parser("parts", parents=[common], help="the part catalogue and each part's ports",
+                       description="List the part catalogue, or describe one part type.")
+    s.add_argument("name", nargs="?", help="a part type to describe")
+    s.set_defaults(func=cmd_parts)
+    s = sub.add_parser("designs", parents=[common], help="the shipped designs")
+    s.set_defaults(func=cmd_designs)
+    return p
+
+
+EXIT_INTERRUPTED = {signal.SIGINT: 130, signal.SIGTERM: 143}  # 128 + the signal, as shells do
+EXIT_INTERNAL = 70  # a bug in modkit (EX_SOFTWARE)
+WHAT_AN_INTERRUPT_LEAVES = {
+    "compile": "; the output folder is as it was",
+    "learn": "; its folder's manifest says so",
+    "walk": "; its summary.json and manifest say so",
+    "run": "; its summary.json and manifest say so",
+    "experiment": "; nothing is written before every walk has ended",
+    "reproduce": "; nothing is written before every walk has ended",
+}
+
+
+def _stop_on(signum, frame) -> None:
+    """SIGTERM ends a run as Ctrl-C does: temporary files removed, the run marked interrupted."""
+    raise Interrupted(signum)
+
+
+class Interrupted(KeyboardInterrupt):
+    def __init__(self, signum: int = signal.SIGINT):
+        super().__init__(signal.Signals(signum).name)
+        self.signum = signum
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parser().parse_args(argv)
+    out = Console(-1 if args.quiet else args.verbose)
+    previous = signal.getsignal(signal.SIGTERM)
+    in_main_thread = threading.current_thread() is threading.main_thread()
+    if in_main_thread:
+        signal.signal(signal.SIGTERM, _stop_on)
+    try:
+        return args.func(args, out)
+    except ProblemsFound as exc:
+        for line in summarised(deduplicated(exc.problems)):
+            out.error(line)
+        return 1
+    except (ModkitError, ControllerError) as exc:
+        out.error(str(exc))
+        return 1
+    except KeyboardInterrupt as exc:
+        signum = getattr(exc, "signum", signal.SIGINT)
+        out.error(f"modkit {args.command}: interrupted ({signal.Signals(signum).name})"
+                  + WHAT_AN_INTERRUPT_LEAVES.get(args.command, ""))
+        return EXIT_INTERRUPTED[signum]
+    except BrokenPipeError:  # the reader of our output went away (e.g. `| head`)
+        sys.stderr.close()
+        return 0
+    except OSError as exc:
+        where = str(exc.filename or "")
+        out.error(f"{where if len(where) <= 200 else where[:197] + '...'}: {exc.strerror or exc}")
+        return 1
+    except Exception as exc:  # a bug: one line for the user, the traceback with -v
+        if args.verbose:
+            traceback.print_exc()
+        out.error(f"modkit {args.command}: internal error ({type(exc).__name__}: "
+                  f"{quote(str(exc), 200)}); please report it, with the input and -v output")
+        return EXIT_INTERNAL
+    finally:
+        if in_main_thread:
+            signal.signal(signal.SIGTERM, previous)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,153 @@
+"""``modkit experiment KIND DESIGN``: build the cases of one experiment kind and run them."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+
+from modkit.sim import events as ev
+from modkit.io import options as opt
+from modkit.runs.experiments import Case, run_cases, write_experiment
+from modkit.io.options import number, numbers
+from modkit.io.outputs import OutputFolder
+from modkit.runs.pipeline import RunError, coefficients, initial_phases
+from modkit.io.schema import excerpt
+
+KINDS = ("init", "push", "block", "load", "sensor-loss", "amputate", "sweep")
+DIRECTIONS = {"x": (1, 0, 0), "y": (0, 1, 0), "z": (0, 0, 1), "-x": (-1, 0, 0), "-y": (0, -1, 0)}
+
+
+def add_arguments(s: argparse.ArgumentParser) -> None:
+    s.add_argument("kind", choices=KINDS, help="what to test")
+    s.add_argument("design")
+    s.add_argument("--duration", type=number(float, opt.DURATION), default=60.0,
+                   help="seconds per walk, 1-3600 (default 60)")
+    s.add_argument("--seed", type=number(int, opt.SEED), default=0)
+    s.add_argument("--coefficients", default="learned", metavar="learned|simple|FILE")
+    s.add_argument("--workers", type=number(int, opt.WORKERS), default=None,
+                   help="processes (default: every core)")
+    s.add_argument("-o", "--output", metavar="DIR", help="folder (default runs/<name>-<kind>)")
+    s.add_argument("--runs", type=number(int, opt.RUNS), default=10,
+                   help="init: random initial phase sets, 1-1000 (default 10)")
+    s.add_argument("--phases", action="append", default=[], metavar="PHASES",
+                   help="init: also these phases (zero, trot, tripod, bipod or radians); repeatable")
+    s.add_argument("--at", type=number(float, opt.EVENT_TIME), default=30.0,
+                   help="time of the event, s, within the walk (default 30)")
+    s.add_argument("--for", dest="length", type=number(float, opt.EVENT_LENGTH), default=None,
+                   metavar="S", help="push/block: how long, s (default: push 0.3, block 3)")
+    s.add_argument("--newtons", dest="push_force", type=number(float, opt.FORCE), default=10.0,
+                   metavar="N", help="push: how hard, up to 1000 N (default 10)")
+    s.add_argument("--direction", choices=tuple(DIRECTIONS), default="y", help="push direction")
+    s.add_argument("--mass", type=number(float, opt.LOAD), default=0.2,
+                   help="load: kg added to the body, 0-10 (default 0.2)")
+    s.add_argument("--limbs", default="", help="block/sensor-loss/amputate: comma-separated labels")
+    s.add_argument("--keep-each", action="store_true",
+                   help="sensor-loss: one walk per limb keeping only its load cell (Table II)")
+    s.add_argument("--omega", default="1.571,3.142,6.283", help="sweep: omega values, rad/s")
+    s.add_argument("--sigma-scale", default="0.5,1,2", help="sweep: multiples of sigma")
+
+
+DEFAULT_LENGTH = {"push": 0.3, "block": 3.0}  # s
+
+
+def build_cases(args, compiled, tegotae: tuple) -> list[Case]:
+    """The experiment's walks, with ``tegotae`` = (K, sigma, label); RunError for bad options."""
+    labels = tuple(l.label for l in compiled.limb_map.limbs)
+    K, sigma, label = tegotae
+    k = tuple(map(tuple, np.asarray(K)))
+    design = str(compiled.robot.design.file)
+    zero = tuple(np.zeros(len(labels)))
+    base = dict(design=design, k=k, sigma=sigma, duration=args.duration, seed=args.seed,
+                coefficients=label)
+    limbs = tuple(x for x in args.limbs.split(",") if x)
+    bad = [l for l in limbs if l not in labels]
+    if bad:
+        raise RunError(f"--limbs: no limb {excerpt(', '.join(bad), 60)}; {compiled.name} has "
+                       f"{', '.join(labels)}")
+    kind = args.kind
+    length = args.length if args.length is not None else DEFAULT_LENGTH.get(kind, 3.0)
+    if kind in ("push", "block", "load", "amputate") or (kind == "sensor-loss" and not args.keep_each):
+        if args.at + (length if kind in DEFAULT_LENGTH else 0.0) > args.duration:
+            raise RunError(f"--at {args.at:g}" + (f" --for {length:g}" if kind in DEFAULT_LENGTH else "")
+                           + f": the event must end within the {args.duration:g} s walk (--duration)")
+    if kind == "init":
+        cases = [Case(f"given {p}", initial_phases=tuple(initial_phases(p, labels, args.seed, "--phases")), **base)
+                 for p in args.phases]
+        cases += [Case(f"random {i}", initial_phases=tuple(initial_phases("random", labels, args.seed + i)),
+                       **{**base, "seed": args.seed + i}) for i in range(args.runs)]
+        return cases
+    if kind == "push":
+        force = tuple(args.push_force * np.array(DIRECTIONS[args.direction], dtype=float))
+        return [Case(f"push {args.push_force:g} N {args.direction} for {length:g} s at {args.at:g} s",
+                     initial_phases=zero, events=(ev.Push(args.at, length, force),), **base)]
+    if kind == "load":
+        return [Case(f"+{args.mass:g} kg at {args.at:g} s", initial_phases=zero,
+                     events=(ev.ExtraLoad(args.at, args.mass),), **base)]
+    if not limbs and not (kind == "sensor-loss" and args.keep_each) and kind != "sweep":
+        raise RunError(f"experiment {kind} needs --limbs (limbs: {', '.join(labels)})")
+    if kind == "block":
+        return [Case(f"block {'+'.join(limbs)} for {length:g} s at {args.at:g} s",
+                     initial_phases=zero, events=(ev.BlockLimb(args.at, length, limbs),), **base)]
+    if kind == "amputate":
+        return [Case(f"amputate {'+'.join(limbs)} at {args.at:g} s", initial_phases=zero,
+                     events=(ev.Amputation(args.at, limbs),), **base)]
+    if kind == "sensor-loss":
+        if args.keep_each:
+            return [Case(f"only load cell {keep} kept", initial_phases=zero,
+                         events=(ev.SensorLoss(0.0, tuple(l for l in labels if l != keep)),), **base)
+                    for keep in labels]
+        return [Case(f"load cells {'+'.join(limbs)} lost at {args.at:g} s", initial_phases=zero,
+                     events=(ev.SensorLoss(args.at, limbs),), **base)]
+    omegas, scales = _grid(args)
+    return [Case(f"omega {w:.2f}, sigma x{c:g}", initial_phases=zero,
+                 **{**base, "omega": w, "sigma": sigma * c}) for w in omegas for c in scales]
+
+
+def _grid(args) -> tuple[list[float], list[float]]:
+    try:
+        return (numbers(args.omega, opt.OMEGA, "--omega"),
+                numbers(args.sigma_scale, opt.SIGMA_SCALE, "--sigma-scale"))
+    except ValueError as exc:
+        raise RunError(str(exc)) from None
+
+
+def sweep_table(outcomes, args) -> list[str]:
+    omegas, scales = _grid(args)
+    lines = ["", "Gait map (rows: omega in rad/s, columns: sigma scale):", "",
+             "| omega | " + " | ".join(f"x{c:g}" for c in scales) + " |",
+             "|---" * (len(scales) + 1) + "|"]
+    it = iter(outcomes)
+    for w in omegas:
+        lines.append(f"| {w:.2f} | " + " | ".join(next(it).result.get("after", {}).get("gait", "-")
+                                                  for _ in scales) + " |")
+    return lines
+
+
+def cmd_experiment(args, out, compiled) -> int:
+    from modkit.sim.learning import learn
+
+    folder_path = Path(args.output or Path("runs") / f"{compiled.name}-{args.kind}")
+    # bad options, a bad coefficient file or a folder in the way: refused before any work
+    given = None if args.coefficients == "learned" else coefficients(args.coefficients, compiled, None)
+    build_cases(args, compiled, given or coefficients("simple", compiled, None))
+    OutputFolder.check(folder_path, f"experiment {args.kind}", force=args.force)
+    learning = learn(compiled, seed=args.seed, record_history=False) if given is None else None
+    cases = build_cases(args, compiled, given or coefficients("learned", compiled, learning))
+    outcomes = run_cases(cases, args.workers)
+    extra = {"learned": None if learning is None else {"k": learning.k.tolist(), "sigma": learning.sigma}}
+    notes = sweep_table(outcomes, args) if args.kind == "sweep" else []
+    with OutputFolder.claim(folder_path, f"experiment {args.kind}", force=args.force) as folder:
+        report = write_experiment(folder, args.kind, compiled.robot.design.file, outcomes, extra,
+                                  notes)
+    for o in outcomes:
+        r = o.result
+        after = r.get("after", {})
+        before = r.get("before", {}).get("gait", "-")
+        conv = r.get("reconvergence_time", after.get("convergence_time"))
+        out.info(f"{r['name']:<40} {before:>22} -> {after.get('gait', '-'):<22} "
+                 f"conv {'-' if conv is None else f'{conv:5.1f} s'}  "
+                 f"{after.get('speed', 0) * 100:6.2f} cm/s" + (f"  {r['failure']}" if r['failure'] else ""))
+    out.info(f"report: {report}")
+    return 0

@@ -1,0 +1,271 @@
+"""The YAML design language.
+
+A design file::
+
+    name: quadruped
+    forward: +x            # the walking direction, in the root part's frame
+    root: body             # the central body; it must be one of `parts`
+    assemblies:            # reusable sub-assemblies, e.g. a leg
+      leg:
+        parts: {hip: ax12a, knee: ax12a, cell: load_cell, foot: foot}
+        connections:
+          - {from: hip.horn, to: knee.left, turn: 90}
+          ...
+        ports: {mount: hip.bottom}   # names for its outer ports
+    parts:                 # part types or sub-assemblies, by instance name
+      body: spine
+      leg_r1: leg
+    connections:
+      - {from: body.right_front, to: leg_r1.mount, turn: 90}
+    servos:                # optional overrides of the derived roles and signs
+      leg_r1.hip: {role: lift, sign: -1}
+
+Turns are degrees counter-clockwise about the outward normal of the ``from``
+port: 0, 90, 180 or 270. Structural errors are collected with their
+locations; meaning (part types, ports, geometry) is checked when the design is
+assembled and compiled (:func:`modkit.assembly.check_references`,
+:func:`modkit.compiler.validate`).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import yaml
+
+from modkit.design.graph import (AXES, MAX_ASSEMBLY_DEPTH, MAX_PARTS, AssemblyConnection, Design,
+                     DesignBuilder, PartInstance, Role, ServoOverride, SubAssembly)
+from modkit.errors import DesignError, Problem, raise_if_errors
+from modkit.io.schema import NAME_RULE, Reader, choices_text, name_error, quote
+from modkit.io.userfiles import MAX_YAML_BYTES, UserFileError, read_text
+from modkit.io.yamlsource import SourceMap, YamlSyntaxError, load_yaml
+
+TOP_KEYS = ("modkit", "name", "description", "forward", "root", "assemblies", "parts",
+            "connections", "servos")
+ASSEMBLY_KEYS = ("parts", "connections", "ports", "servos")
+
+
+def load_design(path: str | Path) -> Design:
+    """Read a design file; raise DesignError with every structural problem."""
+    path = Path(path)
+    try:
+        text = read_text(path, "a design", MAX_YAML_BYTES)
+    except UserFileError as exc:
+        raise DesignError((exc.problem,)) from None
+    return parse_design(text, str(path))
+
+
+def parse_design(text: str, file: str = "<string>") -> Design:
+    try:
+        data, source = load_yaml(text, file)
+    except YamlSyntaxError as exc:
+        raise DesignError((exc.problem,)) from None
+    problems: list[Problem] = []
+    design = _read(data, source, Reader(source, problems), file)
+    raise_if_errors(problems)
+    assert design is not None
+    return design
+
+
+def _connections(r: Reader, raw, path: tuple) -> list[AssemblyConnection]:
+    out = []
+    for i, c in enumerate(raw or []):
+        cpath = path + (i,)
+        if not r.check_type(c, "mapping", cpath, "a connection"):
+            continue
+        r.only_keys(c, cpath, ("from", "to", "turn"), "a connection")
+        a = r.field(c, cpath, "from", "str", what="'from' (part.port)")
+        b = r.field(c, cpath, "to", "str", what="'to' (part.port)")
+        turn = r.field(c, cpath, "turn", "int", default=0, what="'turn' (degrees)")
+        good = [_port_ref(r, ref, cpath + (key,), f"'{key}'") for key, ref in (("from", a), ("to", b))]
+        if None in (a, b, turn) or not all(good):
+            continue
+        out.append(AssemblyConnection(a, b, turn, r.source.at(*cpath)))
+    return out
+
+
+def _port_ref(r: Reader, ref, path: tuple, what: str) -> bool:
+    """``part.port`` (the part may be a dotted path into sub-assemblies), each piece a name."""
+    if ref is None:
+        return False
+    pieces = ref.split(".")
+    if len(pieces) < 2 or any(name_error(p, "") for p in pieces):
+        r.problem("bad-port-ref", f"{what} must name a port as part.port, each piece {NAME_RULE}; "
+                  f"not {quote(ref)}", path, subject=quote(ref))
+        return False
+    return True
+
+
+def _dotted_name(r: Reader, name, path: tuple, what: str) -> bool:
+    """A name, or names joined by dots (a part inside sub-assemblies: ``leg_r1.hip``)."""
+    if isinstance(name, str) and not any(name_error(p, "") for p in name.split(".")):
+        return True
+    r.problem("bad-name", f"{what} {quote(name)} is not {NAME_RULE} (or such names joined by dots)",
+              path, subject=quote(name), at_key=True)
+    return False
+
+
+def _servos(r: Reader, raw, path: tuple) -> list[ServoOverride]:
+    out = []
+    for name, o in (raw or {}).items():
+        opath = path + (name,)
+        if not _dotted_name(r, name, opath, "servo override"):
+            continue
+        if not r.check_type(o, "mapping", opath, f"servo override '{name}'"):
+            continue
+        r.only_keys(o, opath, ("role", "sign"), "a servo override")
+        role = r.field(o, opath, "role", "str", default=None, choices=[x.value for x in Role])
+        sign = o.get("sign")
+        if sign is not None and (isinstance(sign, bool) or sign not in (1, -1)):
+            r.problem("bad-sign", f"'sign' must be 1 or -1, not {quote(sign)}", opath + ("sign",))
+            sign = None
+        out.append(ServoOverride(str(name), Role(role) if role else None, sign,
+                                 r.source.key_at(*opath)))
+    return out
+
+
+def _parts(r: Reader, raw, path: tuple) -> list[PartInstance]:
+    out = []
+    for name, kind in (raw or {}).items():
+        if not _dotted_name(r, name, path + (name,), "part name"):
+            continue
+        if r.check_type(kind, "str", path + (name,), f"the type of part '{name}'") and \
+                r.check_name(kind, path + (name,), f"the type of part '{name}'"):
+            out.append(PartInstance(name, kind, r.source.at(*path + (name,))))
+    return out
+
+
+def _read(data, source: SourceMap, r: Reader, file: str) -> Design | None:
+    if not r.check_type(data, "mapping", (), "a design file"):
+        return None
+    r.only_keys(data, (), TOP_KEYS, "a design file")
+    name = r.field(data, (), "name", "str")
+    if name is not None and not r.check_name(name, ("name",), "the design's name"):
+        name = None
+    forward = r.field(data, (), "forward", "str", default="+x", choices=tuple(AXES))
+    root = r.field(data, (), "root", "str")
+    raw_parts = r.field(data, (), "parts", "mapping") or {}
+    assemblies: dict[str, SubAssembly] = {}
+    for aname, raw in (r.field(data, (), "assemblies", "mapping", default={}) or {}).items():
+        apath = ("assemblies", aname)
+        if not r.check_name(aname, apath, "assembly name", at_key=True) or \
+                not r.check_type(raw, "mapping", apath, f"assembly '{aname}'"):
+            continue
+        r.only_keys(raw, apath, ASSEMBLY_KEYS, f"assembly '{aname}'")
+        ports = []
+        for alias, target in (r.field(raw, apath, "ports", "mapping", default={}) or {}).items():
+            ppath = apath + ("ports", alias)
+            if r.check_name(alias, ppath, "port alias", at_key=True) and \
+                    r.check_type(target, "str", ppath, f"port alias '{alias}'") and \
+                    _port_ref(r, target, ppath, f"port alias '{alias}'"):
+                ports.append((str(alias), target))
+        assemblies[str(aname)] = SubAssembly(
+            str(aname),
+            tuple(_parts(r, r.field(raw, apath, "parts", "mapping"), apath + ("parts",))),
+            tuple(_connections(r, r.field(raw, apath, "connections", "list", default=[]),
+                               apath + ("connections",))),
+            tuple(ports),
+            tuple(_servos(r, r.field(raw, apath, "servos", "mapping", default={}),
+                          apath + ("servos",))),
+        )
+    sizes = _expansions(r, assemblies)
+    if name is None or root is None:
+        return None
+    parts = _parts(r, raw_parts, ("parts",))
+    if not _check_size(r, parts, sizes):
+        return None
+    root_part = next((p for p in parts if p.name == root), None)
+    if root_part is None:
+        r.problem("unknown-root", f"root {quote(root)} is not one of the parts: "
+                  f"{choices_text(p.name for p in parts)}", ("root",), subject=quote(root))
+        return None
+    if root_part.part_type in assemblies:
+        r.problem("bad-root", f"root '{root}' must be a single part (the body), not the "
+                  f"assembly '{root_part.part_type}'", ("parts", root), subject=root)
+        return None
+    b = DesignBuilder(name, root, root_part.part_type, forward or "+x", file, source.at(),
+                      root_part.location)
+    if any(problem.is_error for problem in r.problems):
+        return None
+    for p in parts:
+        if p.name == root:
+            continue
+        if p.part_type in assemblies:
+            b.use(p.name, assemblies[p.part_type], assemblies, p.location)
+        else:
+            b.add(p.name, p.part_type, p.location)
+    for c in _connections(r, r.field(data, (), "connections", "list", default=[]),
+                          ("connections",)):
+        b.connect(c.a, c.b, c.turn, c.location)
+    for o in _servos(r, r.field(data, (), "servos", "mapping", default={}), ("servos",)):
+        b.override(o.servo, o.role, o.sign, o.location)
+    return b.build()
+
+
+def _check_size(r: Reader, parts: list[PartInstance], sizes: dict[str, tuple[int, int]]) -> bool:
+    """The design expands to at most MAX_PARTS parts: checked before anything is expanded."""
+    total = sum(sizes[p.part_type][0] if p.part_type in sizes else 1 for p in parts)
+    if total > MAX_PARTS:
+        r.problem("too-many-parts", f"the design expands to {total} parts; a design may have at "
+                  f"most {MAX_PARTS}", ("parts",), at_key=True)
+    return total <= MAX_PARTS
+
+
+def _expansions(r: Reader, assemblies: dict[str, SubAssembly]) -> dict[str, tuple[int, int]]:
+    """Per assembly, (parts once expanded, nesting depth), by a depth-first walk without
+    recursion. An assembly that contains itself, or nests deeper than MAX_ASSEMBLY_DEPTH, is
+    reported and removed from ``assemblies``."""
+    done: dict[str, tuple[int, int]] = {}
+    bad: set[str] = set()
+    deep: list[str] = []
+    for start in list(assemblies):
+        stack = [(start, iter(assemblies[start].parts))]
+        on_path = {start}
+        while stack:
+            name, inner = stack[-1]
+            part = next(inner, None)
+            if part is None:
+                stack.pop()
+                on_path.discard(name)
+                subs = [done.get(p.part_type, (0, 0)) if p.part_type in assemblies else (1, 0)
+                        for p in assemblies[name].parts]
+                done[name] = (sum(n for n, _ in subs), 1 + max((d for _, d in subs), default=0))
+                if done[name][1] > MAX_ASSEMBLY_DEPTH and not deep:  # reported once
+                    deep.append(name)
+                    r.problem("too-deep", f"assembly '{name}' nests sub-assemblies "
+                              f"{done[name][1]} deep; at most {MAX_ASSEMBLY_DEPTH} are allowed",
+                              ("assemblies", name), at_key=True)
+                if done[name][1] > MAX_ASSEMBLY_DEPTH:
+                    bad.add(name)
+            elif part.part_type in on_path:
+                if name not in bad:
+                    bad.add(name)
+                    r.problem("assembly-cycle", f"assembly '{name}' contains itself through "
+                              f"'{part.part_type}'", ("assemblies", name, "parts", part.name))
+            elif part.part_type in assemblies and part.part_type not in done:
+                stack.append((part.part_type, iter(assemblies[part.part_type].parts)))
+                on_path.add(part.part_type)
+    for name in bad:
+        assemblies.pop(name)
+    return done
+
+
+def design_to_yaml(design: Design) -> str:
+    """A flat YAML text of ``design`` (sub-assemblies expanded) that loads back equal."""
+    data = {
+        "name": design.name,
+        "forward": design.forward,
+        "root": design.root,
+        "parts": {p.name: p.part_type for p in design.parts},
+        "connections": [
+            {"from": str(c.a), "to": str(c.b), **({"turn": c.turn} if c.turn else {})}
+            for c in design.connections
+        ],
+    }
+    if design.overrides:
+        data["servos"] = {
+            o.servo: {k: v for k, v in (("role", o.role.value if o.role else None),
+                                        ("sign", o.sign)) if v is not None}
+            for o in design.overrides
+        }
+    return yaml.safe_dump(data, sort_keys=False, default_flow_style=None, width=100)

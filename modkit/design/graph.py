@@ -1,0 +1,191 @@
+"""The design: a graph of part instances joined port to port.
+
+A :class:`Design` is the validated-input form of a robot, independent of how it
+was written (YAML or the Python :class:`DesignBuilder`). Sub-assemblies are
+expanded when they are used, with their instance names prefixed
+(``leg_r1.hip``), so a design holds only concrete parts and connections.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from enum import Enum
+
+import networkx as nx
+
+from modkit.errors import SourceLocation
+
+TURNS = (0, 90, 180, 270)  # degrees: the connector locks in 90 degree steps
+MAX_PARTS = 400  # part instances in a design, sub-assemblies expanded (the octopods have ~110)
+MAX_ASSEMBLY_DEPTH = 8  # sub-assemblies inside sub-assemblies
+AXES = {"+x": (1.0, 0.0, 0.0), "-x": (-1.0, 0.0, 0.0), "+y": (0.0, 1.0, 0.0),
+        "-y": (0.0, -1.0, 0.0)}
+
+
+class Role(str, Enum):
+    """What a servo does for its limb at the neutral pose."""
+
+    LIFT = "lift"    # moves the foot mostly vertically
+    SWING = "swing"  # moves the foot mostly along the forward axis
+    OTHER = "other"
+
+
+@dataclass(frozen=True)
+class PortRef:
+    part: str
+    port: str
+
+    def __str__(self) -> str:
+        return f"{self.part}.{self.port}"
+
+
+@dataclass(frozen=True)
+class PartInstance:
+    name: str
+    part_type: str
+    location: SourceLocation | None = field(default=None, compare=False)
+
+
+@dataclass(frozen=True)
+class Connection:
+    """Two ports joined by one connector; the child turns by ``turn`` degrees
+    counter-clockwise about the outward normal of port ``a``. The relation is
+    symmetric: the same turn about ``b``'s normal places ``a``."""
+
+    a: PortRef
+    b: PortRef
+    turn: int = 0
+    location: SourceLocation | None = field(default=None, compare=False)
+
+
+@dataclass(frozen=True)
+class ServoOverride:
+    """A design's own choice of role and/or sign for one servo."""
+
+    servo: str
+    role: Role | None = None
+    sign: int | None = None
+    location: SourceLocation | None = field(default=None, compare=False)
+
+
+@dataclass(frozen=True)
+class Design:
+    name: str
+    root: str
+    forward: str
+    parts: tuple[PartInstance, ...]
+    connections: tuple[Connection, ...]
+    overrides: tuple[ServoOverride, ...] = ()
+    file: str = field(default="<builder>", compare=False)
+    location: SourceLocation | None = field(default=None, compare=False)
+
+    def part(self, name: str) -> PartInstance:
+        for p in self.parts:
+            if p.name == name:
+                return p
+        raise KeyError(name)
+
+    @property
+    def forward_vector(self) -> tuple[float, float, float]:
+        return AXES[self.forward]
+
+    def graph(self) -> nx.MultiGraph:
+        """Parts as nodes, connections as edges (keyed by connection index)."""
+        g = nx.MultiGraph()
+        for p in self.parts:
+            g.add_node(p.name, part_type=p.part_type)
+        for i, c in enumerate(self.connections):
+            g.add_edge(c.a.part, c.b.part, key=i, connection=c)
+        return g
+
+
+@dataclass(frozen=True)
+class AssemblyConnection:
+    """A connection inside a sub-assembly, between its own ``part.port`` names."""
+
+    a: str
+    b: str
+    turn: int = 0
+    location: SourceLocation | None = field(default=None, compare=False)
+
+
+@dataclass(frozen=True)
+class SubAssembly:
+    """A reusable group of parts, e.g. a leg; ``ports`` names its outer ports.
+
+    A part's ``part_type`` may name another sub-assembly, which is then nested.
+    """
+
+    name: str
+    parts: tuple[PartInstance, ...]
+    connections: tuple[AssemblyConnection, ...] = ()
+    ports: tuple[tuple[str, str], ...] = ()  # (alias, inner port reference)
+    overrides: tuple[ServoOverride, ...] = ()
+
+
+class DesignBuilder:
+    """Python API that makes the same :class:`Design` as a YAML file.
+
+    >>> b = DesignBuilder("quadruped", root="body", root_type="spine")
+    >>> leg = SubAssembly("leg", parts=(PartInstance("hip", "ax12a"), ...), ...)
+    >>> b.use("leg_r1", leg); b.connect("body.right_front", "leg_r1.mount", turn=90)
+    >>> design = b.build()
+
+    The builder does not check part types or ports: :func:`modkit.validate`
+    does, with every problem located.
+    """
+
+    def __init__(self, name: str, root: str, root_type: str, forward: str = "+x",
+                 file: str = "<builder>", location: SourceLocation | None = None,
+                 root_location: SourceLocation | None = None):
+        self.name, self.root, self.forward, self.file = name, root, forward, file
+        self._parts: list[PartInstance] = []
+        self._connections: list[Connection] = []
+        self._overrides: list[ServoOverride] = []
+        self._aliases: dict[str, str] = {}  # "leg_r1.mount" -> "leg_r1.hip.bottom"
+        self.location = location
+        self.add(root, root_type, root_location)
+
+    def add(self, name: str, part_type: str, location: SourceLocation | None = None) -> str:
+        self._parts.append(PartInstance(name, part_type, location))
+        return name
+
+    def use(self, name: str, assembly: SubAssembly, assemblies: dict | None = None,
+            location: SourceLocation | None = None) -> str:
+        """Add a copy of ``assembly`` whose instances are prefixed ``name.``."""
+        assemblies = assemblies or {}
+        for part in assembly.parts:
+            full = f"{name}.{part.name}"
+            if part.part_type in assemblies:
+                self.use(full, assemblies[part.part_type], assemblies,
+                         part.location or location)
+            else:
+                self.add(full, part.part_type, part.location or location)
+        for c in assembly.connections:
+            self.connect(f"{name}.{c.a}", f"{name}.{c.b}", c.turn, c.location or location)
+        for alias, target in assembly.ports:
+            self._aliases[f"{name}.{alias}"] = f"{name}.{target}"
+        for o in assembly.overrides:
+            self.override(f"{name}.{o.servo}", o.role, o.sign, o.location or location)
+        return name
+
+    def resolve(self, ref: str) -> PortRef:
+        """``part.port`` with sub-assembly port aliases followed."""
+        seen = set()
+        while ref in self._aliases and ref not in seen:
+            seen.add(ref)
+            ref = self._aliases[ref]
+        part, _, port = ref.rpartition(".")
+        return PortRef(part, port)
+
+    def connect(self, a: str, b: str, turn: int = 0, location: SourceLocation | None = None):
+        self._connections.append(Connection(self.resolve(a), self.resolve(b), turn, location))
+
+    def override(self, servo: str, role: Role | str | None = None, sign: int | None = None,
+                 location: SourceLocation | None = None):
+        role = Role(role) if role is not None else None
+        self._overrides.append(ServoOverride(servo, role, sign, location))
+
+    def build(self) -> Design:
+        return Design(self.name, self.root, self.forward, tuple(self._parts),
+                      tuple(self._connections), tuple(self._overrides), self.file, self.location)

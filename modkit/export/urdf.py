@@ -1,0 +1,84 @@
+"""URDF writer, through yourdfpy's model classes.
+
+Links carry the same inertials as the MJCF (one per link, summed from the part
+bodies), visual meshes by relative path (``meshes/<part>_<body>.stl``) and the
+primitive collision shapes. Servo joints are ``revolute`` with the AX-12A
+limits; the load cell's two halves are joined by a ``fixed`` joint. The root
+link floats (URDF has no floating joint; consumers add one). A ``<mujoco>``
+extension element tells MuJoCo's URDF importer where the meshes are.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import yourdfpy
+from lxml import etree
+
+from modkit import geometry as geo
+from modkit.build.assembly import Robot
+from modkit.build.inertia import link_inertial
+from modkit.catalogue.shapes import ShapeKind
+
+
+def _geometry(shape) -> yourdfpy.Geometry:
+    if shape.kind is ShapeKind.BOX:
+        return yourdfpy.Geometry(box=yourdfpy.Box(size=np.array(shape.size)))
+    if shape.kind is ShapeKind.CYLINDER:
+        return yourdfpy.Geometry(cylinder=yourdfpy.Cylinder(radius=shape.size[0],
+                                                            length=shape.size[1]))
+    return yourdfpy.Geometry(sphere=yourdfpy.Sphere(radius=shape.size[0]))
+
+
+def build_urdf(robot: Robot, mesh_dir: str = "meshes") -> yourdfpy.URDF:
+    materials = {}
+    links, joints = [], []
+    for link in robot.links:
+        placed = robot.bodies_in(link.name)
+        inertial = link_inertial(placed)
+        visuals, collisions = [], []
+        for p in placed:
+            color = p.part_type.name
+            materials.setdefault(color, yourdfpy.Material(
+                name=color, color=yourdfpy.Color(rgba=np.array(p.part_type.color))))
+            visuals.append(yourdfpy.Visual(
+                name=f"{p.part}/{p.body.name}", origin=p.in_link,
+                geometry=yourdfpy.Geometry(mesh=yourdfpy.Mesh(filename=f"{mesh_dir}/{p.mesh_name}.stl")),
+                material=yourdfpy.Material(name=color)))
+            for i, s in enumerate(p.body.shapes):
+                collisions.append(yourdfpy.Collision(
+                    name=f"{p.part}/{p.body.name}/{i}",
+                    origin=p.in_link @ geo.transform(s.axis_rotation(), s.pos),
+                    geometry=_geometry(s)))
+        links.append(yourdfpy.Link(
+            name=link.name,
+            inertial=yourdfpy.Inertial(origin=geo.translation(inertial.com), mass=inertial.mass,
+                                       inertia=inertial.inertia),
+            visuals=visuals, collisions=collisions))
+    for j in robot.joints:
+        if j.revolute:
+            servo = j.part_type.servo
+            lo, hi = servo.range.value
+            joints.append(yourdfpy.Joint(
+                name=j.name, type="revolute", parent=j.parent, child=j.child, origin=j.origin,
+                axis=np.asarray(j.axis, dtype=float),
+                limit=yourdfpy.Limit(effort=servo.stall_torque.value,
+                                     velocity=servo.no_load_speed.value, lower=lo, upper=hi),
+                dynamics=yourdfpy.Dynamics(damping=servo.damping.value,
+                                           friction=servo.frictionloss.value)))
+        else:
+            joints.append(yourdfpy.Joint(name=j.name, type="fixed", parent=j.parent,
+                                         child=j.child, origin=j.origin))
+    model = yourdfpy.Robot(name=robot.design.name, links=links, joints=joints,
+                           materials=list(materials.values()))
+    return yourdfpy.URDF(robot=model, build_scene_graph=False, load_meshes=False,
+                         filename_handler=yourdfpy.filename_handler_null)
+
+
+def urdf_xml(urdf: yourdfpy.URDF, mesh_dir: str = "meshes") -> bytes:
+    """The URDF document, with a ``<mujoco>`` element for MuJoCo's importer."""
+    tree = urdf.write_xml()
+    root = tree.getroot()
+    mj = etree.SubElement(root, "mujoco")
+    etree.SubElement(mj, "compiler", meshdir=mesh_dir, strippath="true", angle="radian",
+                     balanceinertia="false", discardvisual="true", fusestatic="false")
+    return etree.tostring(tree, xml_declaration=True, pretty_print=True, encoding="utf-8")

@@ -1,0 +1,423 @@
+"""Output folders that modkit owns: nothing written outside them, nothing of the user's deleted.
+
+A folder is modkit's when it holds a manifest, ``modkit-manifest.json``, listing every file
+modkit put there with its size and SHA-256. modkit
+
+* writes only into a folder that is new, empty, or its own (:meth:`OutputFolder.claim`), and
+  one at a time (a lock, ``.modkit-lock``, while it writes);
+* refuses a folder that holds files it did not write, unless ``force`` is given (they are
+  then kept), and never writes over such a file, nor over its own files once changed;
+* deletes only files its manifest lists, reached without following a link, and only while
+  they are as modkit wrote them (same size and hash);
+* builds every path from the folder and a relative name of plain pieces (:data:`PIECE`),
+  checked, folder by folder, to stay inside it;
+* writes each file through a temporary file in the same folder (``.modkit-tmp-*``), notes its
+  hash in the manifest and only then renames it into place, so the manifest always names every
+  file modkit put there; its status says how the writing ended: ``running`` while writing,
+  then ``complete``, ``interrupted`` or ``failed``.
+
+A run (learn, walk, run, experiment, reproduce) removes the previous run's files when it
+claims the folder, so no earlier file stays beside the new ones. A compile is a transaction:
+its files are renamed into place together when it finishes and the previous compile's files
+removed then; if it fails, the folder is as it was (or absent, if the compile made it).
+"""
+
+from __future__ import annotations
+
+import fcntl
+import hashlib
+import json
+import os
+import re
+import tempfile
+from contextlib import contextmanager
+from dataclasses import dataclass
+from enum import Enum
+from pathlib import Path
+from typing import Iterator
+
+from modkit._version import __version__
+from modkit.errors import ModkitError
+
+MANIFEST = "modkit-manifest.json"
+MANIFEST_FORMAT = "modkit-manifest/1"
+LOCK = ".modkit-lock"
+TMP_PREFIX = ".modkit-tmp-"
+PIECE = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]{0,254}")  # one piece of a relative output name
+SHA256 = re.compile(r"[0-9a-f]{64}")
+MAX_LISTED = 5  # foreign files named in a refusal
+FAMILIES = {"learn": "run", "walk": "run"}  # kinds whose folders may replace each other
+
+
+class Status(str, Enum):
+    RUNNING = "running"
+    COMPLETE = "complete"
+    INTERRUPTED = "interrupted"
+    FAILED = "failed"
+
+
+class OutputRefused(ModkitError):
+    """modkit will not write here; ``reason`` says why and ``foreign`` lists what is in the way."""
+
+    def __init__(self, path: Path, reason: str, foreign: tuple[str, ...] = ()):
+        self.path, self.reason, self.foreign = path, reason, foreign
+        super().__init__(f"{path}: {reason}")
+
+
+def _listing(names) -> str:
+    names = sorted(names)
+    shown = ", ".join(names[:MAX_LISTED])
+    return shown + (f" and {len(names) - MAX_LISTED} more" if len(names) > MAX_LISTED else "")
+
+
+def _family(kind: str) -> str:
+    first = kind.split(" ")[0]
+    return FAMILIES.get(first, first)
+
+
+def check_relative(rel: str) -> str:
+    """``rel`` as a relative output name of plain pieces (``figures/fig3.png``), or ValueError."""
+    for piece in rel.split("/"):
+        if not PIECE.fullmatch(piece) or piece.startswith(TMP_PREFIX):
+            shown = rel if len(rel) <= 60 else rel[:57] + "..."
+            raise ValueError(f"output name {shown!r} is not a relative path of plain names "
+                             "(letters, digits, '_', '-', '.'; at most 255 characters each)")
+    return rel
+
+
+def _sha256(path: Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+@dataclass(frozen=True)
+class Entry:
+    """One file modkit put in a folder, as it was when written."""
+
+    path: str
+    bytes: int
+    sha256: str
+
+    def to_dict(self) -> dict:
+        return {"path": self.path, "bytes": self.bytes, "sha256": self.sha256}
+
+
+def _read_manifest(folder: Path) -> tuple[str, tuple[Entry, ...]] | None:
+    """(kind, entries) of ``folder``'s manifest; None when there is none or it is not modkit's."""
+    path = folder / MANIFEST
+    if path.is_symlink() or not path.is_file() or path.stat().st_size > 10_000_000:
+        return None
+    try:
+        doc = json.loads(path.read_text(encoding="utf-8"))
+        if not isinstance(doc, dict) or doc.get("format") != MANIFEST_FORMAT:
+            return None
+        entries = []
+        for e in doc["files"]:
+            size, digest = e["bytes"], e["sha256"]
+            if isinstance(size, bool) or not isinstance(size, int) or size < 0 or \
+                    not isinstance(digest, str) or not SHA256.fullmatch(digest):
+                return None
+            entries.append(Entry(check_relative(e["path"]), size, digest))
+        return str(doc["kind"]), tuple(entries)
+    except (OSError, ValueError, KeyError, TypeError, AttributeError, RecursionError):
+        return None
+
+
+def _no_link_on_the_way(folder: Path, rel: str) -> bool:
+    """Every folder from ``folder`` down to ``rel`` is a real folder, not a link."""
+    at = folder
+    for piece in rel.split("/")[:-1]:
+        at = at / piece
+        if at.is_symlink() or not at.is_dir():
+            return False
+    return True
+
+
+def _is_ours(folder: Path, entry: Entry) -> bool:
+    """A listed file still as modkit wrote it: reached without a link, a regular file, of the
+    same size and hash."""
+    path = folder / entry.path
+    return (_no_link_on_the_way(folder, entry.path) and not path.is_symlink() and path.is_file()
+            and path.stat().st_size == entry.bytes and _sha256(path) == entry.sha256)
+
+
+def _present(folder: Path, rel: str) -> bool:
+    path = folder / rel
+    return path.exists() or path.is_symlink()
+
+
+def _scan(folder: Path, listed: set[str]) -> tuple[list[str], list[str]]:
+    """Relative names in ``folder`` that are not listed (foreign), and modkit's leftover
+    temporary files (plain files named ``.modkit-tmp-*``)."""
+    parents = {"/".join(p.split("/")[:i]) for p in listed for i in range(1, p.count("/") + 1)}
+    foreign, temps = [], []
+    stack = [""]
+    while stack:
+        base = stack.pop()
+        for entry in os.scandir(folder / base if base else folder):
+            rel = f"{base}/{entry.name}" if base else entry.name
+            if entry.name.startswith(TMP_PREFIX) and entry.is_file(follow_symlinks=False):
+                temps.append(rel)
+            elif rel in (MANIFEST, LOCK) or rel in listed:
+                continue
+            elif rel in parents and entry.is_dir(follow_symlinks=False):
+                stack.append(rel)
+            else:
+                foreign.append(rel)
+    return foreign, temps
+
+
+@dataclass(frozen=True)
+class _Inspection:
+    """What is in a folder before modkit writes there: its earlier output (``entries``),
+    leftover temporary files of a stopped modkit, and files modkit did not write."""
+
+    created: bool
+    entries: tuple[Entry, ...]
+    temps: tuple[str, ...]
+    foreign: tuple[str, ...]
+
+    @classmethod
+    def of(cls, folder: Path, kind: str, force: bool) -> _Inspection:
+        if folder.exists() and not folder.is_dir():
+            raise OutputRefused(folder, "is a file, not a folder; choose a folder for the output")
+        if not folder.exists():
+            return cls(True, (), (), ())
+        manifest = _read_manifest(folder)
+        if manifest is None and _present(folder, MANIFEST):
+            raise OutputRefused(folder, f"holds a {MANIFEST} that modkit did not write; move it "
+                                "elsewhere, or choose another folder", (MANIFEST,))
+        entries = manifest[1] if manifest else ()
+        foreign, temps = _scan(folder, {e.path for e in entries})
+        if not manifest:  # leftovers of a modkit stopped hard count as modkit's only in its folders
+            foreign, temps = foreign + temps, []
+        changed = [e.path for e in entries if _present(folder, e.path) and not _is_ours(folder, e)]
+        if changed:
+            raise OutputRefused(folder, f"files modkit wrote here were changed since: "
+                                f"{_listing(changed)}; move them elsewhere to keep them, or choose "
+                                "another folder", tuple(sorted(changed)))
+        if manifest and _family(manifest[0]) != _family(kind) and not force:
+            raise OutputRefused(folder, f"holds the output of `modkit {manifest[0]}`; choose another "
+                                "folder, or give --force to replace it")
+        if foreign and not force:
+            whose = "a folder modkit made, holding" if manifest else "not a folder modkit made; it holds"
+            raise OutputRefused(folder, f"{whose} files modkit did not write: {_listing(foreign)}; "
+                                "choose another folder, or give --force to write beside them "
+                                "(they are kept)", tuple(sorted(foreign)))
+        return cls(False, entries, tuple(temps), tuple(foreign))
+
+
+_PENDING: dict[Path, tuple["OutputFolder", str]] = {}  # path_for targets not yet written
+
+
+class OutputFolder:
+    """A folder being written by modkit. Make one with :meth:`claim`; write through it; end with
+    :meth:`finish` (or use it as a context manager, which finishes it as the block ends)."""
+
+    def __init__(self, path: Path, kind: str, seen: _Inspection, created: bool,
+                 transactional: bool, lock):
+        self.path, self.kind = path, kind
+        self._created, self._foreign = created, frozenset(seen.foreign)
+        self._transactional, self._lock = transactional, lock
+        self._previous = {e.path: e for e in seen.entries} if transactional else {}
+        self._entries: dict[str, Entry] = {}
+        self._staged: list[tuple[Path, Path]] = []  # a transaction's (temporary, final) files
+        self._dirs: list[Path] = []  # folders this claim made inside, to remove on a rollback
+        self.status = Status.RUNNING
+        if not transactional:
+            self._save()
+
+    @classmethod
+    def check(cls, path: str | Path, kind: str, *, force: bool = False) -> None:
+        """Raise :class:`OutputRefused` if :meth:`claim` would; change nothing."""
+        _Inspection.of(Path(path).absolute(), kind, force)
+
+    @classmethod
+    def claim(cls, path: str | Path, kind: str, *, force: bool = False,
+              transactional: bool = False) -> OutputFolder:
+        """Make ``path`` ready for a new output of ``kind``: new, empty, or modkit's own. Raise
+        :class:`OutputRefused`, before changing anything, when it holds files modkit did not
+        write (unless ``force``), the output of another kind of command (unless ``force``),
+        files modkit wrote that were changed since, or is not a folder, or another modkit is
+        writing there. A run's earlier files are removed now; a transaction's when it finishes."""
+        folder = Path(path).absolute()
+        created = _Inspection.of(folder, kind, force).created
+        folder.mkdir(parents=True, exist_ok=True)
+        lock = _lock(folder)
+        try:
+            seen = _Inspection.of(folder, kind, force)  # again, now that no other modkit can write
+            for rel in seen.temps:
+                (folder / rel).unlink(missing_ok=True)
+            if not transactional:
+                _remove(folder, seen.entries)
+        except BaseException:
+            _unlock(folder, lock)
+            raise
+        return cls(folder, kind, seen, created, transactional, lock)
+
+    # writing
+
+    def path_for(self, rel: str) -> Path:
+        """The checked path of output ``rel``; its folders are made. Write it through
+        :func:`atomic_path`, which notes it in the manifest before renaming it into place."""
+        rel = check_relative(rel)
+        target = self.path / rel
+        ours = rel in self._entries or rel in self._previous
+        if rel in self._foreign or (not ours and _present(self.path, rel)):
+            raise OutputRefused(self.path, f"'{rel}' is there already and modkit did not write it; "
+                                "move it elsewhere, or choose another folder", (rel,))
+        at = self.path
+        for piece in rel.split("/")[:-1]:
+            at = at / piece
+            if at.is_symlink() or (at.exists() and not at.is_dir()):
+                raise OutputRefused(self.path, f"'{rel}' would be written through "
+                                    f"'{at.relative_to(self.path)}', which is not a folder of "
+                                    "modkit's (a link or a file); move it or choose another folder")
+            if not at.exists():
+                at.mkdir()
+                self._dirs.append(at)
+        _PENDING[target] = (self, rel)
+        return target
+
+    def write_bytes(self, rel: str, data: bytes) -> Path:
+        target = self.path_for(rel)
+        with atomic_path(target) as tmp:
+            tmp.write_bytes(data)
+        return target
+
+    def write_text(self, rel: str, text: str) -> Path:
+        return self.write_bytes(rel, text.encode("utf-8"))
+
+    def write_json(self, rel: str, doc) -> Path:
+        return self.write_text(rel, json.dumps(doc, indent=1, allow_nan=False) + "\n")
+
+    def _place(self, rel: str, tmp: Path, target: Path) -> None:
+        """Note a written file, then put it in place (a transaction: when it finishes)."""
+        self._entries[rel] = Entry(rel, tmp.stat().st_size, _sha256(tmp))
+        if self._transactional:
+            self._staged.append((tmp, target))
+            return
+        self._save()
+        os.replace(tmp, target)
+
+    # ending
+
+    def finish(self, status: Status = Status.COMPLETE) -> None:
+        """Note the status in the manifest; a transaction puts its files in place now and removes
+        the previous output's other files."""
+        if self._transactional and status is Status.COMPLETE:
+            _remove(self.path, [e for p, e in self._previous.items() if p not in self._entries])
+            for tmp, target in self._staged:
+                os.replace(tmp, target)
+            self._staged.clear()
+        self.status = Status(status)
+        self._save()
+        self._release()
+
+    def rollback(self) -> None:
+        """Leave the folder as it was: remove what this claim wrote but did not put in place yet,
+        the folders it made, and the folder itself if it made it."""
+        for tmp, _ in self._staged:
+            tmp.unlink(missing_ok=True)
+        self._staged.clear()
+        for d in reversed(self._dirs):
+            _rmdir_if_empty(d)
+        self._release()
+        if self._created:
+            _rmdir_if_empty(self.path)
+
+    def __enter__(self) -> OutputFolder:
+        return self
+
+    def __exit__(self, kind, exc, tb) -> None:
+        if self.status is not Status.RUNNING:
+            return
+        if exc is None:
+            self.finish(Status.COMPLETE)
+        elif self._transactional:
+            self.rollback()
+        else:
+            self.finish(Status.INTERRUPTED if isinstance(exc, KeyboardInterrupt) else Status.FAILED)
+
+    def _save(self) -> None:
+        doc = {"format": MANIFEST_FORMAT, "kind": self.kind, "status": self.status.value,
+               "generator": {"modkit": __version__},
+               "files": [e.to_dict() for e in self._entries.values()]}
+        with atomic_path(self.path / MANIFEST) as tmp:
+            tmp.write_text(json.dumps(doc, indent=1) + "\n", encoding="utf-8")
+
+    def _release(self) -> None:
+        for target in [t for t, (owner, _) in _PENDING.items() if owner is self]:
+            del _PENDING[target]
+        if self._lock is not None:
+            _unlock(self.path, self._lock)
+            self._lock = None
+
+
+@contextmanager
+def atomic_path(target: Path) -> Iterator[Path]:
+    """A temporary path beside ``target`` (same suffix, for writers that go by it). When the
+    block succeeds it is renamed onto ``target`` (if ``target`` came from
+    :meth:`OutputFolder.path_for`, after its folder's manifest notes it); when it fails, removed."""
+    tmp = None
+    try:
+        fd, name = tempfile.mkstemp(prefix=TMP_PREFIX, suffix=target.suffix, dir=target.parent)
+        tmp = Path(name)
+        os.fchmod(fd, 0o666 & ~_umask())  # as an ordinary new file, not mkstemp's 0600
+        os.close(fd)
+        yield tmp
+        owner = _PENDING.pop(target, None)
+        if owner is None:
+            os.replace(tmp, target)
+        else:
+            owner[0]._place(owner[1], tmp, target)
+    except BaseException:
+        if tmp is not None:
+            tmp.unlink(missing_ok=True)
+        raise
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def _lock(folder: Path):
+    """Hold ``folder``'s lock, or refuse: another modkit is writing there."""
+    fd = os.open(folder / LOCK, os.O_RDWR | os.O_CREAT | getattr(os, "O_NOFOLLOW", 0), 0o644)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        os.close(fd)
+        raise OutputRefused(folder, "another modkit is writing into this folder now; wait for it, "
+                            "or choose another folder") from None
+    return fd
+
+
+def _unlock(folder: Path, fd) -> None:
+    (folder / LOCK).unlink(missing_ok=True)
+    os.close(fd)
+
+
+def _remove(folder: Path, entries) -> None:
+    """Delete listed files (checked as modkit's by the inspection) and the folders they leave
+    empty, deepest first, never ``folder``."""
+    for e in entries:
+        if _no_link_on_the_way(folder, e.path):
+            (folder / e.path).unlink(missing_ok=True)
+    dirs = {(folder / e.path).parent for e in entries}
+    for d in sorted({a for d in dirs for a in [d, *d.parents] if a != folder and folder in a.parents},
+                    key=lambda p: -len(p.parts)):
+        if not d.is_symlink():
+            _rmdir_if_empty(d)
+
+
+def _rmdir_if_empty(d: Path) -> None:
+    try:
+        d.rmdir()
+    except OSError:
+        pass

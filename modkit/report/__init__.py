@@ -1,0 +1,1 @@
+"""What users look at: figures, gait diagrams, the walk video."""

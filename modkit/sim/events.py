@@ -1,0 +1,150 @@
+"""Events during a walk: perturbations, lost sensors and lost limbs (paper IV-B, V-B).
+
+Each event starts at ``at`` (s of simulated time). The schedule changes what the
+controller senses (a lost load cell reads 0), what the robot does (a blocked
+limb's servos hold still; an amputated limb folds up and no longer touches the
+ground) and what acts on it (a push, extra load on the body).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from modkit.controller.frame import SensorFrame
+
+from modkit.errors import ModkitError
+
+
+class UnknownLimb(ModkitError):
+    def __init__(self, names: tuple[str, ...], limbs: tuple[str, ...]):
+        super().__init__(f"no limb {', '.join(names)}; the limbs are {', '.join(limbs)}")
+        self.names, self.limbs = names, limbs
+
+
+@dataclass(frozen=True)
+class Push:
+    """A horizontal or vertical force on the body, in the world frame."""
+
+    at: float
+    duration: float
+    force: tuple[float, float, float]
+
+
+@dataclass(frozen=True)
+class BlockLimb:
+    """A hand holds the limb: its servos keep their angles for ``duration``."""
+
+    at: float
+    duration: float
+    limbs: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class ExtraLoad:
+    """Mass added to the body (e.g. a payload) from ``at`` on."""
+
+    at: float
+    mass: float
+
+
+@dataclass(frozen=True)
+class SensorLoss:
+    """The load cells of ``limbs`` read 0 from ``at`` on."""
+
+    at: float
+    limbs: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class Amputation:
+    """From ``at`` on, each limb folds (its lift servo raises the foot by ``fold``), no
+    longer touches the ground and its load cell reads 0 (the paper unplugged the servos and
+    folded the legs below the spine)."""
+
+    at: float
+    limbs: tuple[str, ...]
+    fold: float = math.radians(60)
+
+
+Event = Push | BlockLimb | ExtraLoad | SensorLoss | Amputation
+
+
+class EventSchedule:
+    """Applies events to one walk; ``sense`` and ``act`` run once per control tick."""
+
+    def __init__(self, events, sim, motor_names: list[str], limb_map):
+        self.events = tuple(sorted(events, key=lambda e: e.at))
+        self.sim = sim
+        self.labels = [l.label for l in limb_map.limbs]
+        self.limb_servos = {l.label: [motor_names.index(s) for s in l.servos] for l in limb_map.limbs}
+        self.lift = {l.label: (motor_names.index(l.lift), limb_map.servo(l.lift).sign)
+                     for l in limb_map.limbs if l.lift}
+        self.masked = np.zeros(len(self.labels), dtype=bool)
+        self.held: dict[int, float] = {}
+        self.folded: dict[int, float] = {}
+        self._started: set[int] = set()
+        self._ended: set[int] = set()
+
+    def validate(self) -> None:
+        """Raise UnknownLimb if an event names a limb the robot does not have."""
+        for e in self.events:
+            bad = [l for l in getattr(e, "limbs", ()) if l not in self.labels]
+            if bad:
+                raise UnknownLimb(tuple(bad), tuple(self.labels))
+
+    def sense(self, frame: SensorFrame) -> SensorFrame:
+        if not self.masked.any():
+            return frame
+        load = frame.load_forces.copy()
+        load[self.masked] = 0.0
+        normal = np.where(self.masked, 0.0, frame.normal_forces)
+        return replace(frame, load_forces=load, normal_forces=normal)
+
+    def act(self, targets: np.ndarray, t: float) -> np.ndarray:
+        for i, e in enumerate(self.events):
+            if i not in self._started and t >= e.at:
+                self._started.add(i)
+                self._start(e)
+            end = e.at + getattr(e, "duration", math.inf)
+            if i in self._started and i not in self._ended and t >= end:
+                self._ended.add(i)
+                self._end(e)
+        targets = targets.copy()
+        for k, angle in self.held.items():
+            targets[k] = angle
+        for k, angle in self.folded.items():
+            targets[k] = angle
+        return targets
+
+    def _start(self, e) -> None:
+        sim = self.sim
+        if isinstance(e, Push):
+            sim.apply_body_force(e.force)
+        elif isinstance(e, BlockLimb):
+            for label in e.limbs:
+                for k in self.limb_servos[label]:
+                    self.held[k] = sim.servo_angle(k)
+        elif isinstance(e, ExtraLoad):
+            sim.add_body_mass(e.mass)
+        elif isinstance(e, SensorLoss):
+            for label in e.limbs:
+                self.masked[self.labels.index(label)] = True
+        elif isinstance(e, Amputation):
+            for label in e.limbs:
+                self.masked[self.labels.index(label)] = True
+                for k in self.limb_servos[label]:
+                    self.folded[k] = 0.0
+                k, sign = self.lift[label]
+                self.folded[k] = sign * e.fold
+                sim.remove_from_ground(label)
+
+    def _end(self, e) -> None:
+        if isinstance(e, Push):
+            self.sim.apply_body_force((0.0, 0.0, 0.0))
+        elif isinstance(e, BlockLimb):
+            for label in e.limbs:
+                for k in self.limb_servos[label]:
+                    self.held.pop(k, None)

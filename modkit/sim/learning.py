@@ -1,0 +1,252 @@
+"""Twitch learning in simulation: the paper's morphological probing (section III-B).
+
+``learn(compiled)`` runs :class:`controller.probing.TwitchRoutine` on the
+simulated robot, on a high-friction floor (the paper's rubber mats) with the
+contact and compliance chosen below (``LEARNING_IMPRATIO``,
+``TWITCH_COMPLIANCE_MARGIN``), then learns the Jacobian with eq. (6),
+assigns motors to limbs with eq. (7) and computes the Tegotae matrix with
+eq. (8) and sigma (section IV).
+"""
+
+from __future__ import annotations
+
+import math
+import platform
+import time
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+
+from modkit import controller
+from modkit.controller import tegotae
+from modkit.controller.probing import TwitchLearning, TwitchRoutine
+from modkit.controller.twitch import SensorLayout, TwitchProtocol
+
+from modkit._version import __version__
+from modkit.export.compiler import CompiledRobot
+from modkit.design.graph import Role
+from modkit.progress import Progress
+from modkit.sim.runtime import RuntimeSettings, Simulation
+
+LEARNING_FLOOR_FRICTION = 2.0  # estimate: rubber feet on anti-slip rubber mats
+# Contact and compliance while twitching. The paper needs the twitch to "progress through the
+# body", not to be lost in foot slip (III-B.1), and finds the two twitch directions' weights
+# "very similar" (III-B.2): the response is linear. Two modelling choices decide both here
+# (measured on the quadruped over its 2 min of twitching, feet seen at the neutral pose between
+# twitches; see the README):
+# * MuJoCo's friction impedance ratio. With impratio 10 (the walking model's, against slip in
+#   gait), friction is much stiffer than the soft normal contact: the splay of the legs as the
+#   robot settles is locked in as a tangential preload (median 0.8 of the normal force), every
+#   twitch pushes some feet to the edge of the friction cone (9 % of the contacts), the feet slide
+#   13-40 mm, and the two directions' load weights are uncorrelated (r = 0.06). With MuJoCo's
+#   default 1, the preload relaxes as the robot settles (median 0.15), 2 % of the contacts reach
+#   the cone's edge, the feet slide 5-7 mm, and r = 0.85.
+# * The compliance margin of the servos that are not twitching. The paper used 15 degrees; the
+#   real servos then still hold the robot by gearbox friction, which a dead band in this model
+#   does not have (frictionloss 0.03 N m): the joints rattle freely between the band's edges, so
+#   a twitch's response depends on where the last one left them, and the feet slide further
+#   (with impratio 1: r = 0.18 and 18-34 mm at 5 degrees, r = 0.19 and 45-76 mm at 15). Without
+#   a margin every servo is compliant through its compliance slope alone (9.2 N m/rad, about 1
+#   degree under the weight of a leg): the induced movement deflects them all as torsion
+#   springs. `modkit learn --margin` keeps the dead-band model available (modkit/runtime.py).
+# The quadruped's response is then close to linear (swing servos r = 0.99, lift servos 0.69);
+# robots with more limbs keep one-sided lift twitches, for the reason given in
+# direction_agreement().
+LEARNING_IMPRATIO = 1.0
+TWITCH_COMPLIANCE_MARGIN = 0.0  # rad
+OMEGA = tegotae.OMEGA  # rad/s, the paper's descending drive, for sigma (section IV)
+
+
+@dataclass(frozen=True, eq=False)
+class LearningResult:
+    """Everything the twitching learned, and what it was learned with.
+
+    Matrix rows follow :class:`controller.twitch.SensorLayout` (load cells in
+    limb order, each x, y, z; then body speed x, y, z; then gyro roll, pitch,
+    yaw); columns are the motors in actuator order. Limbs are in the paper's
+    counter-clockwise order (``ccw_index`` 1..n), so K's rows read like
+    Fig. 5 and 6.
+    """
+
+    design: str
+    motors: tuple[str, ...]
+    limbs: tuple[str, ...]
+    sensors: tuple[str, ...]
+    w_negative: np.ndarray
+    w_positive: np.ndarray
+    jacobian: np.ndarray
+    impact: np.ndarray  # eq. (7), (n_load_cells, n_motors)
+    direction_agreement: float  # correlation of the load-cell weights of the two twitch directions
+    direction_agreement_by_role: dict  # the same over the swing, the lift (and other) servos
+    foot_drift: np.ndarray  # m per limb: the furthest each foot moved from where it stood when the
+    # twitching began, seen at the neutral pose between twitches (slip)
+    assigned_limb: tuple[str, ...]  # per motor, the limb of its highest-impact load cell
+    structural_limb: tuple[str | None, ...]  # per motor, its limb in the compiled map
+    motor_roles: tuple[str, ...]  # per motor, its role in the compiled map: lift, swing or other
+    lift_motors: tuple[str, ...]  # per limb
+    normal_rows: tuple[int, ...]  # per limb: the Jacobian row of its cell's up axis
+    k_raw: np.ndarray
+    k: np.ndarray  # normalised to [-1, 1]
+    sigma: float
+    omega: float
+    eta: float
+    weight: float
+    parameters: dict
+    seed: int
+    versions: dict
+    simulated_time: float
+    wall_time: float
+    learning: TwitchLearning = field(repr=False)
+    routine: TwitchRoutine = field(repr=False)
+
+    @property
+    def agreement(self) -> tuple[bool, ...]:
+        return tuple(a == s for a, s in zip(self.assigned_limb, self.structural_limb))
+
+    @property
+    def own_cell_margin(self) -> tuple[float, ...]:
+        """Per motor, eq. (7)'s impact on its own limb's cell over the strongest other cell's:
+        above 1 it is assigned to its own limb (by that margin), below 1 how near it came; NaN
+        for a motor outside every limb, a robot of one limb, or no response elsewhere."""
+        limbs = list(self.limbs)
+        margins = []
+        for j, own_limb in enumerate(self.structural_limb):
+            others = list(self.impact[:, j])
+            own = others.pop(limbs.index(own_limb)) if own_limb in limbs else math.nan
+            best = max(others, default=0.0)
+            margins.append(own / best if best > 0.0 else math.nan)
+        return tuple(margins)
+
+    def write(self, folder, figures: bool = True) -> list:
+        """``learning.json`` (and the figures) into ``folder``, a
+        :class:`modkit.outputs.OutputFolder`; returns the paths."""
+        import json
+
+        paths = [folder.write_text("learning.json", json.dumps(self.to_dict(), indent=1) + "\n")]
+        if figures:
+            from modkit.report.figures import learning_figures
+
+            paths += learning_figures(self, folder)
+        return paths
+
+    def to_dict(self) -> dict:
+        return {
+            "format": "modkit-learning/1",
+            "design": self.design, "motors": list(self.motors), "limbs": list(self.limbs),
+            "sensors": list(self.sensors),
+            "jacobian": self.jacobian.tolist(), "w_negative": self.w_negative.tolist(),
+            "w_positive": self.w_positive.tolist(), "impact": self.impact.tolist(),
+            "direction_agreement": self.direction_agreement,
+            "direction_agreement_by_role": self.direction_agreement_by_role,
+            "foot_drift": self.foot_drift.tolist(),
+            "assigned_limb": list(self.assigned_limb), "structural_limb": list(self.structural_limb),
+            "motor_roles": list(self.motor_roles),
+            "agreement": list(self.agreement), "lift_motors": list(self.lift_motors),
+            "k_raw": self.k_raw.tolist(), "k": self.k.tolist(), "sigma": self.sigma,
+            "omega": self.omega, "eta": self.eta, "weight": self.weight,
+            "parameters": self.parameters, "seed": self.seed, "versions": self.versions,
+            "simulated_time": self.simulated_time, "wall_time": self.wall_time,
+        }
+
+
+def sensor_names(limbs: list[str]) -> tuple[str, ...]:
+    names = [f"LC {l} {a}" for l in limbs for a in "xyz"]
+    return tuple(names + ["speed x", "speed y", "speed z", "gyro roll", "gyro pitch", "gyro yaw"])
+
+
+def direction_agreement(w_negative: np.ndarray, w_positive: np.ndarray, layout: SensorLayout,
+                        motors=None) -> float:
+    """Pearson correlation of the load-cell weights learned from the two twitch directions
+    (over ``motors``' columns, by default all): 1 when the response is linear, as the paper
+    finds (III-B.2); about 0 when the twitches mostly shift friction preloads or free play.
+    A lift twitch that raises a foot the other limbs can carry also lowers it: the foot leaves
+    the ground after a few degrees, and the load stops changing."""
+    rows = [r for cell in layout.load_cell_rows for r in cell]
+    cols = list(range(w_negative.shape[1])) if motors is None else list(motors)
+    a, b = w_negative[np.ix_(rows, cols)].ravel(), w_positive[np.ix_(rows, cols)].ravel()
+    if len(cols) == 0 or np.std(a) == 0 or np.std(b) == 0:
+        return 0.0
+    return float(np.corrcoef(a, b)[0, 1])
+
+
+def versions() -> dict:
+    return {"modkit": __version__, "mujoco": mujoco.__version__, "numpy": np.__version__,
+            "python": platform.python_version()}
+
+
+def learning_settings(protocol: TwitchProtocol = TwitchProtocol(), seed: int = 0) -> RuntimeSettings:
+    """The runtime twitching uses: the protocol's control period, the rubber mats' friction and
+    the contact chosen above, noise seeded by ``seed``."""
+    return RuntimeSettings(control_dt=protocol.dt, floor_friction=LEARNING_FLOOR_FRICTION,
+                           impratio=LEARNING_IMPRATIO, seed=seed)
+
+
+def learn(compiled: CompiledRobot, seed: int = 0, protocol: TwitchProtocol = TwitchProtocol(),
+          settings: RuntimeSettings | None = None, progress: bool = False,
+          record_history: bool = True,
+          compliance_margin: float = TWITCH_COMPLIANCE_MARGIN) -> LearningResult:
+    """Twitch every servo of ``compiled`` in simulation and learn from it.
+
+    ``settings`` replaces the learning runtime as a whole: without it, the floor friction and
+    impratio above and the control period of ``protocol``."""
+    settings = settings or learning_settings(protocol, seed)
+    start = time.perf_counter()
+    sim = Simulation(compiled, settings)  # refuses a limb without lift, swing or load cell
+    m = compiled.limb_map
+    routine = TwitchRoutine(protocol, sim.n_motors, compliance_margin)
+    bar = Progress(routine.total_ticks, "twitching", progress)
+    frame = sim.reset()
+    at_rest = set(routine.ramp_start_ticks)
+    feet_at_rest = []  # the feet at the neutral pose, before each twitch and after the last
+    tick = 0
+    while not routine.done:
+        if tick in at_rest:
+            feet_at_rest.append(sim.foot_positions)
+        targets = routine.step(frame)
+        frame = sim.step(targets, routine.compliance)
+        tick += 1
+        if tick % 25 == 0:
+            bar.update(tick)
+    bar.update(routine.total_ticks)
+    feet_at_rest.append(sim.foot_positions)
+    # slip: how far each foot moved from where it stood when the first twitch began
+    foot_drift = np.max(np.linalg.norm((np.array(feet_at_rest) - feet_at_rest[0])[:, :, :2], axis=2),
+                        axis=0)
+    learning = routine.learn(record_history=record_history)
+    W = learning.jacobian.jacobian
+    w_neg, w_pos = learning.jacobian.w_negative, learning.jacobian.w_positive
+    layout = SensorLayout(len(m.limbs))
+    limbs = [l.label for l in m.limbs]
+    motors = [s.name for s in m.servos]
+    assignment = controller.limb_assignment(W, layout.load_cell_rows)  # eq. (7)
+    lift = [motors.index(l.lift) for l in m.limbs]
+    # the "z" of eq. (8): the cell axis that points up at the neutral pose
+    normal_rows = tuple(3 * i + l.load_cell.up_axis for i, l in enumerate(m.limbs))
+    coefficients = controller.tegotae_coefficients(W, normal_rows, lift)  # eq. (8)
+    sigma = controller.sigma_from_k(coefficients.normalized, OMEGA, m.weight)
+    return LearningResult(
+        design=m.robot, motors=tuple(motors), limbs=tuple(limbs), sensors=sensor_names(limbs),
+        w_negative=learning.jacobian.w_negative, w_positive=learning.jacobian.w_positive,
+        jacobian=W, impact=assignment.impact,
+        direction_agreement=direction_agreement(w_neg, w_pos, layout),
+        direction_agreement_by_role={
+            role.value: direction_agreement(w_neg, w_pos, layout,
+                                            [i for i, s in enumerate(m.servos) if s.role == role])
+            for role in Role if any(s.role == role for s in m.servos)},
+        foot_drift=foot_drift,
+        assigned_limb=tuple(limbs[i] for i in assignment.load_cell_of_motor),
+        structural_limb=tuple(s.limb for s in m.servos),
+        motor_roles=tuple(s.role.value for s in m.servos),
+        lift_motors=tuple(motors[i] for i in lift), normal_rows=normal_rows,
+        k_raw=coefficients.raw, k=coefficients.normalized,
+        sigma=sigma, omega=OMEGA, eta=learning.eta, weight=m.weight,
+        parameters={"protocol": {"amplitude": protocol.amplitude, "ramp_duration": protocol.ramp_duration,
+                                 "rest_duration": protocol.rest_duration, "dt": protocol.dt,
+                                 "cycles": protocol.cycles},
+                    "runtime": {k: getattr(settings, k) for k in settings.__dataclass_fields__},
+                    "twitch_compliance_margin": compliance_margin,
+                    "impratio": float(sim.model.opt.impratio),
+                    "physics_timestep": float(sim.model.opt.timestep)},
+        seed=seed, versions=versions(), simulated_time=sim.time,
+        wall_time=time.perf_counter() - start, learning=learning, routine=routine)

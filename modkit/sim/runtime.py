@@ -1,0 +1,292 @@
+"""The simulation runtime: a compiled robot in MuJoCo, run at the 50 Hz control rate.
+
+Everything that steps MuJoCo goes through :class:`Simulation`. Each
+tick it applies the controller's motor targets, advances the physics by
+``control_dt`` in steps of the model's timestep (2 ms: 10 steps a tick), and
+returns a :class:`controller.SensorFrame` as the real robot's sensors would
+report it:
+
+* load cells: the force sensor between the cell's halves, **averaged over the
+  control period** (a 50 Hz read of a sensor averages what happened since the
+  last one; instantaneous samples carry the foot's impact spikes), turned into
+  the force on the foot in the cell's frame and tared as if the foot hung in
+  the air at the neutral pose; the normal force N along the cell's up axis;
+* gyro and accelerometer at the IMU site (accelerometer includes gravity),
+  world-frame orientation;
+* servo positions quantised to the AX-12A's 0.29 degree steps.
+
+Noise, seeded, is added to the load cells and the IMU (estimates, see
+:class:`RuntimeSettings`): it also breaks the perfect mirror symmetry of a
+simulated robot, which a real robot never has.
+
+**Compliance margin** (AX-12A control table): within +-margin of its goal the
+servo applies no torque; beyond it the torque rises with the usual gain,
+limited to the stall torque. It is modelled exactly with two one-sided
+position actuators per servo: the compiled one, limited to pulling back
+(force <= 0) and aimed at goal + margin, and a twin limited to pushing
+(force >= 0) aimed at goal - margin. With margin 0 the pair is the plain
+position servo. The runtime adds the twins to its own copy of the model.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from modkit.controller.frame import SensorFrame
+
+from modkit.export.compiler import CompiledRobot
+from modkit.errors import ModkitError
+from modkit.export.mjcf import servo_actuator, shape_geom_name
+
+G = 9.81
+NOISE_BLOCK = 250  # control ticks of sensor noise drawn at once (5 s at 50 Hz)
+
+
+@dataclass(frozen=True)
+class RuntimeSettings:
+    control_dt: float = 0.02  # s: the paper's 50 Hz loop
+    floor_friction: float | None = None  # sliding friction of the floor; None keeps the model's
+    impratio: float | None = None  # MuJoCo's friction-to-normal impedance ratio; None keeps the model's
+    compliance_margin: float = 0.0  # rad, servo dead band unless step() is given others
+    load_cell_noise: float = 0.02  # N, std per axis (estimate: small strain-gauge cell)
+    gyro_noise: float = 0.005  # rad/s std (estimate: MEMS gyro)
+    accelerometer_noise: float = 0.02  # m/s^2 std (estimate: MEMS accelerometer)
+    fall_tilt: float = math.radians(60)  # a body tilted further than this has fallen over
+    seed: int = 0
+
+
+@dataclass
+class SimulationError(ModkitError):
+    """The simulation became unusable; ``time`` is the simulated time it happened."""
+
+    time: float
+    reason: str
+
+    def __post_init__(self) -> None:
+        super().__init__(str(self))
+
+    def __str__(self) -> str:
+        return f"simulation stopped at t = {self.time:.2f} s: {self.reason}"
+
+
+def _runtime_model(compiled: CompiledRobot, substeps: int) -> mujoco.MjModel:
+    """The compiled model with the compliance twins, and a history of ``substeps`` samples
+    on every load cell's force sensor (MuJoCo records one each physics step, in C)."""
+    spec = compiled.spec.copy()
+    spec.assets = dict(compiled.spec.assets)
+    for limb in compiled.limb_map.limbs:
+        spec.sensor(limb.load_cell.sensor).nsample = substeps
+    for j in compiled.robot.revolute_joints:
+        servo = j.part_type.servo
+        pull = spec.actuator(j.name)
+        pull.forcerange = [-servo.stall_torque.value, 0.0]
+        pull.ctrllimited = mujoco.mjtLimited.mjLIMITED_FALSE
+        push = servo_actuator(spec, j.name, servo, f"{j.name}.push", [0.0, servo.stall_torque.value])
+        push.ctrllimited = mujoco.mjtLimited.mjLIMITED_FALSE
+    return spec.compile()
+
+
+def _as_slice(ids: np.ndarray) -> slice | np.ndarray:
+    """Consecutive ``ids`` as a slice (assigning through it is cheaper), others unchanged."""
+    if len(ids) and np.array_equal(ids, np.arange(ids[0], ids[0] + len(ids))):
+        return slice(int(ids[0]), int(ids[0]) + len(ids))
+    return ids
+
+
+class Simulation:
+    """A running robot. ``step(targets)`` advances one control tick and returns the sensors."""
+
+    def __init__(self, compiled: CompiledRobot, settings: RuntimeSettings = RuntimeSettings()):
+        compiled.limb_map.require_drivable(compiled.robot.design.location)
+        self.compiled = compiled
+        self.settings = settings
+        self.substeps = max(1, round(settings.control_dt / compiled.model.opt.timestep))
+        self.model = _runtime_model(compiled, self.substeps)
+        m = self.model
+        if settings.floor_friction is not None:
+            m.geom_friction[m.geom("floor").id, 0] = settings.floor_friction
+        if settings.impratio is not None:
+            m.opt.impratio = settings.impratio
+        self.data = mujoco.MjData(m)
+        lm = compiled.limb_map
+        self.limb_map = lm
+        self.n_motors = len(lm.servos)
+        self._pull = np.array([m.actuator(s.name).id for s in lm.servos])
+        self._push = np.array([m.actuator(f"{s.name}.push").id for s in lm.servos])
+        self._qpos = np.array([lm.addresses.qpos[s.name] for s in lm.servos])
+        self._range = np.array([[m.jnt_range[m.joint(s.name).id][0], m.jnt_range[m.joint(s.name).id][1]]
+                                for s in lm.servos])
+        servo_types = {j.name: j.part_type.servo for j in compiled.robot.revolute_joints}
+        self._resolution = np.array([servo_types[s.name].resolution.value for s in lm.servos])
+        cells = [l.load_cell for l in lm.limbs]
+        self.cells = cells
+        self._force_adr = np.array([lm.addresses.sensors[c.sensor][0] for c in cells], dtype=int)
+        self._up_axis = np.array([c.up_axis for c in cells])
+        self._up_sign = np.array([c.up_sign for c in cells], dtype=float)
+        self._tare = np.zeros((len(cells), 3))
+        for i, c in enumerate(cells):
+            self._tare[i, c.up_axis] = c.up_sign * c.mass_below * G
+        imu = lm.imu_site.split(".")[0]
+        self._gyro = lm.addresses.sensors[f"{imu}.gyro"][0]
+        self._acc = lm.addresses.sensors[f"{imu}.accelerometer"][0]
+        self._quat = lm.addresses.sensors[f"{imu}.orientation"][0]
+        self._root = m.body(compiled.robot.links[0].name).id
+        # each foot's first collision shape: the rubber half-sphere, whose centre stays above
+        # the contact point however the leg tilts
+        self._feet = np.array([
+            m.geom(shape_geom_name(l.foot, compiled.robot.bodies_of(l.foot)[0].body.name, 0)).id
+            for l in lm.limbs])
+        self._force_idx = (self._force_adr[:, None] + np.arange(3)).ravel()
+        # where each cell's last `substeps` force samples sit in data.history: a sensor's block
+        # is [user slot, cursor, times[n], values[n x 3]], the samples in ring order; gathered
+        # as (cell axis, sample) rows
+        n = self.substeps
+        starts = np.array([m.sensor_historyadr[m.sensor(c.sensor).id] + 2 + n for c in cells], dtype=int)
+        self._history_idx = (starts[:, None, None] + np.arange(3)[None, :, None]
+                             + 3 * np.arange(n)[None, None, :]).reshape(3 * len(cells), n)
+        expected = len(cells) * (2 + n * (1 + 3))
+        if m.nhistory != expected:  # a MuJoCo that lays the history out otherwise
+            raise ModkitError(f"MuJoCo {mujoco.__version__} keeps {m.nhistory} values of sensor "
+                              f"history, where {len(cells)} force sensors of {n} samples need "
+                              f"{expected}: this version's layout is not the one modkit reads")
+        self._warnings = [self.data.warning[w] for w in (mujoco.mjtWarning.mjWARN_BADQACC,
+                                                         mujoco.mjtWarning.mjWARN_BADQPOS,
+                                                         mujoco.mjtWarning.mjWARN_BADQVEL)]
+        self._cell_rows = np.arange(len(cells))
+        self._noise_scale = np.concatenate([np.full(3 * len(cells), settings.load_cell_noise),
+                                            np.full(3, settings.gyro_noise),
+                                            np.full(3, settings.accelerometer_noise)])
+        # views into the data's arrays (MjData never moves them), read every tick
+        d = self.data
+        self._history, self._sensordata = d.history, d.sensordata
+        self._ctrl = d.ctrl
+        self._pull_index, self._push_index = _as_slice(self._pull), _as_slice(self._push)
+        self._qpos_all, self._qvel_all = d.qpos, d.qvel
+        self._normal_index = 3 * self._cell_rows + self._up_axis
+        self._imu_index = np.r_[self._gyro:self._gyro + 3, self._acc:self._acc + 3]
+        self._root_zz = d.xmat[self._root, 8:9]
+        self._lower, self._upper = self._range[:, 0].copy(), self._range[:, 1].copy()
+        self._min_upright = math.cos(self.settings.fall_tilt)
+        self.reset()
+
+    @property
+    def time(self) -> float:
+        return float(self.data.time)
+
+    def servo_angle(self, motor: int) -> float:
+        """The true (unquantised) angle of servo ``motor``, rad."""
+        return float(self.data.qpos[self._qpos[motor]])
+
+    @property
+    def body_position(self) -> np.ndarray:
+        return self.data.xpos[self._root].copy()
+
+    @property
+    def body_rotation(self) -> np.ndarray:
+        return self.data.xmat[self._root].reshape(3, 3).copy()
+
+    @property
+    def foot_positions(self) -> np.ndarray:
+        """World positions (n_limbs, 3) of the feet's rubber half-spheres, in limb order."""
+        return self.data.geom_xpos[self._feet].copy()
+
+    def apply_body_force(self, force) -> None:
+        """A constant world-frame force (N) on the body's centre of mass, until changed."""
+        self.data.xfrc_applied[self._root, :3] = force
+
+    def add_body_mass(self, mass: float) -> None:
+        """Add ``mass`` kg to the body, spread like the body's own mass (its inertia scales).
+        Like :meth:`remove_from_ground`, this changes this simulation's model for good:
+        :meth:`reset` does not undo it."""
+        m = self.model
+        scale = (m.body_mass[self._root] + mass) / m.body_mass[self._root]
+        m.body_mass[self._root] *= scale
+        m.body_inertia[self._root] *= scale
+
+    def remove_from_ground(self, limb: str) -> None:
+        """Let the limb's links no longer touch anything (it cannot carry the body)."""
+        m = self.model
+        first = self.limb_map.limb(limb).servos[0]
+        links = self.compiled.robot.subtree(self.compiled.robot.joint(first).child)
+        bodies = {m.body(name).id for name in links}
+        for g in range(m.ngeom):
+            if m.geom_bodyid[g] in bodies:
+                m.geom_contype[g] = m.geom_conaffinity[g] = 0
+
+    def reset(self) -> SensorFrame:
+        """Back to the neutral standing pose at t = 0, and the noise generator to its seed."""
+        mujoco.mj_resetDataKeyframe(self.model, self.data, self.model.key("neutral").id)
+        self._rng = np.random.default_rng(self.settings.seed)
+        self._noise_block, self._noise_next = np.empty((0, self._noise_scale.size)), 0
+        self._set_targets(np.zeros(self.n_motors))
+        mujoco.mj_forward(self.model, self.data)
+        return self._frame(self.data.sensordata[self._force_idx].reshape(-1, 3))
+
+    def _set_targets(self, targets: np.ndarray, margins=None) -> None:
+        goal = np.minimum(np.maximum(targets, self._lower), self._upper)
+        margin = self.settings.compliance_margin if margins is None else margins
+        self._ctrl[self._pull_index] = goal + margin
+        self._ctrl[self._push_index] = goal - margin
+
+    def step(self, targets, compliance=None) -> SensorFrame:
+        """Apply ``targets`` (rad, per servo) for one control period and read the sensors.
+
+        ``compliance``: per-servo compliance margins (rad) for this period;
+        by default the settings' margin for every servo.
+        """
+        targets = np.asarray(targets, dtype=float)
+        if targets.shape != (self.n_motors,):
+            raise ValueError(f"expected {self.n_motors} motor targets, got shape {targets.shape}")
+        self._set_targets(targets, compliance)
+        started = self.data.time
+        mujoco.mj_step(self.model, self.data, nstep=self.substeps)
+        self._check(started)
+        # the mean of the samples taken at each physics step of this period
+        forces = np.add.reduce(self._history[self._history_idx], axis=1) / self.substeps
+        return self._frame(forces.reshape(-1, 3))
+
+    def _check(self, started: float) -> None:
+        """Stop on an unusable state after the tick that began at time ``started``."""
+        # MuJoCo checks the state as each step begins (mj_checkPos, mj_checkVel) and before it
+        # integrates (mj_checkAcc), warns and resets it (time too): the tick's end is checked here
+        for w in self._warnings:
+            if w.number > 0:
+                raise SimulationError(started + self.settings.control_dt, "MuJoCo found the state "
+                                      "unstable (a bad acceleration, position or velocity) and reset it")
+        if not math.isfinite(self._qpos_all.sum() + self._qvel_all.sum()):
+            raise SimulationError(self.time, "the state is not finite (NaN or infinity)")
+        if self._root_zz[0] < self._min_upright:
+            raise SimulationError(self.time, "the robot fell over (its body tilted by more than "
+                                  f"{math.degrees(self.settings.fall_tilt):.0f} degrees)")
+
+    def _noise(self) -> np.ndarray:
+        """This tick's sensor noise: the generator's next values, drawn NOISE_BLOCK ticks at a
+        time (the same stream as one draw a tick, at less cost)."""
+        if self._noise_next == len(self._noise_block):
+            self._noise_block = self._rng.standard_normal((NOISE_BLOCK, self._noise_scale.size))
+            self._noise_block *= self._noise_scale
+            self._noise_next = 0
+        self._noise_next += 1
+        return self._noise_block[self._noise_next - 1]
+
+    def _frame(self, reading: np.ndarray) -> SensorFrame:
+        noise = self._noise()
+        load = self._tare - reading
+        load += noise[:reading.size].reshape(reading.shape)
+        normal = load.ravel()[self._normal_index] * self._up_sign
+        positions = np.rint(self._qpos_all[self._qpos] / self._resolution) * self._resolution
+        sd = self._sensordata
+        imu = sd[self._imu_index] + noise[-6:]
+        return SensorFrame(
+            time=float(self.data.time),
+            servo_positions=positions,
+            load_forces=load,
+            normal_forces=normal,
+            gyro=imu[:3],
+            accelerometer=imu[3:],
+            orientation=sd[self._quat:self._quat + 4].copy(),
+        )

@@ -1,0 +1,249 @@
+"""Walking a compiled robot with the Tegotae controller, and measuring what emerged.
+
+The controller (``controller/``) sees only sensor frames; the runtime also
+records ground truth the controller never sees: the body's position and
+heading, for speed and straightness. Gait analysis (convergence time, gait
+groups in the paper's notation, speed, radius of curvature) is done on the
+recorded phases and path after the walk.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from modkit import controller
+from modkit.controller import tegotae
+from modkit.controller.tegotae import FixedGait, LimbDrive, MotorMap, TegotaeConfig
+from modkit.controller.walker import TegotaeWalker
+
+from modkit.export.compiler import CompiledRobot
+from modkit.sim.events import EventSchedule
+from modkit.progress import Progress
+from modkit.sim.runtime import RuntimeSettings, Simulation, SimulationError
+
+
+@dataclass(frozen=True)
+class WalkSettings:
+    duration: float = 60.0  # s
+    omega: float = tegotae.OMEGA  # rad/s, descending drive
+    swing_amplitude: float = tegotae.SWING_AMPLITUDE  # a, eq. (4)
+    lift_amplitude: float = tegotae.LIFT_AMPLITUDE  # b, eq. (5)
+    stance_lift_amplitude: float = tegotae.STANCE_LIFT_AMPLITUDE  # a', section IV
+    convergence_tolerance: float = 0.3  # rad
+    convergence_hold_cycles: int = 3
+    gait_tolerance: float = 0.5  # rad: limbs closer in phase than this move together
+    seed: int = 0
+
+
+@dataclass(frozen=True, eq=False)
+class WalkRecord:
+    design: str
+    mode: str  # "learned", "simple", "file", "fixed"
+    limbs: tuple[str, ...]
+    k: np.ndarray | None
+    sigma: float
+    initial_phases: np.ndarray
+    times: np.ndarray  # (T,)
+    phases: np.ndarray  # (T, n_limbs)
+    normal_forces: np.ndarray  # (T, n_limbs)
+    body: np.ndarray  # (T, 3) ground truth
+    heading: np.ndarray  # (T,) yaw, rad
+    forward: np.ndarray
+    settings: WalkSettings
+    failure: str | None = None  # why the simulation stopped early
+    wall_time: float = 0.0
+    qpos: np.ndarray | None = field(default=None, repr=False)  # for the video
+    events: tuple = ()
+    tilt: np.ndarray | None = None  # (T,) the body's tilt from upright, rad (ground truth)
+    failure_time: float | None = None  # s, when the simulation stopped early
+
+    @property
+    def cycle(self) -> float:
+        return 2 * math.pi / self.settings.omega
+
+
+@dataclass(frozen=True)
+class WalkSummary:
+    gait: str
+    groups: tuple[tuple[str, ...], ...]
+    convergence_time: float | None
+    speed: float  # m/s along the body's forward axis as it turns, after convergence (or the last half)
+    radius_of_curvature: float  # m
+    distance: float
+    duty_factors: dict
+    measured_from: float  # s
+    relative_phases: dict  # limb -> final phase minus the first limb's, rad in [0, 2 pi)
+
+    def to_dict(self) -> dict:
+        return {"gait": self.gait, "groups": [list(g) for g in self.groups],
+                "convergence_time": self.convergence_time, "speed": self.speed,
+                "radius_of_curvature": None if math.isinf(self.radius_of_curvature)
+                else self.radius_of_curvature,
+                "distance": self.distance, "duty_factors": self.duty_factors,
+                "measured_from": self.measured_from, "relative_phases": self.relative_phases}
+
+
+def motor_map(compiled: CompiledRobot) -> MotorMap:
+    """Limb drives in limb (ccw) order. The limb frame's swing is positive towards the rear
+    (``controller.tegotae``), the map's swing sign makes positive servo angles move the foot
+    forward: hence the minus."""
+    m = compiled.limb_map
+    m.require_drivable(compiled.robot.design.location)
+    names = [s.name for s in m.servos]
+    drives = {}
+    for limb in m.limbs:
+        drives[limb.label] = LimbDrive(names.index(limb.lift), names.index(limb.swing),
+                                       m.servo(limb.lift).sign, -m.servo(limb.swing).sign)
+    return MotorMap.from_labels(drives, len(names))
+
+
+def walk(compiled: CompiledRobot, k: np.ndarray | None, sigma: float, initial_phases,
+         settings: WalkSettings = WalkSettings(), mode: str = "learned",
+         fixed_offsets=None, progress: bool = False, keep_qpos: bool = False,
+         runtime: RuntimeSettings | None = None, events=()) -> WalkRecord:
+    """Walk for ``settings.duration``; with ``fixed_offsets`` the hard-coded baseline;
+    ``events`` (:mod:`modkit.events`) perturb the walk."""
+    start = time.perf_counter()
+    sim = Simulation(compiled, runtime or RuntimeSettings(seed=settings.seed))
+    n = len(compiled.limb_map.limbs)
+    config = TegotaeConfig(K=k if k is not None else np.zeros((n, n)), sigma=sigma,
+                           omega=settings.omega, swing_amplitude=settings.swing_amplitude,
+                           lift_amplitude=settings.lift_amplitude,
+                           stance_lift_amplitude=settings.stance_lift_amplitude,
+                           dt=sim.settings.control_dt)
+    if fixed_offsets is not None:
+        source = FixedGait(fixed_offsets, settings.omega, config.dt)
+    else:
+        source = config.make_instance(initial_phases)
+    walker = TegotaeWalker(config, motor_map(compiled), source)
+    schedule = EventSchedule(events, sim, [s.name for s in compiled.limb_map.servos],
+                             compiled.limb_map)
+    schedule.validate()
+    ticks = round(settings.duration / config.dt)
+    times, phases, forces, body, heading, tilt, qpos = [], [], [], [], [], [], []
+    frame = sim.reset()
+    bar = Progress(ticks, "walking", progress)
+    failure = failure_time = None
+    try:
+        for tick in range(ticks):
+            targets = schedule.act(walker.step(schedule.sense(frame)), frame.time)
+            frame = sim.step(targets)
+            times.append(frame.time)
+            phases.append(walker.phases)
+            forces.append(frame.normal_forces)
+            body.append(sim.body_position)
+            R = sim.body_rotation
+            heading.append(math.atan2(R[1, 0], R[0, 0]))
+            tilt.append(math.acos(max(-1.0, min(1.0, R[2, 2]))))
+            if keep_qpos:
+                qpos.append(sim.data.qpos.copy())
+            if tick % 50 == 0:
+                bar.update(tick)
+        bar.update(ticks)
+    except SimulationError as exc:
+        failure, failure_time = str(exc), exc.time
+    return WalkRecord(compiled.name, mode, tuple(l.label for l in compiled.limb_map.limbs),
+                      None if k is None else np.asarray(k), sigma,
+                      np.asarray(initial_phases if fixed_offsets is None else fixed_offsets, dtype=float),
+                      np.array(times), np.array(phases).reshape(-1, n), np.array(forces).reshape(-1, n),
+                      np.array(body).reshape(-1, 3), np.array(heading),
+                      np.array(compiled.limb_map.forward), settings, failure,
+                      time.perf_counter() - start, np.array(qpos) if keep_qpos else None,
+                      tuple(events), np.array(tilt), failure_time)
+
+
+def summarize(record: WalkRecord, start: float | None = None, end: float | None = None,
+              limbs: tuple[str, ...] | None = None) -> WalkSummary:
+    """Gait, convergence time, speed and straightness of a walk, or of its part from
+    ``start`` to ``end`` (e.g. before and after an event).
+
+    Convergence time: the earliest time after which every pairwise phase
+    difference stays within ``convergence_tolerance`` of its final value (its
+    circular mean over the last cycle of the part) until its end, which must be
+    at least ``convergence_hold_cycles`` cycles later
+    (:func:`controller.convergence_time`); it is given in the walk's time, so
+    re-convergence after an event is ``convergence_time - event time``. Speed and
+    the radius of curvature (a least-squares circle through the body's path) are
+    measured from convergence on, or over the second half of the part if it never
+    converged. ``limbs`` restricts the gait to those limbs (e.g. the ones left after an
+    amputation).
+    """
+    s = record.settings
+    cols = [record.limbs.index(l) for l in (limbs or record.limbs)]
+    names = tuple(record.limbs[c] for c in cols)
+    keep = np.ones(len(record.times), dtype=bool)
+    if start is not None:
+        keep &= record.times >= start
+    if end is not None:
+        keep &= record.times <= end
+    t, phi = record.times[keep], record.phases[keep][:, cols]
+    forces, body = record.normal_forces[keep][:, cols], record.body[keep]
+    if len(t) < 2:
+        raise ValueError("the walk is too short to summarize")
+    conv = None
+    if t[-1] - t[0] > record.cycle * (s.convergence_hold_cycles + 1):
+        conv = controller.convergence_time(t, phi, omega=s.omega, tolerance=s.convergence_tolerance,
+                                           hold_cycles=s.convergence_hold_cycles)
+    # the gait is in the phase differences: their circular means over the last cycle (a
+    # limb's own phase runs once round the circle in a cycle, so its mean says nothing)
+    last_cycle = t >= t[-1] - record.cycle
+    final = controller.circular_mean(phi[last_cycle] - phi[last_cycle][:, :1], axis=0)
+    gait = controller.classify_gait(final, names, s.gait_tolerance)
+    since = conv if conv is not None else t[len(t) // 2]
+    window = t >= since
+    xy = body[window]
+    # yaw from the start of the walk, when the body faced the design's forward axis
+    yaw = np.unwrap(record.heading)[keep][window] - record.heading[0]
+    speed = controller.speed_along(xy, t[window], record.forward, yaw) if window.sum() > 1 else 0.0
+    radius = (controller.path_curvature_radius(xy, _stride_samples(t[window], phi[window]))
+              if window.sum() > 10 else math.inf)
+    threshold = stance_threshold(record.normal_forces)
+    duty = controller.duty_factors(forces[window], threshold)
+    return WalkSummary(gait.notation, tuple(tuple(g) for g in gait.groups), conv, speed, radius,
+                       float(np.linalg.norm(body[-1, :2] - body[0, :2])),
+                       dict(zip(names, map(float, duty))), float(since),
+                       dict(zip(names, map(float, final))))
+
+
+UPRIGHT_TILT = math.radians(30)  # estimate: a body leaning further, on average, is not upright
+LIFTED_DUTY = 0.99  # a foot in stance for more of the time than this never lifted
+
+
+def walk_failure(record: WalkRecord, summary: WalkSummary) -> str | None:
+    """Why a walk that ran to its end did not walk: no foot left the ground after the first
+    cycle (judged on walks of two cycles or more), or the body leaned over where the speed is
+    measured (from convergence on); else None."""
+    settled = record.times > record.cycle
+    if record.times[-1] >= 2 * record.cycle and float(np.min(controller.duty_factors(
+            record.normal_forces[settled], stance_threshold(record.normal_forces)))) >= LIFTED_DUTY:
+        return (f"no foot lifted off the ground after {record.times[settled][0]:.1f} s (every limb "
+                f"in stance at least {100 * LIFTED_DUTY:.0f} % of the time)")
+    if record.tilt is not None and len(record.tilt) == len(record.times):
+        lean = float(np.mean(record.tilt[record.times >= summary.measured_from]))
+        if lean > UPRIGHT_TILT:
+            return (f"the body leaned {math.degrees(lean):.0f} degrees on average after "
+                    f"{summary.measured_from:.1f} s: it is not upright (at most "
+                    f"{math.degrees(UPRIGHT_TILT):.0f} degrees)")
+    return None
+
+
+def _stride_samples(t: np.ndarray, phi: np.ndarray) -> int:
+    """Samples in one stride: the mean period of the limbs' phases over ``t`` (Tegotae's
+    feedback makes it longer than 2 pi / omega)."""
+    unwrapped = np.unwrap(phi, axis=0)
+    turns = (unwrapped[-1] - unwrapped[0]).mean() / (2 * math.pi)
+    if turns <= 0 or len(t) < 2:
+        return 1
+    dt = (t[-1] - t[0]) / (len(t) - 1)
+    return max(1, min(len(t) // 2, round((t[-1] - t[0]) / turns / dt)))
+
+
+def stance_threshold(normal_forces: np.ndarray) -> float:
+    """A foot is in stance when it carries more than 5 % of an equal share of the weight
+    (the mean total load over the first tenth of the walk); ``normal_forces`` is (T, limbs)."""
+    early = normal_forces[: max(1, len(normal_forces) // 10)]
+    return 0.05 * float(np.mean(early.sum(axis=1))) / normal_forces.shape[1]
