@@ -18,11 +18,7 @@ import traceback
 from pathlib import Path
 
 from modkit._version import __version__
-from modkit.controller.errors import ControllerError
-
 from modkit.io import options as opt
-from modkit.catalogue.parts import load_catalogue
-from modkit.export.compiler import compile_design, validate
 from modkit.errors import ModkitError, ProblemsFound, deduplicated, summarised
 from modkit.io.options import number
 from modkit.io.schema import quote
@@ -55,6 +51,9 @@ def table(rows: list[list[str]], header: list[str]) -> str:
 
 def _compiled(args):
     """The design named on the command line, compiled with the chosen catalogue."""
+    from modkit.catalogue.parts import load_catalogue
+    from modkit.export.compiler import compile_design
+
     return compile_design(resolve_design(args.design), load_catalogue(args.catalogue))
 
 
@@ -64,6 +63,8 @@ def _run_folder(args, compiled) -> Path:
 
 
 def cmd_parts(args, out: Console) -> int:
+    from modkit.catalogue.parts import load_catalogue
+
     catalogue = load_catalogue(args.catalogue)
     names = [n for n in catalogue.names if args.name in (None, n)]
     if args.name and not names:
@@ -111,6 +112,9 @@ def cmd_designs(args, out: Console) -> int:
 
 
 def cmd_validate(args, out: Console) -> int:
+    from modkit.catalogue.parts import load_catalogue
+    from modkit.export.compiler import validate
+
     status = 0
     report = {}
     for arg in args.designs:
@@ -169,7 +173,7 @@ def cmd_show(args, out: Console) -> int:
 
 def cmd_compile(args, out: Console) -> int:
     path = resolve_design(args.design)
-    compiled = compile_design(path, load_catalogue(args.catalogue))
+    compiled = _compiled(args)
     out_dir = Path(args.output or Path("build") / compiled.name)
     paths = compiled.write(out_dir, force=args.force)
     for w in compiled.warnings:
@@ -196,16 +200,17 @@ def _limb_table(result) -> str:
 
 def cmd_learn(args, out: Console) -> int:
     from modkit.controller.twitch import TwitchProtocol
-
-    from modkit.sim.learning import learn
+    from modkit.report.figures import write_learning
+    from modkit.sim.learning import TWITCH_COMPLIANCE_MARGIN, learn
 
     compiled = _compiled(args)
     out_dir = Path(args.output or Path("runs") / f"{compiled.name}-learn")
     protocol = TwitchProtocol(amplitude=math.radians(args.amplitude), cycles=args.cycles)
     with OutputFolder.claim(out_dir, "learn", force=args.force) as folder:
         result = learn(compiled, seed=args.seed, protocol=protocol, progress=not args.quiet,
-                       compliance_margin=math.radians(args.margin))
-        paths = result.write(folder, figures=not args.no_figures)
+                       compliance_margin=math.radians(args.margin) if args.margin is not None
+                       else TWITCH_COMPLIANCE_MARGIN)
+        paths = write_learning(result, folder, figures=not args.no_figures)
     if args.json:
         print(json.dumps(result.to_dict(), indent=1))
         return 0
@@ -266,10 +271,11 @@ def _walk_and_report(args, out: Console, compiled, coefficients, phases, learnin
 
 
 def _learning_for(args, compiled, folder: OutputFolder, out: Console):
+    from modkit.report.figures import write_learning
     from modkit.sim.learning import learn
 
     learning = learn(compiled, seed=args.seed, progress=not args.quiet)
-    figs = learning.write(folder, figures=True)[1:]
+    figs = write_learning(learning, folder, figures=True)[1:]
     out.detail(f"learned: {sum(learning.agreement)}/{len(learning.motors)} motors on their own limb")
     return learning, figs
 
@@ -343,12 +349,6 @@ def cmd_reproduce(args, out: Console) -> int:
     return 0
 
 
-def _twitch_margin_deg() -> float:
-    from modkit.sim.learning import TWITCH_COMPLIANCE_MARGIN
-
-    return round(math.degrees(TWITCH_COMPLIANCE_MARGIN), 6)
-
-
 def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="modkit", description="Author, compile and simulate modular "
                                 "legged robots built from the Robotis Bioloid kit.")
@@ -390,9 +390,9 @@ def parser() -> argparse.ArgumentParser:
                    help="twitch cycles per direction, 1-100 (default 5)")
     s.add_argument("--amplitude", type=number(float, opt.AMPLITUDE), default=10.0, metavar="DEG",
                    help="twitch ramp amplitude, up to 45 (default 10, the paper's)")
-    s.add_argument("--margin", type=number(float, opt.MARGIN), default=_twitch_margin_deg(), metavar="DEG",
-                   help="compliance margin of the servos that are not twitching "
-                   f"(default {_twitch_margin_deg():g})")
+    s.add_argument("--margin", type=number(float, opt.MARGIN), default=None, metavar="DEG",
+                   help="compliance margin of the servos that are not twitching (default: the "
+                   "twitching model's, none)")
     s.add_argument("--no-figures", action="store_true", help="skip the figures")
     s.set_defaults(func=cmd_learn)
     walk_opts = argparse.ArgumentParser(add_help=False)
@@ -479,7 +479,7 @@ def main(argv: list[str] | None = None) -> int:
         for line in summarised(deduplicated(exc.problems)):
             out.error(line)
         return 1
-    except (ModkitError, ControllerError) as exc:
+    except ModkitError as exc:  # the controller's errors too
         out.error(str(exc))
         return 1
     except KeyboardInterrupt as exc:

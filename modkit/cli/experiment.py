@@ -5,14 +5,9 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-import numpy as np
-
-from modkit.sim import events as ev
 from modkit.io import options as opt
-from modkit.runs.experiments import Case, run_cases, write_experiment
 from modkit.io.options import number, numbers
 from modkit.io.outputs import OutputFolder
-from modkit.runs.pipeline import RunError, coefficients, initial_phases
 from modkit.io.schema import excerpt
 
 KINDS = ("init", "push", "block", "load", "sensor-loss", "amputate", "sweep")
@@ -52,8 +47,15 @@ def add_arguments(s: argparse.ArgumentParser) -> None:
 DEFAULT_LENGTH = {"push": 0.3, "block": 3.0}  # s
 
 
-def build_cases(args, compiled, tegotae: tuple) -> list[Case]:
-    """The experiment's walks, with ``tegotae`` = (K, sigma, label); RunError for bad options."""
+def build_cases(args, compiled, tegotae: tuple) -> list:
+    """The experiment's walks (:class:`~modkit.runs.experiments.Case`), with ``tegotae`` =
+    (K, sigma, label); RunError for bad options."""
+    import numpy as np
+
+    from modkit.runs.experiments import Case
+    from modkit.runs.pipeline import RunError, initial_phases
+    from modkit.sim import events as ev
+
     labels = tuple(l.label for l in compiled.limb_map.limbs)
     K, sigma, label = tegotae
     k = tuple(map(tuple, np.asarray(K)))
@@ -106,6 +108,8 @@ def build_cases(args, compiled, tegotae: tuple) -> list[Case]:
 
 
 def _grid(args) -> tuple[list[float], list[float]]:
+    from modkit.runs.pipeline import RunError
+
     try:
         return (numbers(args.omega, opt.OMEGA, "--omega"),
                 numbers(args.sigma_scale, opt.SIGMA_SCALE, "--sigma-scale"))
@@ -126,6 +130,8 @@ def sweep_table(outcomes, args) -> list[str]:
 
 
 def cmd_experiment(args, out, compiled) -> int:
+    from modkit.runs.experiments import run_cases, write_experiment
+    from modkit.runs.pipeline import coefficients
     from modkit.sim.learning import learn
 
     folder_path = Path(args.output or Path("runs") / f"{compiled.name}-{args.kind}")

@@ -142,6 +142,15 @@ def tegotae_matrix(result, path: Path) -> Path:
     return _save(fig, path)
 
 
+def write_learning(result, folder: OutputFolder, figures: bool = True) -> list[Path]:
+    """``learning.json`` (and the figures) of a :class:`~modkit.sim.learning.LearningResult`
+    into ``folder``; returns the paths."""
+    import json
+
+    paths = [folder.write_text("learning.json", json.dumps(result.to_dict(), indent=1) + "\n")]
+    return paths + (learning_figures(result, folder) if figures else [])
+
+
 def learning_figures(result, folder: OutputFolder) -> list[Path]:
     return [
         twitch_signals(result, folder.path_for("fig2a_twitch.png")),

@@ -10,6 +10,7 @@ from modkit import controller
 from modkit.controller.phase import wrap_difference
 
 from modkit.report.figures import _plt, _save
+from modkit.sim.events import first_event_time
 from modkit.sim.walking import stance_threshold
 
 
@@ -100,11 +101,10 @@ def walk_figures(record, summary, folder, prefix: str = "walk") -> list[Path]:
 
 def experiment_figure(outcome, path: Path, span: float = 8.0) -> Path:
     """Gait diagram of one experiment case around its first event (Fig. 9e2), or its end."""
-    from modkit.runs.experiments import event_time
 
     plt = _plt()
     t, N = outcome.times, outcome.normal_forces
-    at = event_time(outcome.case)
+    at = first_event_time(outcome.case.events)
     a, b = ((max(t[0], at - span), min(t[-1], at + 2 * span)) if at is not None
             else (max(t[0], t[-1] - span), t[-1]))
     threshold = stance_threshold(N)

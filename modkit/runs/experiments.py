@@ -56,10 +56,6 @@ def _compiled(design: str):
     return compile_design(design)
 
 
-def event_time(case: Case) -> float | None:
-    return min((e.at for e in case.events), default=None)
-
-
 def run_case(case: Case) -> Outcome:
     """One walk, analysed before and after its first event (top level: it runs in workers)."""
     compiled = _compiled(case.design)
@@ -71,7 +67,7 @@ def run_case(case: Case) -> Outcome:
                   fixed_offsets=fixed, events=case.events)
     lost = {l for e in case.events if isinstance(e, ev.Amputation) for l in e.limbs}
     remaining = tuple(l for l in record.limbs if l not in lost)
-    t_event = event_time(case)
+    t_event = ev.first_event_time(case.events)
     result = {"name": case.name, "group": case.group, "failure": record.failure,
               "wall_time": record.wall_time}
     if t_event is not None and len(record.times) and t_event >= record.times[-1] - record.cycle:

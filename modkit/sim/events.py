@@ -148,3 +148,8 @@ class EventSchedule:
             for label in e.limbs:
                 for k in self.limb_servos[label]:
                     self.held.pop(k, None)
+
+
+def first_event_time(events) -> float | None:
+    """When the first of ``events`` happens (s), or None when there are none."""
+    return min((e.at for e in events), default=None)

@@ -118,18 +118,6 @@ class LearningResult:
             margins.append(own / best if best > 0.0 else math.nan)
         return tuple(margins)
 
-    def write(self, folder, figures: bool = True) -> list:
-        """``learning.json`` (and the figures) into ``folder``, a
-        :class:`modkit.outputs.OutputFolder`; returns the paths."""
-        import json
-
-        paths = [folder.write_text("learning.json", json.dumps(self.to_dict(), indent=1) + "\n")]
-        if figures:
-            from modkit.report.figures import learning_figures
-
-            paths += learning_figures(self, folder)
-        return paths
-
     def to_dict(self) -> dict:
         return {
             "format": "modkit-learning/1",

@@ -524,7 +524,8 @@ def retype_instances(data, old, new) -> None:
 
 
 def pick_instance(ctx, data) -> tuple[tuple, dict, str]:
-    """A parts map of the design (its own or an assembly's), its path, and one of its instances."""
+    """(path, parts map, instance): a parts map of the design (its own or an assembly's) and one
+    of its instances."""
     maps = parts_maps(data)
     if not maps:
         raise Skip("no parts")
@@ -833,11 +834,18 @@ def identity(ctx, doc):
 
 
 def _part_doc(ctx, kind=None, prefer_focus=True) -> tuple[str, Doc]:
+    """A part file of ``kind`` (any kind when None), the focus part if it is one, and its Doc."""
     files = ctx.part_files(kind)
     if not files:
         raise Skip("no such part")
     fname = ctx.focus_part if prefer_focus and ctx.focus_part in files else ctx.rng.choice(files)
     return fname, ctx.part(fname)
+
+
+def _part_data(ctx, kind=None) -> tuple[str, dict]:
+    """As ``_part_doc``, with the part file's mapping in place of its Doc."""
+    fname, pdoc = _part_doc(ctx, kind)
+    return fname, mapping(pdoc)
 
 
 def _bodies(data) -> dict:
@@ -847,28 +855,49 @@ def _bodies(data) -> dict:
     return b
 
 
+def _pick_body(ctx, data) -> tuple[dict, str]:
+    """The part's bodies and the name of one of them."""
+    bodies = _bodies(data)
+    return bodies, ctx.rng.choice(list(bodies))
+
+
+def _ports(data) -> dict:
+    ports = data.get("ports")
+    if not isinstance(ports, dict) or not ports:
+        raise Skip("no ports")
+    return ports
+
+
+def _rebody_ports(data, old, new) -> None:
+    """The part's ports on body ``old`` moved to body ``new``."""
+    for p in (data.get("ports") or {}).values():
+        if isinstance(p, dict) and p.get("body") == old:
+            p["body"] = new
+
+
+def _retype_in_design(ctx, old, new) -> None:
+    """``retype_instances`` in the design, when it is a mapping."""
+    d = ctx.design.data()
+    if isinstance(d, dict):
+        retype_instances(d, old, new)
+
+
 @op("part_name", "part", weight=2)
 def part_name(ctx, doc):
     """Rename a part type (to '../../evil', '', ...), and its uses in the design when a string."""
-    fname, pdoc = _part_doc(ctx)
-    data = mapping(pdoc)
+    fname, data = _part_data(ctx)
     old = data.get("name")
     label, new = draw(ctx.rng, [("'../../evil'", lambda: "../../evil")] + HOSTILE_NAMES)
     data["name"] = new
     follow = isinstance(new, str) and ctx.rng.random() < 0.7
     if follow:
-        d = ctx.design.data()
-        for _, parts in parts_maps(d) if isinstance(d, dict) else ():
-            for k, v in list(parts.items()):
-                if v == old:
-                    parts[k] = new
+        _retype_in_design(ctx, old, new)
     return f"{fname}: name {old} -> {label}{' (design follows)' if follow else ''}"
 
 
 @op("part_kind", "part")
 def part_kind(ctx, doc):
-    fname, pdoc = _part_doc(ctx)
-    data = mapping(pdoc)
+    fname, data = _part_data(ctx)
     new = ctx.rng.choice(["servo", "connector", "load_cell", "foot", "body", "structure", "Servo", ""])
     old = data.get("kind")
     data["kind"] = new
@@ -877,9 +906,8 @@ def part_kind(ctx, doc):
 
 @op("mass", "part", weight=2)
 def mass(ctx, doc):
-    fname, pdoc = _part_doc(ctx)
-    bodies = _bodies(mapping(pdoc))
-    b = ctx.rng.choice(list(bodies))
+    fname, data = _part_data(ctx)
+    bodies, b = _pick_body(ctx, data)
     label, value = draw(ctx.rng, HOSTILE_NUMBERS)
     if not isinstance(bodies[b], dict) or not isinstance(bodies[b].get("mass"), dict):
         raise Skip("odd body")
@@ -893,8 +921,8 @@ SERVO_FIELDS = ["kp", "damping", "armature", "frictionloss", "stall_torque", "no
 
 @op("servo_gain", "part", weight=2)
 def servo_gain(ctx, doc):
-    fname, pdoc = _part_doc(ctx, "servo")
-    servo = mapping(pdoc).get("servo")
+    fname, data = _part_data(ctx, "servo")
+    servo = data.get("servo")
     if not isinstance(servo, dict):
         raise Skip("no servo")
     key = ctx.rng.choice(SERVO_FIELDS + ["axis"])
@@ -937,8 +965,7 @@ def color(ctx, doc):
 @op("vector", "part", weight=2)
 def vector(ctx, doc):
     """NaN, inf, huge, zero or malformed vectors in ports, shapes, sensor and IMU sites."""
-    fname, pdoc = _part_doc(ctx)
-    data = mapping(pdoc)
+    fname, data = _part_data(ctx)
     cands = [p for p, v in walk(data)
              if isinstance(v, list) and len(v) == 3 and all(is_number(x) for x in v)
              and p[-1] in ("pos", "normal", "ref", "site", "box", "value", "axis")]
@@ -952,8 +979,7 @@ def vector(ctx, doc):
 
 @op("shape_size", "part", weight=1.5)
 def shape_size(ctx, doc):
-    fname, pdoc = _part_doc(ctx)
-    data = mapping(pdoc)
+    fname, data = _part_data(ctx)
     cands = [p for p, v in walk(data) if p[-1] in ("radius", "length", "box") and p[0] != "servo"]
     if not cands:
         raise Skip("no shapes")
@@ -998,17 +1024,10 @@ def connector(ctx, doc):
 @op("body_name", "part")
 def body_name(ctx, doc):
     """Rename a body (meshes are named after part and body) and the ports that use it."""
-    fname, pdoc = _part_doc(ctx)
-    data = mapping(pdoc)
-    bodies = _bodies(data)
-    old = ctx.rng.choice(list(bodies))
-    label, new = draw(ctx.rng, HOSTILE_NAMES[:29])
-    if new in bodies:
-        raise Skip("taken")
-    rename_key(bodies, old, new)
-    for p in (data.get("ports") or {}).values():
-        if isinstance(p, dict) and p.get("body") == old:
-            p["body"] = new
+    fname, data = _part_data(ctx)
+    bodies, old = _pick_body(ctx, data)
+    label, new = rename_to_hostile(ctx, bodies, old)
+    _rebody_ports(data, old, new)
     for k in ("sensor", "imu"):
         if isinstance(data.get(k), dict) and data[k].get("body") == old:
             data[k]["body"] = new
@@ -1032,14 +1051,8 @@ def mesh_collision(ctx, doc):
     old_body = next(iter(bodies_b))
     body_a = next(iter(_bodies(da)))
     rename_key(bodies_b, old_body, f"x_{body_a}")
-    for p in (db.get("ports") or {}).values():
-        if isinstance(p, dict) and p.get("body") == old_body:
-            p["body"] = f"x_{body_a}"
-    d = ctx.design.data()
-    for _, parts in parts_maps(d) if isinstance(d, dict) else ():
-        for k, v in list(parts.items()):
-            if v == a:
-                parts[k] = new_a
+    _rebody_ports(db, old_body, f"x_{body_a}")
+    _retype_in_design(ctx, a, new_a)
     return f"{a} renamed {new_a} (body {body_a}); {b}'s body {old_body} renamed x_{body_a}"
 
 
@@ -1049,25 +1062,17 @@ def _stem(ctx) -> str:
 
 @op("port_name", "part")
 def port_name(ctx, doc):
-    fname, pdoc = _part_doc(ctx)
-    ports = mapping(pdoc).get("ports")
-    if not isinstance(ports, dict) or not ports:
-        raise Skip("no ports")
+    fname, data = _part_data(ctx)
+    ports = _ports(data)
     old = ctx.rng.choice(list(ports))
-    label, new = draw(ctx.rng, HOSTILE_NAMES)
-    if isinstance(new, (list, dict)) or new in ports:
-        raise Skip("unusable")
-    rename_key(ports, old, new)
+    label, _ = rename_to_hostile(ctx, ports, old, HOSTILE_NAMES)
     return f"{fname}: ports.{old} -> {label}"
 
 
 @op("many_ports", "part", weight=0.5)
 def many_ports(ctx, doc):
-    fname, pdoc = _part_doc(ctx)
-    data = mapping(pdoc)
-    ports = data.get("ports")
-    if not isinstance(ports, dict) or not ports:
-        raise Skip("no ports")
+    fname, data = _part_data(ctx)
+    ports = _ports(data)
     first = next(iter(ports.values()))
     n = ctx.rng.choice([9, 100, 5000])
     for k in range(n):
@@ -1077,9 +1082,8 @@ def many_ports(ctx, doc):
 
 @op("many_shapes", "part", weight=0.5)
 def many_shapes(ctx, doc):
-    fname, pdoc = _part_doc(ctx)
-    bodies = _bodies(mapping(pdoc))
-    b = ctx.rng.choice(list(bodies))
+    fname, data = _part_data(ctx)
+    bodies, b = _pick_body(ctx, data)
     try:
         shapes = bodies[b]["geometry"]["shapes"]
         first = shapes[0]
@@ -1308,22 +1312,24 @@ def long_line(ctx, doc):
 # ----------------------------------------------------------------- catalogue folder
 
 
-@op("fifo", "folder", "folder", weight=0.4)
-def fifo(ctx, doc):
-    ctx.special.append(("fifo", "x.yaml", ""))
-    return "x.yaml is a FIFO"
+# operators that add one fixed entry: (name, weight, (kind, file name, argument), what it did)
+FIXED_ENTRIES = [
+    ("fifo", 0.4, ("fifo", "x.yaml", ""), "x.yaml is a FIFO"),
+    ("symlink_dev_zero", 0.4, ("symlink", "y.yaml", "/dev/zero"), "y.yaml -> /dev/zero"),
+    ("dir_yaml", 0.7, ("dir", "z.yaml", ""), "z.yaml is a directory"),
+]
 
 
-@op("symlink_dev_zero", "folder", "folder", weight=0.4)
-def symlink_dev_zero(ctx, doc):
-    ctx.special.append(("symlink", "y.yaml", "/dev/zero"))
-    return "y.yaml -> /dev/zero"
+def _fixed_entry_op(name: str, weight: float, entry: tuple, said: str) -> None:
+    """Register operator ``name``, which adds ``entry`` to the catalogue folder."""
+    def add_entry(ctx, doc):
+        ctx.special.append(entry)
+        return said
+    op(name, "folder", "folder", weight)(add_entry)
 
 
-@op("dir_yaml", "folder", "folder", weight=0.7)
-def dir_yaml(ctx, doc):
-    ctx.special.append(("dir", "z.yaml", ""))
-    return "z.yaml is a directory"
+for _fixed in FIXED_ENTRIES:
+    _fixed_entry_op(*_fixed)
 
 
 @op("dangling_symlink", "folder", "folder", weight=0.5)

@@ -45,8 +45,8 @@ def main(argv=None) -> int:
     p.add_argument("--timeout", type=float, default=20.0, help="seconds per case (default 20)")
     p.add_argument("--mem-gib", type=float, default=3.0, help="address-space limit per worker")
     p.add_argument("--manifest", choices=("auto", "required", "optional"), default="auto",
-                   help="require modkit-manifest.json in a compile output (auto: when "
-                   "modkit/outputs.py exists)")
+                   help="require modkit-manifest.json in a compile output (auto: when the "
+                   "source tree has modkit's output folders, modkit/io/outputs.py)")
     p.add_argument("--source", default=str(harness.REPO),
                    help="the source tree to fuzz (its modkit, designs/, parts/); default this one")
     p.add_argument("--keep", metavar="DIR", help="save each violating mutant's files here")
@@ -74,7 +74,8 @@ def main(argv=None) -> int:
             for s in m.special:
                 print(f"# catalogue entry: {s[0]} {s[1]!r} {str(s[2])[:80]}")
         return 0
-    require = {"auto": (Path(source) / "modkit" / "outputs.py").exists(),
+    require = {"auto": any((Path(source) / "modkit" / p).exists()
+                           for p in ("io/outputs.py", "outputs.py")),
                "required": True, "optional": False}[args.manifest]
     cfg = harness.Config(seed=args.seed, timeout=args.timeout, mem_bytes=int(args.mem_gib * (1 << 30)),
                          require_manifest=require, source=source)
