@@ -23,8 +23,8 @@ from modkit.build.limbs import derive_limb_map
 from modkit.build.meshes import robot_meshes
 from modkit.export.mjcf import build_spec
 from modkit.export.overlap import find_overlaps
-from modkit.shipped import shipped_designs
 from modkit.export.urdf import build_urdf, urdf_xml
+from modkit.shipped import shipped_designs
 
 
 def median_ms(fn, repeat: int) -> float:

@@ -16,8 +16,8 @@ import numpy as np
 
 import modkit
 from modkit.runs.experiments import Case, run_cases
-from modkit.sim.learning import learn
 from modkit.shipped import shipped_designs
+from modkit.sim.learning import learn
 
 
 def main() -> None:

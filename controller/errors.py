@@ -10,9 +10,11 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from modkit.errors import ModkitError
 
-class ControllerError(ValueError):
-    """An input the controller cannot work with.
+
+class ControllerError(ModkitError, ValueError):
+    """An input the controller cannot work with (modkit's one error root, and a ValueError).
 
     Attributes:
         quantity: the argument or field at fault, e.g. ``"normal_forces"``.
@@ -56,10 +58,11 @@ class DivergentLearningRate(ControllerError):
         self.eta_limit = 1.0 / mdot_squared
         super().__init__(
             "eta",
-            f"eta * mdot**2 = {eta * mdot_squared:.3g} >= 1, so eq. (6) overshoots its fixed point every step "
-            "(and diverges once it reaches 2)",
+            f"eta * mdot**2 = {eta * mdot_squared:.3g} >= 1, so eq. (6) overshoots its fixed point "
+            "every step (and diverges once it reaches 2)",
             value=eta,
-            expected=f"eta < {self.eta_limit:.4g} for a motor speed of {np.sqrt(mdot_squared):.4g} per second",
+            expected=f"eta < {self.eta_limit:.4g} for a motor speed of "
+                     f"{np.sqrt(mdot_squared):.4g} per second",
         )
 
 

@@ -197,7 +197,8 @@ def speed_along(positions: np.ndarray, times: np.ndarray, forward: Sequence[floa
                               value=p.shape, expected=f"T = {len(t)}")
     u = checked_array("forward", forward, (p.shape[1],))
     if np.linalg.norm(u) == 0.0 or t[-1] <= t[0]:
-        raise ControllerError("forward, times", "need a non-zero forward vector and a record of positive length")
+        raise ControllerError("forward, times",
+                              "need a non-zero forward vector and a record of positive length")
     u = u / np.linalg.norm(u)
     if heading is None:
         return float((p[-1] - p[0]) @ u / (t[-1] - t[0]))

@@ -41,9 +41,11 @@ class HebbianLearner:
         record_history: keep a copy of W after every update (for a convergence plot, Fig. 2b).
     """
 
-    def __init__(self, config: HebbianConfig, n_sensors: int, n_motors: int, *, record_history: bool = False) -> None:
+    def __init__(self, config: HebbianConfig, n_sensors: int, n_motors: int, *,
+                 record_history: bool = False) -> None:
         if n_sensors < 1 or n_motors < 1:
-            raise ControllerError("n_sensors, n_motors", "both must be at least 1", value=(n_sensors, n_motors))
+            raise ControllerError("n_sensors, n_motors", "both must be at least 1",
+                                  value=(n_sensors, n_motors))
         self.config = config
         self._w = np.zeros((n_sensors, n_motors))
         self._history: list[np.ndarray] | None = [] if record_history else None
@@ -89,7 +91,8 @@ class HebbianLearner:
         """
         n_sensors, n_motors = self._w.shape
         if not 0 <= motor < n_motors:
-            raise ControllerError("motor", "is not a column of W", value=motor, expected=f"0 .. {n_motors - 1}")
+            raise ControllerError("motor", "is not a column of W", value=motor,
+                                  expected=f"0 .. {n_motors - 1}")
         m = checked_array("mdot", mdot, (None,))
         s = checked_array("sdot", sdot, (len(m), n_sensors))
         eta = self.config.eta
@@ -123,7 +126,8 @@ def eta_for_convergence(mdot_sq_per_sample: float, samples_per_twitch: int, cycl
     gives eta = 0.30 s**2/rad**2.
     """
     if not (math.isfinite(mdot_sq_per_sample) and mdot_sq_per_sample > 0.0):
-        raise ControllerError("mdot_sq_per_sample", "must be positive: a motor that does not move learns nothing",
+        raise ControllerError("mdot_sq_per_sample",
+                              "must be positive: a motor that does not move learns nothing",
                               value=mdot_sq_per_sample)
     if samples_per_twitch < 1 or cycles < 1:
         raise ControllerError("samples_per_twitch, cycles", "both must be at least 1",
@@ -216,14 +220,17 @@ def learn_twitch_jacobian(records: Sequence[TwitchRecord], config: HebbianConfig
     n_motors, n_sensors = records[0].mdot.shape[1], records[0].sdot.shape[1]
     for k, record in enumerate(records):
         if record.mdot.shape[1] != n_motors or record.sdot.shape[1] != n_sensors:
-            raise ControllerError(f"records[{k}]", "has a different number of motors or sensors than records[0]",
+            raise ControllerError(f"records[{k}]",
+                                  "has a different number of motors or sensors than records[0]",
                                   value=(record.mdot.shape[1], record.sdot.shape[1]),
                                   expected=f"(n_motors, n_sensors) = {(n_motors, n_sensors)}")
-    missing = sorted({(j, d) for j in range(n_motors) for d in (-1, 1)} - {(r.motor, r.direction) for r in records})
+    missing = sorted({(j, d) for j in range(n_motors) for d in (-1, 1)}
+                     - {(r.motor, r.direction) for r in records})
     if missing:
         raise ControllerError("records", "some motors were not twitched in both directions",
                               value=missing, expected="at least one record per (motor, direction)")
-    learners = {d: HebbianLearner(config, n_sensors, n_motors, record_history=record_history) for d in (-1, 1)}
+    learners = {d: HebbianLearner(config, n_sensors, n_motors, record_history=record_history)
+                for d in (-1, 1)}
     for record in records:
         learners[record.direction].update_one_motor(record.motor, record.mdot[:, record.motor], record.sdot)
     return TwitchJacobian(learners[-1].weights, learners[1].weights,

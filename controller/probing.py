@@ -27,8 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .frame import SensorFrame
-from .hebbian import (HebbianConfig, TwitchJacobian, TwitchRecord, eta_for_convergence,
-                                learn_twitch_jacobian)
+from .hebbian import HebbianConfig, TwitchJacobian, TwitchRecord, eta_for_convergence, learn_twitch_jacobian
 from .twitch import TwitchProtocol, twitch_rates
 
 PRE_SAMPLES = 5  # still samples recorded before each ramp: the moving average's length

@@ -42,7 +42,8 @@ def limb_assignment(jacobian: np.ndarray, load_cell_rows: Sequence[Sequence[int]
     w = checked_array("jacobian", jacobian, (None, None))
     rows = np.asarray(load_cell_rows, dtype=int)
     if rows.ndim != 2 or rows.shape[1] != 3 or len(rows) == 0:
-        raise ControllerError("load_cell_rows", "needs one (x, y, z) row triple per load cell", value=rows.shape)
+        raise ControllerError("load_cell_rows", "needs one (x, y, z) row triple per load cell",
+                              value=rows.shape)
     if rows.min() < 0 or rows.max() >= len(w):
         raise ControllerError("load_cell_rows", "row index outside the Jacobian", value=rows.tolist(),
                               expected=f"indices 0 .. {len(w) - 1}")
@@ -74,7 +75,8 @@ def tegotae_coefficients(jacobian: np.ndarray, lc_z_rows: Sequence[int],
     w = checked_array("jacobian", jacobian, (None, None))
     z_rows, lift = np.asarray(lc_z_rows, dtype=int), np.asarray(lift_motor_per_limb, dtype=int)
     if z_rows.ndim != 1 or z_rows.shape != lift.shape or len(z_rows) == 0:
-        raise ControllerError("lc_z_rows, lift_motor_per_limb", "need one entry per limb, the same number each",
+        raise ControllerError("lc_z_rows, lift_motor_per_limb",
+                              "need one entry per limb, the same number each",
                               value=(len(z_rows), len(lift)))
     for name, index, bound in (("lc_z_rows", z_rows, w.shape[0]), ("lift_motor_per_limb", lift, w.shape[1])):
         if index.min() < 0 or index.max() >= bound:
@@ -83,7 +85,8 @@ def tegotae_coefficients(jacobian: np.ndarray, lc_z_rows: Sequence[int],
     effect = w[np.ix_(z_rows, lift)]  # effect[j, i] = w[LCz(j), m_lift(i)]
     own = np.diag(effect)
     if np.any(own == 0.0):
-        raise ControllerError("jacobian", "a lift motor does not change its own limb's load, so eq. (8) has no sign",
+        raise ControllerError("jacobian",
+                              "a lift motor does not change its own limb's load, so eq. (8) has no sign",
                               value=np.flatnonzero(own == 0.0).tolist(), expected="w[LCz(i), m_lift(i)] != 0")
     raw = -np.sign(own)[:, None] * effect.T
     return TegotaeCoefficients(raw, raw / np.abs(raw).max())
@@ -207,7 +210,8 @@ class FixedGait:
     def __init__(self, phase_offsets: Sequence[float], omega: float = math.pi, dt: float = 0.02) -> None:
         self._offsets = wrap_phase(checked_array("phase_offsets", phase_offsets, (None,)))
         if not (math.isfinite(omega) and dt > 0.0):
-            raise ControllerError("omega, dt", "need a finite drive and a positive control period", value=(omega, dt))
+            raise ControllerError("omega, dt", "need a finite drive and a positive control period",
+                                  value=(omega, dt))
         self.omega, self.dt = omega, dt
         self._steps = 0
 
@@ -281,10 +285,12 @@ class LimbDrive:
 
     def __post_init__(self) -> None:
         if self.lift_motor == self.swing_motor or min(self.lift_motor, self.swing_motor) < 0:
-            raise ControllerError("LimbDrive", "lift and swing need two different, non-negative motor indices",
+            raise ControllerError("LimbDrive",
+                                  "lift and swing need two different, non-negative motor indices",
                                   value=(self.lift_motor, self.swing_motor))
         if self.lift_sign not in (-1, 1) or self.swing_sign not in (-1, 1):
-            raise ControllerError("LimbDrive", "signs must be +1 or -1", value=(self.lift_sign, self.swing_sign))
+            raise ControllerError("LimbDrive", "signs must be +1 or -1",
+                                  value=(self.lift_sign, self.swing_sign))
 
 
 @dataclass(frozen=True)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 import pytest
@@ -14,7 +14,7 @@ REPO = Path(__file__).resolve().parent.parent
 DESIGNS = sorted(shipped_designs())
 
 
-@lru_cache(maxsize=None)
+@cache
 def compiled(name: str) -> modkit.CompiledRobot:
     return modkit.compile_design(shipped_designs()[name])
 

@@ -8,8 +8,8 @@ import pytest
 from modkit import geometry as geo
 from modkit.build.assembly import assemble
 from modkit.catalogue.parts import PartKind, load_catalogue
-from modkit.design.graph import DesignBuilder
 from modkit.catalogue.shapes import Shape, ShapeKind, mass_properties
+from modkit.design.graph import DesignBuilder
 
 
 def sourced_fields(part):

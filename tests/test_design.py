@@ -3,13 +3,12 @@
 from __future__ import annotations
 
 import networkx as nx
+from conftest import DESIGNS, REPO
 
 import modkit
-from modkit.design.graph import AssemblyConnection, DesignBuilder, PartInstance, SubAssembly
 from modkit.design.dsl import design_to_yaml, load_design, parse_design
+from modkit.design.graph import AssemblyConnection, DesignBuilder, PartInstance, SubAssembly
 from modkit.shipped import shipped_designs
-
-from conftest import DESIGNS, REPO
 
 
 def test_every_shipped_design_survives_a_yaml_round_trip():

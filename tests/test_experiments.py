@@ -7,15 +7,14 @@ import math
 
 import numpy as np
 import pytest
+from conftest import compiled
 
 from modkit import controller
-from modkit.sim import events as ev
 from modkit.cli import main
-from modkit.sim.events import EventSchedule, UnknownLimb
 from modkit.runs.experiments import Case, run_case, run_cases
+from modkit.sim import events as ev
+from modkit.sim.events import EventSchedule, UnknownLimb
 from modkit.sim.runtime import Simulation
-
-from conftest import compiled
 
 SIMPLE = tuple(map(tuple, controller.simple_tegotae(4)))
 

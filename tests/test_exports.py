@@ -12,7 +12,6 @@ import mujoco
 import numpy as np
 import pytest
 import yourdfpy
-
 from conftest import compiled
 
 

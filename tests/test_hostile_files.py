@@ -17,10 +17,9 @@ from pathlib import Path
 import pytest
 import yaml
 
-from modkit.io import yamlsource
 from modkit.errors import ModkitError, Problem, SourceLocation
-from modkit.io.userfiles import (MAX_JSON_BYTES, MAX_YAML_BYTES, UserFileError, read_json,
-                              read_text)
+from modkit.io import yamlsource
+from modkit.io.userfiles import MAX_JSON_BYTES, MAX_YAML_BYTES, UserFileError, read_json, read_text
 from modkit.io.yamlsource import MAX_DEPTH, MAX_VALUES, YamlSyntaxError, load_yaml
 
 REPO = Path(__file__).resolve().parent.parent

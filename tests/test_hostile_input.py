@@ -11,9 +11,9 @@ import time
 from pathlib import Path
 
 import pytest
+from test_malformed import LEG, with_second_leg
 
 from modkit.cli import main
-from test_malformed import LEG, with_second_leg
 
 REPO = Path(__file__).resolve().parent.parent
 
@@ -117,7 +117,7 @@ def _nested(depth: int) -> str:
              "  a0: {parts: {hip: ax12a}, ports: {mount: hip.bottom}}"]
     lines += [f"  a{i}: {{parts: {{inner: a{i - 1}}}, ports: {{mount: inner.mount}}}}"
               for i in range(1, depth)]
-    lines += ["parts: {body: spine, leg: a%d}" % (depth - 1),
+    lines += [f"parts: {{body: spine, leg: a{depth - 1}}}",
               "connections:", "  - {from: body.left_mid, to: leg.mount}"]
     return "\n".join(lines) + "\n"
 

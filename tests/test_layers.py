@@ -50,3 +50,11 @@ def test_the_public_names_resolve_lazily():
 
     for name in modkit.__all__:
         assert getattr(modkit, name) is not None
+
+
+def test_ruff_finds_nothing():
+    """The linter configured in pyproject.toml ([tool.ruff]) passes over the whole tree."""
+    ruff = Path(sys.executable).with_name("ruff")
+    found = subprocess.run([str(ruff), "check", "--no-cache", "modkit", "controller", "tests",
+                            "benchmarks"], capture_output=True, text=True, cwd=REPO)
+    assert found.returncode == 0, found.stdout + found.stderr

@@ -7,14 +7,13 @@ import math
 
 import numpy as np
 import pytest
+from conftest import compiled
 
+from modkit.cli import main
 from modkit.controller.frame import SensorFrame
 from modkit.controller.probing import STILL_FRAMES, TwitchRoutine
 from modkit.controller.twitch import TwitchProtocol
-from modkit.cli import main
 from modkit.sim.learning import learn
-
-from conftest import compiled
 
 SHORT = TwitchProtocol(cycles=1)
 
@@ -86,7 +85,6 @@ def test_limb_table_gives_the_own_cell_against_the_best_other():
     from types import SimpleNamespace
 
     from modkit.cli.commands import _limb_table
-
     from modkit.sim.learning import LearningResult
 
     result = SimpleNamespace(limbs=("R1", "L1"), motors=("a", "b"), structural_limb=("R1", "L1"),

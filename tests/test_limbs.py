@@ -5,11 +5,10 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 import pytest
+from conftest import compiled
 
 import modkit
 from modkit.design.graph import DesignBuilder, Role
-
-from conftest import compiled
 
 
 def test_quadruped_map_matches_the_paper():

@@ -14,9 +14,9 @@ from pathlib import Path
 
 import pytest
 
-from modkit.io import outputs
 from modkit.cli import main
-from modkit.io.outputs import MANIFEST, OutputFolder, OutputRefused, Status
+from modkit.io import outputs
+from modkit.io.outputs import MANIFEST, OutputFolder, OutputRefused
 
 REPO = Path(__file__).resolve().parent.parent
 QUICK_WALK = ["--coefficients", "simple", "--duration", "2", "--no-video", "-q"]
@@ -210,8 +210,7 @@ def test_a_walk_stopped_by_a_signal_says_so_and_leaves_no_temporary_files(tmp_pa
 def test_a_walk_whose_robot_falls_exits_1_and_reports_the_fall_not_a_gait(tmp_path, monkeypatch, capsys):
     import functools
 
-    from modkit.sim import runtime
-    from modkit.sim import walking
+    from modkit.sim import runtime, walking
 
     # any tilt counts as a fall
     monkeypatch.setattr(walking, "RuntimeSettings", functools.partial(runtime.RuntimeSettings,

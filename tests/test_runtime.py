@@ -9,10 +9,9 @@ import sys
 import mujoco
 import numpy as np
 import pytest
+from conftest import REPO, compiled
 
 from modkit.sim.runtime import RuntimeSettings, Simulation, SimulationError
-
-from conftest import REPO, compiled
 
 
 def test_controller_never_imports_mujoco():
@@ -109,7 +108,8 @@ def test_load_cells_read_the_mean_force_of_the_control_period(control_dt):
         for _ in range(by_hand.substeps):
             mujoco.mj_step(by_hand.model, by_hand.data)
             total += by_hand.data.sensordata[rows]
-        np.testing.assert_allclose(frame.load_forces, by_hand._tare - (total / by_hand.substeps).reshape(-1, 3),
+        np.testing.assert_allclose(frame.load_forces,
+                                   by_hand._tare - (total / by_hand.substeps).reshape(-1, 3),
                                    atol=1e-12)
 
 

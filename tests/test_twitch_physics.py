@@ -6,11 +6,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from conftest import compiled
 
 from modkit.controller.twitch import TwitchProtocol
 from modkit.sim.learning import learn
-
-from conftest import compiled
 
 TWO_CYCLES = TwitchProtocol(cycles=2)
 
@@ -48,7 +47,8 @@ def test_hexapod_motors_are_assigned_to_their_own_limbs_and_its_k_is_local():
     cells = [row for l in range(6) for row in (3 * l, 3 * l + 1, 3 * l + 2)]
     for name in r.lift_motors:
         j = r.motors.index(name)
-        small, large = sorted([np.linalg.norm(r.w_negative[cells, j]), np.linalg.norm(r.w_positive[cells, j])])
+        small, large = sorted([np.linalg.norm(r.w_negative[cells, j]),
+                               np.linalg.norm(r.w_positive[cells, j])])
         assert small < 0.5 * large, name
     # the paper's Fig. 6: strong coupling between the diagonal exterior limbs
     order = list(r.limbs)

@@ -7,14 +7,13 @@ import math
 
 import numpy as np
 import pytest
+from conftest import compiled
 
 from modkit import controller
 from modkit.cli import main
-from modkit.sim.learning import learn
 from modkit.runs.pipeline import RunError, coefficients, initial_phases
+from modkit.sim.learning import learn
 from modkit.sim.walking import WalkRecord, WalkSettings, motor_map, summarize, walk
-
-from conftest import compiled
 
 
 def test_motor_map_turns_limb_angles_into_servo_angles():

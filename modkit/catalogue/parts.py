@@ -15,12 +15,12 @@ from pathlib import Path
 
 import numpy as np
 
+from modkit.catalogue.shapes import MassProperties, Shape, ShapeKind, mass_properties
 from modkit.errors import CatalogueError, Problem, SourceLocation, raise_if_errors
 from modkit.io.schema import Range, Reader, choices_text, did_you_mean, name_error, quote
-from modkit.shipped import data_dir
-from modkit.catalogue.shapes import MassProperties, Shape, ShapeKind, mass_properties
 from modkit.io.userfiles import MAX_YAML_BYTES, UserFileError, read_text
 from modkit.io.yamlsource import YamlSyntaxError, load_yaml
+from modkit.shipped import data_dir
 
 
 class PartKind(str, Enum):

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from enum import Enum
-from functools import lru_cache
+from functools import cache
 
 import numpy as np
 import trimesh
@@ -98,7 +98,7 @@ def union_mesh(shapes: tuple[Shape, ...]) -> trimesh.Trimesh:
     return trimesh.util.concatenate([s.mesh() for s in shapes])
 
 
-@lru_cache(maxsize=None)
+@cache
 def mass_properties(shapes: tuple[Shape, ...], mass: float) -> MassProperties:
     """Mass properties of the union of ``shapes`` at total ``mass`` (uniform density)."""
     mesh = union_mesh(shapes)

@@ -18,11 +18,11 @@ import traceback
 from pathlib import Path
 
 from modkit._version import __version__
-from modkit.io import options as opt
 from modkit.errors import ModkitError, ProblemsFound, deduplicated, summarised
+from modkit.io import options as opt
 from modkit.io.options import number
-from modkit.io.schema import quote
 from modkit.io.outputs import OutputFolder, Status
+from modkit.io.schema import quote
 from modkit.shipped import resolve_design, shipped_designs
 
 
@@ -166,7 +166,8 @@ def cmd_show(args, out: Console) -> int:
              f"(weight {m.weight:.2f} N), forward {m.forward}, labels by {m.labelling}")
     out.info(table(limb_rows(m), ["limb", "ccw", "servo", "role", "sign", "override",
                                   "foot mm/rad (up, fwd, lat)", "load cell", "sensor adr"]))
-    imu = [f"{k} @ {v[0]}" for k, v in m.addresses.sensors.items() if k.startswith(m.imu_site.split(".")[0] + ".")]
+    imu = [f"{k} @ {v[0]}" for k, v in m.addresses.sensors.items()
+           if k.startswith(m.imu_site.split(".")[0] + ".")]
     out.info("IMU: " + ", ".join(imu))
     return 0
 
@@ -232,9 +233,9 @@ def _walk_and_report(args, out: Console, compiled, coefficients, phases, learnin
                      folder: OutputFolder) -> int:
     """Walk, then write the figures, the video, ``summary.json`` and last ``report.md``;
     exit 1 (the summary and report say what happened, and when) if the walk failed."""
+    from modkit.report.walk_figures import walk_figures
     from modkit.runs import pipeline
     from modkit.sim.walking import WalkSettings, summarize, walk, walk_failure
-    from modkit.report.walk_figures import walk_figures
 
     settings = WalkSettings(duration=args.duration, seed=args.seed)
     if args.fixed:

@@ -75,7 +75,8 @@ def build_cases(args, compiled, tegotae: tuple) -> list:
             raise RunError(f"--at {args.at:g}" + (f" --for {length:g}" if kind in DEFAULT_LENGTH else "")
                            + f": the event must end within the {args.duration:g} s walk (--duration)")
     if kind == "init":
-        cases = [Case(f"given {p}", initial_phases=tuple(initial_phases(p, labels, args.seed, "--phases")), **base)
+        cases = [Case(f"given {p}", initial_phases=tuple(initial_phases(p, labels, args.seed, "--phases")),
+                      **base)
                  for p in args.phases]
         cases += [Case(f"random {i}", initial_phases=tuple(initial_phases("random", labels, args.seed + i)),
                        **{**base, "seed": args.seed + i}) for i in range(args.runs)]

@@ -33,8 +33,18 @@ from pathlib import Path
 
 import yaml
 
-from modkit.design.graph import (AXES, MAX_ASSEMBLY_DEPTH, MAX_PARTS, AssemblyConnection, Design,
-                     DesignBuilder, PartInstance, Role, ServoOverride, SubAssembly)
+from modkit.design.graph import (
+    AXES,
+    MAX_ASSEMBLY_DEPTH,
+    MAX_PARTS,
+    AssemblyConnection,
+    Design,
+    DesignBuilder,
+    PartInstance,
+    Role,
+    ServoOverride,
+    SubAssembly,
+)
 from modkit.errors import DesignError, Problem, raise_if_errors
 from modkit.io.schema import NAME_RULE, Reader, choices_text, name_error, quote
 from modkit.io.userfiles import MAX_YAML_BYTES, UserFileError, read_text

@@ -16,16 +16,16 @@ import mujoco
 
 from modkit._version import __version__
 from modkit.build.assembly import Robot, assemble
-from modkit.catalogue.parts import Catalogue, load_catalogue
-from modkit.design.graph import Design
-from modkit.design.dsl import load_design
-from modkit.errors import DesignError, Problem, SourceLocation, deduplicated, raise_if_errors
 from modkit.build.limbs import Addresses, LimbMap, derive_limb_map, with_addresses
 from modkit.build.meshes import robot_meshes
+from modkit.catalogue.parts import Catalogue, load_catalogue
+from modkit.design.dsl import load_design
+from modkit.design.graph import Design
+from modkit.errors import DesignError, Problem, SourceLocation, deduplicated, raise_if_errors
 from modkit.export.mjcf import build_spec
-from modkit.io.outputs import OutputFolder
 from modkit.export.overlap import find_overlaps
 from modkit.export.urdf import build_urdf, urdf_xml
+from modkit.io.outputs import OutputFolder
 
 MESH_DIR = "meshes"
 

@@ -23,14 +23,13 @@ servo a ``jointpos`` sensor.
 
 from __future__ import annotations
 
-import numpy as np
-
 import mujoco
+import numpy as np
 
 from modkit import geometry as geo
 from modkit.build.assembly import PlacedBody, Robot
-from modkit.catalogue.parts import PartKind
 from modkit.build.inertia import link_inertial
+from modkit.catalogue.parts import PartKind
 from modkit.catalogue.shapes import ShapeKind
 
 TIMESTEP = 0.002  # s: 10 physics steps per 20 ms control tick (50 Hz)

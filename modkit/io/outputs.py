@@ -30,11 +30,11 @@ import json
 import os
 import re
 import tempfile
+from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
 from enum import Enum
 from pathlib import Path
-from typing import Iterator
 
 from modkit._version import __version__
 from modkit.errors import ModkitError
@@ -210,7 +210,7 @@ class _Inspection:
         return cls(False, entries, tuple(temps), tuple(foreign))
 
 
-_PENDING: dict[Path, tuple["OutputFolder", str]] = {}  # path_for targets not yet written
+_PENDING: dict[Path, tuple[OutputFolder, str]] = {}  # path_for targets not yet written
 
 
 class OutputFolder:
@@ -409,9 +409,9 @@ def _remove(folder: Path, entries) -> None:
     for e in entries:
         if _no_link_on_the_way(folder, e.path):
             (folder / e.path).unlink(missing_ok=True)
-    dirs = {(folder / e.path).parent for e in entries}
-    for d in sorted({a for d in dirs for a in [d, *d.parents] if a != folder and folder in a.parents},
-                    key=lambda p: -len(p.parts)):
+    held = {(folder / e.path).parent for e in entries}
+    inside = {a for d in held for a in [d, *d.parents] if a != folder and folder in a.parents}
+    for d in sorted(inside, key=lambda p: -len(p.parts)):
         if not d.is_symlink():
             _rmdir_if_empty(d)
 

@@ -14,7 +14,6 @@ import numpy as np
 
 from modkit.controller.filters import moving_average
 from modkit.controller.probing import STILL_FRAMES
-
 from modkit.io.outputs import OutputFolder, atomic_path
 
 

@@ -8,7 +8,6 @@ import numpy as np
 
 from modkit import controller
 from modkit.controller.phase import wrap_difference
-
 from modkit.report.figures import _plt, _save
 from modkit.sim.events import first_event_time
 from modkit.sim.walking import stance_threshold

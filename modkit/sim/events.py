@@ -14,7 +14,6 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from modkit.controller.frame import SensorFrame
-
 from modkit.errors import ModkitError
 
 

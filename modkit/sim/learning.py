@@ -19,13 +19,12 @@ import mujoco
 import numpy as np
 
 from modkit import controller
+from modkit._version import __version__
 from modkit.controller import tegotae
 from modkit.controller.probing import TwitchLearning, TwitchRoutine
 from modkit.controller.twitch import SensorLayout, TwitchProtocol
-
-from modkit._version import __version__
-from modkit.export.compiler import CompiledRobot
 from modkit.design.graph import Role
+from modkit.export.compiler import CompiledRobot
 from modkit.progress import Progress
 from modkit.sim.runtime import RuntimeSettings, Simulation
 

@@ -37,9 +37,8 @@ import mujoco
 import numpy as np
 
 from modkit.controller.frame import SensorFrame
-
-from modkit.export.compiler import CompiledRobot
 from modkit.errors import ModkitError
+from modkit.export.compiler import CompiledRobot
 from modkit.export.mjcf import servo_actuator, shape_geom_name
 
 G = 9.81

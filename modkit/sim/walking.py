@@ -19,10 +19,9 @@ from modkit import controller
 from modkit.controller import tegotae
 from modkit.controller.tegotae import FixedGait, LimbDrive, MotorMap, TegotaeConfig
 from modkit.controller.walker import TegotaeWalker
-
 from modkit.export.compiler import CompiledRobot
-from modkit.sim.events import EventSchedule
 from modkit.progress import Progress
+from modkit.sim.events import EventSchedule
 from modkit.sim.runtime import RuntimeSettings, Simulation, SimulationError
 
 

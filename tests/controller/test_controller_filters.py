@@ -26,7 +26,8 @@ def test_filters_are_causal():
     x = RNG.normal(size=(50, 2))
     changed = x.copy()
     changed[30:] += 100.0
-    for f in (lambda s: moving_average(s, 5), lambda s: derivative(s, 0.02), lambda s: cumulative_integral(s, 0.02)):
+    for f in (lambda s: moving_average(s, 5), lambda s: derivative(s, 0.02),
+              lambda s: cumulative_integral(s, 0.02)):
         np.testing.assert_array_equal(f(x)[:30], f(changed)[:30])
         assert not np.allclose(f(x)[30:], f(changed)[30:])
 

@@ -19,8 +19,10 @@ from modkit.controller import (
 N_SENSORS, N_MOTORS = 18, 8
 
 
-def synthetic_twitches(jacobian, rng, noise=0.01, protocol=TwitchProtocol()):
+def synthetic_twitches(jacobian, rng, noise=0.01, protocol=None):
     """Paper protocol: ramp one motor at a time, filter, differentiate; sdot = J mdot + noise."""
+    if protocol is None:
+        protocol = TwitchProtocol()
     records = []
     lead_in = 5  # still samples before the ramp, so the causal filter starts from rest
     for motor, direction in protocol.schedule(N_MOTORS):

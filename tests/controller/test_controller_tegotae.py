@@ -57,7 +57,8 @@ def test_limb_assignment_on_the_paper_quadruped():
     jacobian = 0.5 * (FIG3_LOAD_ROWS[:, 0::2] + FIG3_LOAD_ROWS[:, 1::2])
     result = limb_assignment(jacobian, SensorLayout(4).load_cell_rows)
     assert result.impact[0, 0] == pytest.approx(math.sqrt(16**2 + 19.5**2 + 35**2))  # the paper's example: 43
-    assert result.load_cell_of_motor == tuple(int(c) for c in np.argmax(FIG4A, axis=0)) == (2, 2, 1, 1, 0, 0, 3, 3)
+    assert (result.load_cell_of_motor == tuple(int(c) for c in np.argmax(FIG4A, axis=0))
+            == (2, 2, 1, 1, 0, 0, 3, 3))
     consistent = [0, 2, 4, 5, 7]
     np.testing.assert_allclose(result.impact[:, consistent], FIG4A[:, consistent], atol=1.5)
 
@@ -180,7 +181,8 @@ def test_limb_targets_switch_to_stance_amplitude():
 
 def test_motor_targets_apply_signs_and_hold_idle_servos():
     config = TegotaeConfig(K=np.eye(2), sigma=0.0)
-    motor_map = MotorMap.from_labels({"R1": LimbDrive(0, 1), "L1": LimbDrive(3, 2, lift_sign=-1, swing_sign=-1)},
+    motor_map = MotorMap.from_labels({"R1": LimbDrive(0, 1),
+                                      "L1": LimbDrive(3, 2, lift_sign=-1, swing_sign=-1)},
                                      n_motors=5)
     targets = motor_targets([math.pi / 2, math.pi / 2], config, motor_map)
     np.testing.assert_allclose(targets, [math.radians(20), 0.0, 0.0, -math.radians(20), 0.0], atol=1e-12)

@@ -43,11 +43,13 @@ def test_twitch_rates_follow_the_paper_processing():
     mdot, sdot = twitch_rates(positions, forces, accelerometer, gyroscope, dt)
     assert sdot.shape == (n_samples, SensorLayout(n_cells).n_sensors)
     np.testing.assert_allclose(mdot[12:30, 1], math.radians(10) / 0.5)  # the ramp speed, past the filter
-    np.testing.assert_allclose(sdot[:, :6], mdot @ stiffness.T, atol=1e-9)  # filtering commutes with a linear map
+    # filtering commutes with a linear map
+    np.testing.assert_allclose(sdot[:, :6], mdot @ stiffness.T, atol=1e-9)
     speed_x = sdot[:, SensorLayout(n_cells).speed_rows[0]]
     np.testing.assert_allclose(np.diff(speed_x[20:]) / dt, 0.5)  # gravity removed, acceleration integrated
     assert np.all(speed_x[:10] == 0.0)
-    np.testing.assert_allclose(sdot[:, SensorLayout(n_cells).speed_rows[2]], 0.0, atol=1e-12)  # gravity removed
+    # gravity removed
+    np.testing.assert_allclose(sdot[:, SensorLayout(n_cells).speed_rows[2]], 0.0, atol=1e-12)
     np.testing.assert_allclose(sdot[:, 9:], np.tile([0.1, -0.2, 0.3], (n_samples, 1)))
     with pytest.raises(ControllerError, match="shape"):
         twitch_rates(positions, forces[:, :, :2], accelerometer, gyroscope, dt)

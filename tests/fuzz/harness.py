@@ -865,7 +865,8 @@ def format_counts(result: Result) -> str:
     counts = result.counts
     n = len(result.records)
     lines = [f"{n} cases in {result.wall:.1f} s (seed {result.cfg.seed}, timeout "
-             f"{result.cfg.timeout:g} s, manifest {'required' if result.cfg.require_manifest else 'optional'})"]
+             f"{result.cfg.timeout:g} s, manifest "
+             f"{'required' if result.cfg.require_manifest else 'optional'})"]
     for cls in CLASSES:
         if counts.get(cls) or cls in OK_CLASSES:
             mark = "  " if cls in OK_CLASSES else "!!"

@@ -20,10 +20,11 @@ from __future__ import annotations
 
 import copy
 import random
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from functools import lru_cache
+from functools import cache, lru_cache
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import yaml
 
@@ -75,7 +76,7 @@ class Inputs:
     part_info: dict  # part type name -> {"file", "kind", "ports", "bodies"}
 
 
-@lru_cache(maxsize=None)
+@cache
 def inputs(source: str = str(REPO)) -> Inputs:
     root = Path(source)
     designs = {p.stem: p.read_text() for p in sorted((root / "designs").glob("*.yaml"))}
@@ -231,7 +232,8 @@ HOSTILE_KEY_NAMES = HOSTILE_NAMES[:29]
 HOSTILE_TURNS: list[tuple[str, Callable[[], Any]]] = [
     ("-90", lambda: -90), ("45", lambda: 45), ("360", lambda: 360), ("450", lambda: 450),
     ("720", lambda: 720), ("90.0", lambda: 90.0), ("'90'", lambda: "90"), ("1e308", lambda: 1e308),
-    ("10**400", lambda: 10 ** 400), ("-10**400", lambda: -(10 ** 400)), ("90*10**300", lambda: 90 * 10 ** 300),
+    ("10**400", lambda: 10 ** 400), ("-10**400", lambda: -(10 ** 400)),
+    ("90*10**300", lambda: 90 * 10 ** 300),
     ("nan", lambda: NAN), ("inf", lambda: INF), ("True", lambda: True), ("None", lambda: None),
     ("-0.0", lambda: -0.0), ("2**63", lambda: 2 ** 63), ("90.5", lambda: 90.5),
     ("'ninety'", lambda: "ninety"), ("[90]", lambda: [90]), ("{deg: 90}", lambda: {"deg": 90}),
@@ -985,7 +987,8 @@ def shape_size(ctx, doc):
         raise Skip("no shapes")
     p = ctx.rng.choice(cands)
     if p[-1] == "box":
-        label, value = draw(ctx.rng, [("[1e308]*3", lambda: [1e308] * 3), ("[1e-320]*3", lambda: [1e-320] * 3),
+        label, value = draw(ctx.rng, [("[1e308]*3", lambda: [1e308] * 3),
+                                      ("[1e-320]*3", lambda: [1e-320] * 3),
                                       ("[1e6]*3", lambda: [1e6] * 3), ("[-1, 1, 1]", lambda: [-1, 1, 1]),
                                       ("[10**400, 1, 1]", lambda: [10 ** 400, 1, 1]),
                                       ("[0.001, 1e9, 0.001]", lambda: [0.001, 1e9, 0.001])])
