@@ -54,7 +54,7 @@ def main() -> None:
         design = modkit.load_design(path)
         robot = assemble(design, catalogue)
         meshes = robot_meshes(robot)
-        spec = build_spec(robot, meshes)
+        spec, _ = build_spec(robot, meshes)
         stages = [
             median_ms(lambda: modkit.load_design(path), args.repeat),
             median_ms(lambda: assemble(design, catalogue), args.repeat),

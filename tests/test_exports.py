@@ -117,3 +117,26 @@ def test_maps_json_loads_back_into_the_same_limb_map(outputs):
     assert doc["generator"]["mujoco"] == mujoco.__version__
     again = LimbMap.from_dict(doc)
     assert again == c.limb_map
+
+
+def test_the_compiled_index_points_at_what_the_writer_made(design_name):
+    """The ids the compiler returns (the runtime reads only these) name the right elements."""
+    c = compiled(design_name)
+    m, index = c.model, c.index
+    servos = [j.name for j in c.robot.revolute_joints]
+    assert sorted(index.actuators) == sorted(servos) == sorted(index.joints)
+    for s in servos:
+        assert m.actuator_trnid[index.actuators[s], 0] == index.joints[s]
+        assert m.jnt_qposadr[index.joints[s]] == index.qpos[s]
+    assert sorted(index.forces) == sorted(c.robot.load_cells)
+    for cell, sensor in index.forces.items():
+        assert m.sensor_type[sensor] == mujoco.mjtSensor.mjSENS_FORCE
+        site_body = m.site_bodyid[m.sensor_objid[sensor]]
+        assert mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, site_body) == f"{cell}.sensor"
+    assert sorted(index.feet) == sorted(c.robot.feet)
+    for foot, geom in index.feet.items():
+        body = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, m.geom_bodyid[geom])
+        assert body == c.robot.bodies_of(foot)[0].link and m.geom_contype[geom] != 0
+    assert m.body_parentid[index.root_body] == 0 and m.geom_bodyid[index.floor] == 0
+    gyro = [i for i in range(m.nsensor) if m.sensor_type[i] == mujoco.mjtSensor.mjSENS_GYRO]
+    assert [m.sensor_adr[i] for i in gyro] == [index.imu["gyro"]]

@@ -22,7 +22,7 @@ from modkit.catalogue.parts import Catalogue, load_catalogue
 from modkit.design.dsl import load_design
 from modkit.design.graph import Design
 from modkit.errors import DesignError, Problem, SourceLocation, deduplicated, raise_if_errors
-from modkit.export.mjcf import build_spec
+from modkit.export.mjcf import SceneNames, build_spec
 from modkit.export.overlap import find_overlaps
 from modkit.export.urdf import build_urdf, urdf_xml
 from modkit.io.outputs import OutputFolder
@@ -30,12 +30,42 @@ from modkit.io.outputs import OutputFolder
 MESH_DIR = "meshes"
 
 
+@dataclass(frozen=True)
+class ModelIndex:
+    """Where the elements the MJCF writer made (:class:`~modkit.export.mjcf.SceneNames`) are in
+    the compiled model: ids, and addresses in ``qpos`` and ``sensordata``."""
+
+    names: SceneNames
+    actuators: dict[str, int]  # servo -> actuator id
+    joints: dict[str, int]  # servo -> joint id
+    qpos: dict[str, int]  # servo -> qpos address
+    forces: dict[str, int]  # load cell part -> force sensor id
+    imu: dict[str, int]  # "gyro", "accelerometer", "orientation" -> sensordata address
+    feet: dict[str, int]  # foot part -> geom id
+    root_body: int
+    floor: int
+
+    @classmethod
+    def of(cls, model: mujoco.MjModel, names: SceneNames) -> ModelIndex:
+        joints = {s: model.joint(j).id for s, j in names.joints.items()}
+        return cls(names, {s: model.actuator(a).id for s, a in names.actuators.items()}, joints,
+                   {s: int(model.jnt_qposadr[j]) for s, j in joints.items()},
+                   {c: model.sensor(f).id for c, f in names.forces.items()},
+                   {k: int(model.sensor_adr[model.sensor(n).id]) for k, n in names.imu.items()},
+                   {f: model.geom(g).id for f, g in names.feet.items()},
+                   model.body(names.root_body).id, model.geom(names.floor).id)
+
+
 @dataclass(frozen=True, eq=False)
 class CompiledRobot:
+    """The robot, its limb map, its MuJoCo spec and model, where the writer's elements are in
+    the model (``index``), its URDF and meshes."""
+
     robot: Robot
     limb_map: LimbMap
     spec: mujoco.MjSpec
     model: mujoco.MjModel
+    index: ModelIndex
     urdf_bytes: bytes
     meshes: dict
     warnings: tuple[Problem, ...] = field(default=())
@@ -76,12 +106,11 @@ class CompiledRobot:
         }
 
 
-def _addresses(model: mujoco.MjModel, robot: Robot) -> Addresses:
-    actuators = {j.name: model.actuator(j.name).id for j in robot.revolute_joints}
-    qpos = {j.name: int(model.jnt_qposadr[model.joint(j.name).id]) for j in robot.revolute_joints}
+def _addresses(model: mujoco.MjModel, index: ModelIndex) -> Addresses:
+    """The limb map's record of the model's addresses (for maps.json and its readers)."""
     sensors = {model.sensor(i).name: (int(model.sensor_adr[i]), int(model.sensor_dim[i]))
                for i in range(model.nsensor)}
-    return Addresses(actuators, qpos, sensors)
+    return Addresses(dict(index.actuators), dict(index.qpos), sensors)
 
 
 def compile_design(design: Design | str | Path, catalogue: Catalogue | None = None) -> CompiledRobot:
@@ -94,15 +123,16 @@ def compile_design(design: Design | str | Path, catalogue: Catalogue | None = No
     problems = list(robot.warnings) + problems + find_overlaps(robot)
     raise_if_errors(problems)
     meshes = robot_meshes(robot)
-    spec = build_spec(robot, meshes)
+    spec, names = build_spec(robot, meshes)
     try:
         model = spec.compile()
     except ValueError as exc:  # MuJoCo's compiler names the element; its info is our location
         raise DesignError((Problem("mujoco-compile", f"MuJoCo cannot compile the robot: {exc}",
                                    design.location or SourceLocation(design.file)),)) from None
-    limb_map = with_addresses(limb_map, _addresses(model, robot))
+    index = ModelIndex.of(model, names)
+    limb_map = with_addresses(limb_map, _addresses(model, index))
     urdf = urdf_xml(build_urdf(robot, MESH_DIR), MESH_DIR)
-    return CompiledRobot(robot, limb_map, spec, model, urdf, meshes,
+    return CompiledRobot(robot, limb_map, spec, model, index, urdf, meshes,
                          tuple(p for p in problems if not p.is_error))
 
 

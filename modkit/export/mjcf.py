@@ -23,6 +23,8 @@ servo a ``jointpos`` sensor.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import mujoco
 import numpy as np
 
@@ -115,8 +117,23 @@ def _add_geoms(body_spec, placed: PlacedBody, meshes: set[str], visual: bool = T
             g.condim = 3  # friction: the larger of foot and floor (MuJoCo's default mixing)
 
 
-def build_spec(robot: Robot, mesh_files: dict[str, bytes]) -> mujoco.MjSpec:
-    """The MuJoCo scene of ``robot``; ``mesh_files`` maps mesh name to STL bytes."""
+@dataclass(frozen=True)
+class SceneNames:
+    """The names :func:`build_spec` gave the elements that others look up, so that nothing
+    downstream builds a name again (the compiler turns them into ids: ``ModelIndex``)."""
+
+    floor: str
+    root_body: str
+    actuators: dict[str, str]  # servo -> its position actuator
+    joints: dict[str, str]  # servo -> its hinge
+    forces: dict[str, str]  # load cell part -> its 3-axis force sensor
+    imu: dict[str, str]  # "gyro", "accelerometer", "orientation" -> the IMU's sensor
+    feet: dict[str, str]  # foot part -> its first collision shape, the rubber half-sphere
+
+
+def build_spec(robot: Robot, mesh_files: dict[str, bytes]) -> tuple[mujoco.MjSpec, SceneNames]:
+    """The MuJoCo scene of ``robot`` and the names of its elements; ``mesh_files`` maps mesh
+    name to STL bytes."""
     spec = mujoco.MjSpec()
     spec.modelname = robot.design.name
     spec.compiler.degree = False
@@ -216,6 +233,7 @@ def build_spec(robot: Robot, mesh_files: dict[str, bytes]) -> mujoco.MjSpec:
     cam.quat = geo.quat_from_matrix(_look_at(CAMERA_OFFSET))
     cam.fovy = 45
 
+    forces: dict[str, str] = {}
     for cell in robot.load_cells:
         site = bodies[f"{cell}.sensor"].add_site()
         site.name = f"{cell}.site"
@@ -226,18 +244,17 @@ def build_spec(robot: Robot, mesh_files: dict[str, bytes]) -> mujoco.MjSpec:
         s.type = mujoco.mjtSensor.mjSENS_FORCE
         s.objtype = mujoco.mjtObj.mjOBJ_SITE
         s.objname = site.name
+        forces[cell] = s.name
+    imu_sensors: dict[str, str] = {}
     for name, kind in (("gyro", mujoco.mjtSensor.mjSENS_GYRO),
-                       ("accelerometer", mujoco.mjtSensor.mjSENS_ACCELEROMETER)):
+                       ("accelerometer", mujoco.mjtSensor.mjSENS_ACCELEROMETER),
+                       ("orientation", mujoco.mjtSensor.mjSENS_FRAMEQUAT)):
         s = spec.add_sensor()
         s.name = f"{robot.root_part}.{name}"
         s.type = kind
         s.objtype = mujoco.mjtObj.mjOBJ_SITE
         s.objname = imu.name
-    s = spec.add_sensor()
-    s.name = f"{robot.root_part}.orientation"
-    s.type = mujoco.mjtSensor.mjSENS_FRAMEQUAT
-    s.objtype = mujoco.mjtObj.mjOBJ_SITE
-    s.objname = imu.name
+        imu_sensors[name] = s.name
 
     for j in robot.revolute_joints:
         servo = j.part_type.servo
@@ -264,4 +281,7 @@ def build_spec(robot: Robot, mesh_files: dict[str, bytes]) -> mujoco.MjSpec:
     n_hinge = len(robot.revolute_joints)
     key.qpos = [*root_world[:3, 3], *geo.quat_from_matrix(root_world[:3, :3]), *([0.0] * n_hinge)]
     key.ctrl = [0.0] * n_hinge
-    return spec
+    servos = [j.name for j in robot.revolute_joints]
+    feet = {f: shape_geom_name(f, robot.bodies_of(f)[0].body.name, 0) for f in robot.feet}
+    return spec, SceneNames(floor.name, root.name, {s: s for s in servos}, {s: s for s in servos},
+                            forces, imu_sensors, feet)

@@ -39,7 +39,7 @@ import numpy as np
 from modkit.controller.frame import SensorFrame
 from modkit.errors import ModkitError
 from modkit.export.compiler import CompiledRobot
-from modkit.export.mjcf import servo_actuator, shape_geom_name
+from modkit.export.mjcf import servo_actuator
 
 G = 9.81
 NOISE_BLOCK = 250  # control ticks of sensor noise drawn at once (5 s at 50 Hz)
@@ -77,16 +77,27 @@ def _runtime_model(compiled: CompiledRobot, substeps: int) -> mujoco.MjModel:
     on every load cell's force sensor (MuJoCo records one each physics step, in C)."""
     spec = compiled.spec.copy()
     spec.assets = dict(compiled.spec.assets)
-    for limb in compiled.limb_map.limbs:
-        spec.sensor(limb.load_cell.sensor).nsample = substeps
+    names = compiled.index.names
+    for force in names.forces.values():
+        spec.sensor(force).nsample = substeps
     for j in compiled.robot.revolute_joints:
         servo = j.part_type.servo
-        pull = spec.actuator(j.name)
+        pull = spec.actuator(names.actuators[j.name])
         pull.forcerange = [-servo.stall_torque.value, 0.0]
         pull.ctrllimited = mujoco.mjtLimited.mjLIMITED_FALSE
-        push = servo_actuator(spec, j.name, servo, f"{j.name}.push", [0.0, servo.stall_torque.value])
+        push = servo_actuator(spec, names.joints[j.name], servo, push_actuator(j.name),
+                              [0.0, servo.stall_torque.value])
         push.ctrllimited = mujoco.mjtLimited.mjLIMITED_FALSE
-    return spec.compile()
+    model = spec.compile()
+    # the twins come after every element of the compiled model, whose ids therefore stand
+    if any(model.actuator(i).name != names.actuators[s] for s, i in compiled.index.actuators.items()):
+        raise ModkitError("the runtime model numbers its actuators otherwise than the compiled one")
+    return model
+
+
+def push_actuator(servo: str) -> str:
+    """The name of a servo's second, one-sided actuator (the runtime's own)."""
+    return f"{servo}.push"
 
 
 def _as_slice(ids: np.ndarray) -> slice | np.ndarray:
@@ -106,45 +117,42 @@ class Simulation:
         self.substeps = max(1, round(settings.control_dt / compiled.model.opt.timestep))
         self.model = _runtime_model(compiled, self.substeps)
         m = self.model
+        index = compiled.index
         if settings.floor_friction is not None:
-            m.geom_friction[m.geom("floor").id, 0] = settings.floor_friction
+            m.geom_friction[index.floor, 0] = settings.floor_friction
         if settings.impratio is not None:
             m.opt.impratio = settings.impratio
         self.data = mujoco.MjData(m)
         lm = compiled.limb_map
         self.limb_map = lm
         self.n_motors = len(lm.servos)
-        self._pull = np.array([m.actuator(s.name).id for s in lm.servos])
-        self._push = np.array([m.actuator(f"{s.name}.push").id for s in lm.servos])
-        self._qpos = np.array([lm.addresses.qpos[s.name] for s in lm.servos])
-        self._range = np.array([[m.jnt_range[m.joint(s.name).id][0], m.jnt_range[m.joint(s.name).id][1]]
-                                for s in lm.servos])
+        self._pull = np.array([index.actuators[s.name] for s in lm.servos])
+        self._push = np.array([m.actuator(push_actuator(s.name)).id for s in lm.servos])
+        self._qpos = np.array([index.qpos[s.name] for s in lm.servos])
+        self._range = np.array([m.jnt_range[index.joints[s.name]] for s in lm.servos])
         servo_types = {j.name: j.part_type.servo for j in compiled.robot.revolute_joints}
         self._resolution = np.array([servo_types[s.name].resolution.value for s in lm.servos])
         cells = [l.load_cell for l in lm.limbs]
         self.cells = cells
-        self._force_adr = np.array([lm.addresses.sensors[c.sensor][0] for c in cells], dtype=int)
+        force_ids = [index.forces[c.part] for c in cells]
+        self._force_adr = np.array([m.sensor_adr[i] for i in force_ids], dtype=int)
         self._up_axis = np.array([c.up_axis for c in cells])
         self._up_sign = np.array([c.up_sign for c in cells], dtype=float)
         self._tare = np.zeros((len(cells), 3))
         for i, c in enumerate(cells):
             self._tare[i, c.up_axis] = c.up_sign * c.mass_below * G
-        imu = lm.imu_site.split(".")[0]
-        self._gyro = lm.addresses.sensors[f"{imu}.gyro"][0]
-        self._acc = lm.addresses.sensors[f"{imu}.accelerometer"][0]
-        self._quat = lm.addresses.sensors[f"{imu}.orientation"][0]
-        self._root = m.body(compiled.robot.links[0].name).id
+        self._gyro, self._acc = index.imu["gyro"], index.imu["accelerometer"]
+        self._quat = index.imu["orientation"]
+        self._root = index.root_body
         # each foot's first collision shape: the rubber half-sphere, whose centre stays above
         # the contact point however the leg tilts
-        self._feet = np.array([
-            m.geom(shape_geom_name(l.foot, compiled.robot.bodies_of(l.foot)[0].body.name, 0)).id
-            for l in lm.limbs])
+        self._feet = np.array([index.feet[l.foot] for l in lm.limbs])
         self._force_idx = (self._force_adr[:, None] + np.arange(3)).ravel()
         # where each cell's last `substeps` force samples sit in data.history: a sensor's block
         # is [user slot, cursor, times[n], values[n x 3]], the samples in ring order; gathered
         # as (cell axis, sample) rows
         n = self.substeps
-        starts = np.array([m.sensor_historyadr[m.sensor(c.sensor).id] + 2 + n for c in cells], dtype=int)
+        starts = np.array([m.sensor_historyadr[i] + 2 + n for i in force_ids], dtype=int)
         self._history_idx = (starts[:, None, None] + np.arange(3)[None, :, None]
                              + 3 * np.arange(n)[None, None, :]).reshape(3 * len(cells), n)
         expected = len(cells) * (2 + n * (1 + 3))
