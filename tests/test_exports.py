@@ -102,7 +102,7 @@ def test_robot_stands_for_five_seconds(design_name):
     m = c.limb_map
     total = 0.0
     for limb in m.limbs:
-        adr, dim = m.addresses.sensors[limb.load_cell.sensor]
+        adr, dim = m.addresses.sensors[m.addresses.forces[limb.load_cell.part]]
         total += limb.load_cell.normal_force(data.sensordata[adr:adr + dim])
     assert total == pytest.approx(m.weight, rel=0.03)
 
@@ -132,7 +132,7 @@ def test_the_compiled_index_points_at_what_the_writer_made(design_name):
     for cell, sensor in index.forces.items():
         assert m.sensor_type[sensor] == mujoco.mjtSensor.mjSENS_FORCE
         site_body = m.site_bodyid[m.sensor_objid[sensor]]
-        assert mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, site_body) == f"{cell}.sensor"
+        assert mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, site_body) == c.robot.sensing_link(cell)
     assert sorted(index.feet) == sorted(c.robot.feet)
     for foot, geom in index.feet.items():
         body = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, m.geom_bodyid[geom])

@@ -95,7 +95,8 @@ def test_load_cells_read_the_mean_force_of_the_control_period(control_dt):
     quiet = RuntimeSettings(control_dt=control_dt, load_cell_noise=0.0, gyro_noise=0.0,
                             accelerometer_noise=0.0)
     sim, by_hand = Simulation(compiled("quadruped"), quiet), Simulation(compiled("quadruped"), quiet)
-    rows = np.concatenate([np.arange(3) + by_hand.model.sensor_adr[by_hand.model.sensor(c.sensor).id]
+    forces = compiled("quadruped").index.forces
+    rows = np.concatenate([np.arange(3) + by_hand.model.sensor_adr[forces[c.part]]
                            for c in by_hand.cells])
     for tick in range(60):
         if tick == 35:

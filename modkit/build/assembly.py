@@ -96,6 +96,10 @@ class Robot:
     def joint(self, name: str) -> Joint:
         return next(j for j in self.joints if j.name == name)
 
+    def sensing_link(self, cell: str) -> str:
+        """The link below load cell ``cell``'s sensing plane, where its force site sits."""
+        return next(j.child for j in self.joints if j.part == cell and not j.revolute)
+
     def bodies_of(self, part: str) -> tuple[PlacedBody, ...]:
         return tuple(b for b in self.bodies if b.part == part)
 
@@ -145,6 +149,7 @@ class Robot:
                 centre = geo.apply(b.world, s.pos)
                 if best is None or z < best[2]:
                     best = np.array([centre[0], centre[1], z])
+        assert best is not None, f"part '{part}' has no shapes"  # every part body has one or more
         return best
 
 
@@ -170,7 +175,7 @@ def check_references(design: Design, catalogue: Catalogue) -> list[Problem]:
     types = {p.name: catalogue[p.part_type] for p in design.parts
              if p.part_type in catalogue}
     root = types.get(design.root)
-    if design.root in types and root.kind is not PartKind.BODY:
+    if root is not None and root.kind is not PartKind.BODY:
         bodies = [n for n in catalogue.names if catalogue[n].kind is PartKind.BODY]
         problems.append(Problem("no-body", f"root '{design.root}' is a {root.kind.value}, but the "
                                 f"root must be a central body with an IMU; body types: "
@@ -267,6 +272,7 @@ def assemble(design: Design, catalogue: Catalogue) -> Robot:
     locations = {p.name: p.location for p in design.parts}
     g = design.graph()
     connector = catalogue.connector
+    assert connector.length is not None  # the catalogue reader gives every connector a length
     L = float(connector.length.value)
 
     # 1. poses, breadth first from the root; a non-tree edge closes a loop
@@ -314,11 +320,12 @@ def assemble(design: Design, catalogue: Catalogue) -> Robot:
     for c in design.connections:
         union((c.a.part, _body_of_port(types[c.a.part], c.a.port)),
               (c.b.part, _body_of_port(types[c.b.part], c.b.port)))
-    internal = []  # (part, body_a, body_b, revolute)
+    internal: list[tuple[str, str, str, bool]] = []  # (part, body_a, body_b, revolute)
     for name, pt in types.items():
         if pt.kind is PartKind.SERVO:
             internal.append((name, "case", "horn", True))
         elif pt.kind is PartKind.LOAD_CELL:
+            assert pt.sensor_body is not None  # the catalogue reader gives every load cell one
             other = "top" if pt.sensor_body == "bottom" else "bottom"
             internal.append((name, other, pt.sensor_body, False))
 
@@ -347,6 +354,7 @@ def assemble(design: Design, catalogue: Catalogue) -> Robot:
             child_body = bb if ck == kb else ba
             pt = types[part]
             if revolute:
+                assert pt.servo is not None  # revolute joints are made for servo parts only
                 T_child = world[part] @ geo.translation(pt.servo.point.value)
                 axis = np.array(pt.servo.axis) * (1.0 if child_body == "horn" else -1.0)
                 name = part

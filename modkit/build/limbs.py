@@ -59,8 +59,6 @@ class LoadCellMap:
     does not carry the half-cell and foot hanging below it)."""
 
     part: str
-    sensor: str  # name of the force sensor in the MJCF
-    site: str
     up_axis: int  # which axis of the sensor site points most nearly up at the neutral pose
     up_sign: int
     mass_below: float  # kg of robot below the sensing plane
@@ -83,11 +81,14 @@ class Limb:
 
 @dataclass(frozen=True)
 class Addresses:
-    """Where things are in the compiled MuJoCo model (filled by the MJCF writer)."""
+    """Where things are in the compiled MuJoCo model (filled by the compiler from what the MJCF
+    writer made)."""
 
     actuators: dict = field(default_factory=dict)  # servo -> actuator id
     qpos: dict = field(default_factory=dict)  # servo -> qpos address
     sensors: dict = field(default_factory=dict)  # sensor name -> (adr, dim)
+    forces: dict = field(default_factory=dict)  # load cell part -> its force sensor's name
+    imu: dict = field(default_factory=dict)  # "gyro", "accelerometer", "orientation" -> name
 
 
 @dataclass(frozen=True)
@@ -99,7 +100,6 @@ class LimbMap:
     servos: tuple[ServoRole, ...]  # in actuator order
     mass: float
     weight: float
-    imu_site: str
     addresses: Addresses = field(default_factory=Addresses)
 
     def limb(self, label: str) -> Limb:
@@ -140,9 +140,10 @@ class LimbMap:
                        for s in d["servos"])
         a = d.get("addresses", {})
         addresses = Addresses(a.get("actuators", {}), a.get("qpos", {}),
-                              {k: tuple(v) for k, v in a.get("sensors", {}).items()})
+                              {k: tuple(v) for k, v in a.get("sensors", {}).items()},
+                              a.get("forces", {}), a.get("imu", {}))
         return cls(d["robot"], tuple(d["forward"]), d["labelling"], limbs, servos, d["mass"],
-                   d["weight"], d["imu_site"], addresses)
+                   d["weight"], addresses)
 
 
 def _labels(robot: Robot, feet: list[str]) -> tuple[str, dict, dict]:
@@ -246,14 +247,14 @@ def derive_limb_map(robot: Robot) -> tuple[LimbMap, list[Problem]]:
                                         severity=Severity.WARNING))
         load = None
         if cell is not None:
-            site_rot = robot.link(f"{cell}.sensor").world[:3, :3]
+            sensing = robot.sensing_link(cell)
+            site_rot = robot.link(sensing).world[:3, :3]
             up = site_rot.T @ UP
             axis = int(np.argmax(np.abs(up)))
-            below = robot.subtree(f"{cell}.sensor")
+            below = robot.subtree(sensing)
             mass_below = sum(float(b.body.mass.value) for b in robot.bodies + robot.connectors
                              if b.link in below)
-            load = LoadCellMap(cell, f"{cell}.force", f"{cell}.site", axis,
-                               1 if up[axis] > 0 else -1, mass_below)
+            load = LoadCellMap(cell, axis, 1 if up[axis] > 0 else -1, mass_below)
         limbs.append(Limb(label, ccw[foot], foot, tuple(float(x) for x in contact), tuple(servos),
                           lift, swing, load))
     for s in robot.servos:
@@ -267,8 +268,7 @@ def derive_limb_map(robot: Robot) -> tuple[LimbMap, list[Problem]]:
     mass = robot.total_mass
     limb_map = LimbMap(robot.design.name, tuple(float(x) for x in f), labelling,
                        tuple(sorted(limbs, key=lambda l: l.ccw_index)),
-                       tuple(roles[s] for s in robot.servos), mass, mass * 9.81,
-                       f"{robot.root_part}.imu")
+                       tuple(roles[s] for s in robot.servos), mass, mass * 9.81)
     return limb_map, problems
 
 

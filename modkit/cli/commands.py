@@ -146,11 +146,12 @@ def limb_rows(limb_map) -> list[list[str]]:
         for s in limb.servos:
             r = limb_map.servo(s)
             cell = limb.load_cell
+            sensor = limb_map.addresses.forces.get(cell.part) if cell else None
             rows.append([limb.label, str(limb.ccw_index), s, r.role.value, f"{r.sign:+d}",
                          "yes" if r.overridden else "",
                          _vec(r.foot_velocity, 1000),
-                         cell.sensor if cell else "-",
-                         str(limb_map.addresses.sensors.get(cell.sensor, ("-",))[0]) if cell else "-"])
+                         sensor if cell else "-",
+                         str(limb_map.addresses.sensors.get(sensor, ("-",))[0]) if cell else "-"])
     return rows
 
 
@@ -166,8 +167,7 @@ def cmd_show(args, out: Console) -> int:
              f"(weight {m.weight:.2f} N), forward {m.forward}, labels by {m.labelling}")
     out.info(table(limb_rows(m), ["limb", "ccw", "servo", "role", "sign", "override",
                                   "foot mm/rad (up, fwd, lat)", "load cell", "sensor adr"]))
-    imu = [f"{k} @ {v[0]}" for k, v in m.addresses.sensors.items()
-           if k.startswith(m.imu_site.split(".")[0] + ".")]
+    imu = [f"{name} @ {m.addresses.sensors[name][0]}" for name in m.addresses.imu.values()]
     out.info("IMU: " + ", ".join(imu))
     return 0
 

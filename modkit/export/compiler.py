@@ -96,7 +96,7 @@ class CompiledRobot:
 
     def maps_document(self) -> dict:
         return {
-            "format": "modkit-maps/1",
+            "format": "modkit-maps/2",
             "generator": {"modkit": __version__, "mujoco": mujoco.__version__},
             "design": self.robot.design.file,
             "mjcf": f"{self.name}.xml",
@@ -110,7 +110,8 @@ def _addresses(model: mujoco.MjModel, index: ModelIndex) -> Addresses:
     """The limb map's record of the model's addresses (for maps.json and its readers)."""
     sensors = {model.sensor(i).name: (int(model.sensor_adr[i]), int(model.sensor_dim[i]))
                for i in range(model.nsensor)}
-    return Addresses(dict(index.actuators), dict(index.qpos), sensors)
+    return Addresses(dict(index.actuators), dict(index.qpos), sensors, dict(index.names.forces),
+                     dict(index.names.imu))
 
 
 def compile_design(design: Design | str | Path, catalogue: Catalogue | None = None) -> CompiledRobot:

@@ -235,7 +235,7 @@ def build_spec(robot: Robot, mesh_files: dict[str, bytes]) -> tuple[mujoco.MjSpe
 
     forces: dict[str, str] = {}
     for cell in robot.load_cells:
-        site = bodies[f"{cell}.sensor"].add_site()
+        site = bodies[robot.sensing_link(cell)].add_site()
         site.name = f"{cell}.site"
         site.size = [0.004, 0, 0]
         site.group = 4
