@@ -1,0 +1,1 @@
+"""Runs of many walks: experiments, the walk/run pipeline and its report, the paper's reproduction."""
