@@ -96,7 +96,8 @@ class Gait:
         return tuple(group[0] for group in self.groups if len(group) == 1)
 
 
-def classify_gait(final_phases: Sequence[float], labels: Sequence[str], tolerance: float = 0.5) -> Gait:
+def classify_gait(final_phases: Sequence[float] | np.ndarray, labels: Sequence[str],
+                  tolerance: float = 0.5) -> Gait:
     """Group the limbs that move in phase and name the gait.
 
     Limbs are sorted round the circle and neighbours closer than ``tolerance`` (rad) are
@@ -179,7 +180,7 @@ def path_curvature_radius(positions: np.ndarray, stride_samples: int = 1) -> flo
     return fit_circle(xy).radius
 
 
-def speed_along(positions: np.ndarray, times: np.ndarray, forward: Sequence[float],
+def speed_along(positions: np.ndarray, times: np.ndarray, forward: Sequence[float] | np.ndarray,
                 heading: np.ndarray | None = None) -> float:
     """Mean speed along the robot's forward axis, m/s.
 

@@ -136,7 +136,7 @@ class TegotaeConfig:
     :attr:`k_matrix` for a read-only numpy view. ``sigma`` is in rad / (s N).
     """
 
-    K: tuple[tuple[float, ...], ...]
+    K: tuple[tuple[float, ...], ...] | np.ndarray  # any square array-like; stored as a tuple of tuples
     sigma: float
     omega: float = OMEGA
     swing_amplitude: float = SWING_AMPLITUDE
@@ -168,7 +168,7 @@ class TegotaeConfig:
         k.flags.writeable = False
         return k
 
-    def make_instance(self, initial_phases: Sequence[float] | None = None) -> TegotaeOscillators:
+    def make_instance(self, initial_phases: Sequence[float] | np.ndarray | None = None) -> TegotaeOscillators:
         """Oscillators starting at ``initial_phases`` (default: all 0, as in the paper)."""
         phases = np.zeros(self.n_limbs) if initial_phases is None else initial_phases
         return TegotaeOscillators(self, phases)
@@ -177,7 +177,7 @@ class TegotaeConfig:
 class TegotaeOscillators:
     """The running phases of :class:`TegotaeConfig`; :meth:`step` advances them by one control period."""
 
-    def __init__(self, config: TegotaeConfig, initial_phases: Sequence[float]) -> None:
+    def __init__(self, config: TegotaeConfig, initial_phases: Sequence[float] | np.ndarray) -> None:
         self.config = config
         self._k = config.k_matrix
         self._phi = wrap_phase(checked_array("initial_phases", initial_phases, (config.n_limbs,)))
@@ -191,7 +191,7 @@ class TegotaeOscillators:
     def time(self) -> float:
         return self._steps * self.config.dt
 
-    def step(self, normal_forces: Sequence[float]) -> np.ndarray:
+    def step(self, normal_forces: Sequence[float] | np.ndarray) -> np.ndarray:
         """Eq. (3), explicit Euler: phi_i += dt * (omega + sigma * sum_j k_ij N_j cos(phi_i)), wrapped."""
         c = self.config
         n = checked_array("normal_forces", normal_forces, (c.n_limbs,))
@@ -207,7 +207,8 @@ class FixedGait:
     for length and otherwise ignored.
     """
 
-    def __init__(self, phase_offsets: Sequence[float], omega: float = math.pi, dt: float = 0.02) -> None:
+    def __init__(self, phase_offsets: Sequence[float] | np.ndarray, omega: float = math.pi,
+                 dt: float = 0.02) -> None:
         self._offsets = wrap_phase(checked_array("phase_offsets", phase_offsets, (None,)))
         if not (math.isfinite(omega) and dt > 0.0):
             raise ControllerError("omega, dt", "need a finite drive and a positive control period",
@@ -223,7 +224,7 @@ class FixedGait:
     def time(self) -> float:
         return self._steps * self.dt
 
-    def step(self, normal_forces: Sequence[float]) -> np.ndarray:
+    def step(self, normal_forces: Sequence[float] | np.ndarray) -> np.ndarray:
         checked_array("normal_forces", normal_forces, (len(self._offsets),))
         self._steps += 1
         return self.phases
@@ -262,7 +263,8 @@ def bipod_offsets(labels: Sequence[str]) -> np.ndarray:
     return gait_offsets(labels, BIPOD)
 
 
-def limb_targets(phases: Sequence[float], config: TegotaeConfig) -> tuple[np.ndarray, np.ndarray]:
+def limb_targets(phases: Sequence[float] | np.ndarray,
+                 config: TegotaeConfig) -> tuple[np.ndarray, np.ndarray]:
     """Eqs. (4)-(5) in the limb frame: swing = a cos(phi), lift = b sin(phi).
 
     In stance, phi in (pi, 2 pi), the lift amplitude is a' (``stance_lift_amplitude``)
@@ -322,7 +324,8 @@ class MotorMap:
         return cls(tuple(drives.values()), n_motors, tuple(drives))
 
 
-def motor_targets(phases: Sequence[float], config: TegotaeConfig, motor_map: MotorMap) -> np.ndarray:
+def motor_targets(phases: Sequence[float] | np.ndarray, config: TegotaeConfig,
+                  motor_map: MotorMap) -> np.ndarray:
     """All servo goal angles (rad) for the limb phases: eqs. (4)-(5) with each servo's sign.
 
     Servos that neither lift nor swing a limb (e.g. a spine) are held at 0, the neutral pose.

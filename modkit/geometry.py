@@ -86,9 +86,9 @@ def quat_from_matrix(R) -> np.ndarray:
     else:
         s = math.sqrt(1.0 + R[2, 2] - R[0, 0] - R[1, 1]) * 2
         q = [(R[1, 0] - R[0, 1]) / s, (R[0, 2] + R[2, 0]) / s, (R[1, 2] + R[2, 1]) / s, 0.25 * s]
-    q = np.array(q)
-    q /= np.linalg.norm(q)
-    return q if q[0] >= 0 else -q
+    unit = np.array(q)
+    unit /= np.linalg.norm(unit)
+    return unit if unit[0] >= 0 else -unit
 
 
 def rotate_inertia(I, R) -> np.ndarray:

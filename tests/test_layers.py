@@ -58,3 +58,12 @@ def test_ruff_finds_nothing():
     found = subprocess.run([str(ruff), "check", "--no-cache", "modkit", "controller", "tests",
                             "benchmarks"], capture_output=True, text=True, cwd=REPO)
     assert found.returncode == 0, found.stdout + found.stderr
+
+
+def test_mypy_finds_nothing():
+    """The type checker configured in pyproject.toml ([tool.mypy]) passes over modkit and the
+    controller."""
+    mypy = Path(sys.executable).with_name("mypy")
+    found = subprocess.run([str(mypy), "modkit", "controller"], capture_output=True, text=True,
+                           cwd=REPO)
+    assert found.returncode == 0, found.stdout + found.stderr

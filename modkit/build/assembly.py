@@ -20,7 +20,7 @@ from functools import cached_property
 import numpy as np
 
 from modkit import geometry as geo
-from modkit.catalogue.parts import Catalogue, PartBody, PartKind, PartType
+from modkit.catalogue.parts import Catalogue, PartBody, PartKind, PartType, ServoSpec
 from modkit.design.graph import MAX_PARTS, TURNS, Connection, Design
 from modkit.errors import Problem, Severity, SourceLocation, raise_if_errors
 from modkit.io.schema import NAME_RULE, choices_text, did_you_mean, name_error, quote
@@ -68,6 +68,12 @@ class Joint:
     part_type: PartType
     horn_is_child: bool = True
     location: SourceLocation | None = None
+
+    @property
+    def servo(self) -> ServoSpec:
+        """The servo of a revolute joint: its gains, limits and friction."""
+        assert self.part_type.servo is not None, f"joint '{self.name}' is not a servo's"
+        return self.part_type.servo
 
 
 @dataclass(frozen=True, eq=False)
@@ -219,8 +225,8 @@ def check_references(design: Design, catalogue: Catalogue) -> list[Problem]:
         if o.servo not in types or types[o.servo].kind is not PartKind.SERVO:
             servos = [n for n, t in types.items() if t.kind is PartKind.SERVO]
             problems.append(Problem("unknown-servo", f"servo override names '{o.servo}', which is "
-                                    f"not a servo of the design{did_you_mean(o.servo, servos)}; valid servos: "
-                                    f"{choices_text(servos)}",
+                                    f"not a servo of the design{did_you_mean(o.servo, servos)}; "
+                                    f"valid servos: {choices_text(servos)}",
                                     o.location, subject=o.servo, valid=tuple(sorted(servos))))
     return problems
 

@@ -105,6 +105,11 @@ class LimbMap:
     def limb(self, label: str) -> Limb:
         return next(l for l in self.limbs if l.label == label)
 
+    @property
+    def load_cells(self) -> tuple[LoadCellMap, ...]:
+        """Every limb's load cell, in limb order (of a drivable map: see require_drivable)."""
+        return tuple(l.load_cell for l in self.limbs if l.load_cell is not None)
+
     def require_drivable(self, location=None) -> None:
         """Raise DesignError unless every limb has a lift and a swing servo and a load cell,
         which twitch learning and the Tegotae controller need."""
@@ -130,7 +135,7 @@ class LimbMap:
         return d
 
     @classmethod
-    def from_dict(cls, d: dict) -> "LimbMap":
+    def from_dict(cls, d: dict) -> LimbMap:
         limbs = tuple(Limb(**{**l, "foot_position": tuple(l["foot_position"]),
                               "servos": tuple(l["servos"]),
                               "load_cell": LoadCellMap(**l["load_cell"]) if l["load_cell"] else None})
@@ -209,13 +214,9 @@ def derive_limb_map(robot: Robot) -> tuple[LimbMap, list[Problem]]:
             point, axis = robot.joint_world(robot.joint(s))
             v = np.cross(axis, contact - point)
             velocity[s] = (float(v @ UP), float(v @ f), float(v @ left))
-        def pick(component: int) -> str | None:
-            dominant = [s for s in own
-                        if np.argmax(np.abs(velocity[s])) == component and abs(velocity[s][component]) > 1e-6]
-            return max(dominant, key=lambda s: abs(velocity[s][component]), default=None)
-        lift, swing = pick(0), pick(1)
+        lift, swing = _dominant(own, velocity, 0), _dominant(own, velocity, 1)
         if swing is None:
-            share = {s: abs(velocity[s][1]) / max(np.linalg.norm(velocity[s]), 1e-12)
+            share = {s: abs(velocity[s][1]) / max(float(np.linalg.norm(velocity[s])), 1e-12)
                      for s in own if s != lift}
             swing = max((s for s in share if share[s] >= SWING_MIN_SHARE),
                         key=lambda s: share[s], default=None)
@@ -250,13 +251,13 @@ def derive_limb_map(robot: Robot) -> tuple[LimbMap, list[Problem]]:
             sensing = robot.sensing_link(cell)
             site_rot = robot.link(sensing).world[:3, :3]
             up = site_rot.T @ UP
-            axis = int(np.argmax(np.abs(up)))
+            up_axis = int(np.argmax(np.abs(up)))
             below = robot.subtree(sensing)
             mass_below = sum(float(b.body.mass.value) for b in robot.bodies + robot.connectors
                              if b.link in below)
-            load = LoadCellMap(cell, axis, 1 if up[axis] > 0 else -1, mass_below)
-        limbs.append(Limb(label, ccw[foot], foot, tuple(float(x) for x in contact), tuple(servos),
-                          lift, swing, load))
+            load = LoadCellMap(cell, up_axis, 1 if up[up_axis] > 0 else -1, mass_below)
+        x, y, z = (float(c) for c in contact)
+        limbs.append(Limb(label, ccw[foot], foot, (x, y, z), tuple(servos), lift, swing, load))
     for s in robot.servos:
         if s not in roles:
             shared = len(owners.get(s, [])) > 1
@@ -266,10 +267,19 @@ def derive_limb_map(robot: Robot) -> tuple[LimbMap, list[Problem]]:
                                         "it belongs to no limb and is held at 0 while walking",
                                         locations[s], subject=s, severity=Severity.WARNING))
     mass = robot.total_mass
-    limb_map = LimbMap(robot.design.name, tuple(float(x) for x in f), labelling,
+    fx, fy, fz = (float(c) for c in f)
+    limb_map = LimbMap(robot.design.name, (fx, fy, fz), labelling,
                        tuple(sorted(limbs, key=lambda l: l.ccw_index)),
                        tuple(roles[s] for s in robot.servos), mass, mass * 9.81)
     return limb_map, problems
+
+
+def _dominant(servos: list[str], velocity: dict, component: int) -> str | None:
+    """The servo that moves the foot most along ``component`` (0 up, 1 forward) of those that
+    move it mostly that way, or None."""
+    mostly = [s for s in servos
+              if np.argmax(np.abs(velocity[s])) == component and abs(velocity[s][component]) > 1e-6]
+    return max(mostly, key=lambda s: abs(velocity[s][component]), default=None)
 
 
 def with_addresses(limb_map: LimbMap, addresses: Addresses) -> LimbMap:

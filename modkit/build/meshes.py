@@ -2,15 +2,17 @@
 
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache
 
 from modkit.build.assembly import Robot
 from modkit.catalogue.shapes import Shape, union_mesh
 
 
-@lru_cache(maxsize=None)
+@cache
 def stl_bytes(shapes: tuple[Shape, ...]) -> bytes:
-    return union_mesh(shapes).export(file_type="stl")
+    data = union_mesh(shapes).export(file_type="stl")
+    assert isinstance(data, bytes)  # trimesh types every export's result; an STL is bytes
+    return data
 
 
 def robot_meshes(robot: Robot) -> dict[str, bytes]:

@@ -12,6 +12,7 @@ import math
 from dataclasses import dataclass, field
 from enum import Enum
 from pathlib import Path
+from typing import Generic, TypeVar, overload
 
 import numpy as np
 
@@ -65,11 +66,14 @@ MAX_PORTS = {PartKind.SERVO: 5, PartKind.BODY: 8, PartKind.STRUCTURE: 8,
 BODY_NAMES = {PartKind.SERVO: ("case", "horn"), PartKind.LOAD_CELL: ("top", "bottom")}
 
 
+_V = TypeVar("_V", float, tuple[float, ...])  # a number, or a vector of numbers
+
+
 @dataclass(frozen=True)
-class Sourced:
+class Sourced(Generic[_V]):
     """A number (or tuple of numbers) and where it comes from."""
 
-    value: float | tuple[float, ...]
+    value: _V
     source: str
 
 
@@ -95,7 +99,7 @@ class PartBody:
     """A rigid piece of a part; servos and load cells have two."""
 
     name: str
-    mass: Sourced
+    mass: Sourced[float]
     shapes: tuple[Shape, ...]
     geometry_source: str
 
@@ -109,22 +113,22 @@ class ServoSpec:
     """The revolute joint of a servo: horn relative to case about ``axis``."""
 
     axis: tuple[float, float, float]
-    point: Sourced
-    range: Sourced
-    resolution: Sourced
-    stall_torque: Sourced
-    no_load_speed: Sourced
-    kp: Sourced
-    damping: Sourced
-    armature: Sourced
-    frictionloss: Sourced
+    point: Sourced[tuple[float, ...]]
+    range: Sourced[tuple[float, ...]]
+    resolution: Sourced[float]
+    stall_torque: Sourced[float]
+    no_load_speed: Sourced[float]
+    kp: Sourced[float]
+    damping: Sourced[float]
+    armature: Sourced[float]
+    frictionloss: Sourced[float]
 
 
 @dataclass(frozen=True)
 class ContactSpec:
-    friction: Sourced
-    solref: Sourced
-    solimp: Sourced
+    friction: Sourced[tuple[float, ...]]
+    solref: Sourced[tuple[float, ...]]
+    solimp: Sourced[tuple[float, ...]]
 
 
 @dataclass(frozen=True)
@@ -142,7 +146,7 @@ class PartType:
     imu_body: str | None = None
     imu_site: tuple[float, float, float] | None = None
     contact: ContactSpec | None = None
-    length: Sourced | None = None  # connector only
+    length: Sourced[float] | None = None  # connector only
 
     @property
     def mass(self) -> float:
@@ -239,7 +243,17 @@ def load_catalogue(directory: str | Path | None = None) -> Catalogue:
     return catalogue
 
 
-def _sourced(r: Reader, m: dict, path: tuple, key: str, n: int | None, valid) -> Sourced | None:
+@overload
+def _sourced(r: Reader, m: dict, path: tuple, key: str, n: None, valid) -> Sourced[float] | None: ...
+
+
+@overload
+def _sourced(r: Reader, m: dict, path: tuple, key: str, n: int,
+             valid) -> Sourced[tuple[float, ...]] | None: ...
+
+
+def _sourced(r: Reader, m: dict, path: tuple, key: str, n: int | None,
+             valid) -> Sourced[float] | Sourced[tuple[float, ...]] | None:
     """Read ``{value, source}``; ``n`` is the vector length, None for a scalar; ``valid`` the
     :class:`Range` of the value (or of each element, or a tuple of one per element)."""
     raw = r.field(m, path, key, "mapping")
@@ -415,17 +429,18 @@ def _read_part(path: Path, problems: list[Problem]) -> PartType | None:
         raw = r.field(data, (), "servo", "mapping") or {}
         sp = ("servo",)
         axis = _vec(r, raw, sp, "axis", unit_length=True)
-        fields = {k: _sourced(r, raw, sp, k, n, SERVO_RANGES[k]) for k, n in (
-            ("point", 3), ("range", 2), ("resolution", None), ("stall_torque", None),
-            ("no_load_speed", None), ("kp", None), ("damping", None), ("armature", None),
-            ("frictionloss", None))}
-        r.only_keys(raw, sp, ("axis",) + tuple(fields), "'servo'")
-        joint_range = fields["range"]
+        point = _sourced(r, raw, sp, "point", 3, SERVO_RANGES["point"])
+        joint_range = _sourced(r, raw, sp, "range", 2, SERVO_RANGES["range"])
+        scalars = {k: _sourced(r, raw, sp, k, None, SERVO_RANGES[k]) for k in (
+            "resolution", "stall_torque", "no_load_speed", "kp", "damping", "armature", "frictionloss")}
+        r.only_keys(raw, sp, ("axis", "point", "range") + tuple(scalars), "'servo'")
+        scalars_read = {k: v for k, v in scalars.items() if v is not None}
         if joint_range is not None and joint_range.value[0] >= joint_range.value[1]:
             r.problem("out-of-range", f"'range' is {list(joint_range.value)}: its lower end must be "
                       "below its upper end", sp + ("range", "value"))
-        elif axis is not None and None not in fields.values():
-            extra["servo"] = ServoSpec(axis=axis, **fields)
+        elif axis is not None and point is not None and joint_range is not None \
+                and len(scalars_read) == len(scalars):
+            extra["servo"] = ServoSpec(axis, point, joint_range, **scalars_read)
         if raw_ports and not any(isinstance(p, dict) and p.get("body") == "horn"
                                  for p in raw_ports.values()):
             r.problem("no-horn-port", "a servo needs at least one port on its 'horn' body", ("ports",))
@@ -439,14 +454,15 @@ def _read_part(path: Path, problems: list[Problem]) -> PartType | None:
         extra["imu_site"] = _vec(r, raw, ("imu",), "pos")
     if kind is PartKind.FOOT:
         raw = r.field(data, (), "contact", "mapping") or {}
-        c = {k: _sourced(r, raw, ("contact",), k, n, CONTACT_RANGES[k])
-             for k, n in (("friction", 3), ("solref", 2), ("solimp", 3))}
-        if None not in c.values():
-            extra["contact"] = ContactSpec(**c)
+        friction, solref, solimp = (_sourced(r, raw, ("contact",), k, n, CONTACT_RANGES[k])
+                                    for k, n in (("friction", 3), ("solref", 2), ("solimp", 3)))
+        if friction is not None and solref is not None and solimp is not None:
+            extra["contact"] = ContactSpec(friction, solref, solimp)
     if kind is PartKind.CONNECTOR:
         extra["length"] = _sourced(r, data, (), "length", None, SIZE)
     if len(problems) > before:
         return None
+    red, green, blue, opacity = (float(c) for c in color)
     return PartType(name=name, kind=kind, description=description,
-                    color=tuple(float(c) for c in color), bodies=tuple(bodies), ports=tuple(ports),
+                    color=(red, green, blue, opacity), bodies=tuple(bodies), ports=tuple(ports),
                     file=file, **extra)

@@ -95,7 +95,15 @@ class MassProperties:
 
 
 def union_mesh(shapes: tuple[Shape, ...]) -> trimesh.Trimesh:
-    return trimesh.util.concatenate([s.mesh() for s in shapes])
+    mesh = trimesh.util.concatenate([s.mesh() for s in shapes])
+    # trimesh annotates the result as any Geometry; from meshes (or none) it is a Trimesh
+    assert isinstance(mesh, trimesh.Trimesh)
+    return mesh
+
+
+def _vec3(v) -> tuple[float, float, float]:
+    x, y, z = v
+    return float(x), float(y), float(z)
 
 
 @cache
@@ -109,5 +117,4 @@ def mass_properties(shapes: tuple[Shape, ...], mass: float) -> MassProperties:
     com = np.asarray(mesh.center_mass, dtype=float)
     inertia = np.asarray(mesh.moment_inertia, dtype=float)  # about the centre of mass
     inertia = (inertia + inertia.T) / 2
-    return MassProperties(float(mass), tuple(float(x) for x in com),
-                          tuple(tuple(float(x) for x in row) for row in inertia))
+    return MassProperties(float(mass), _vec3(com), tuple(_vec3(row) for row in inertia))

@@ -248,7 +248,7 @@ def _walk_and_report(args, out: Console, compiled, coefficients, phases, learnin
         record = walk(compiled, K, sigma, phases, settings, mode=label, progress=not args.quiet,
                       keep_qpos=not args.no_video)
     summary = summarize(record) if record.failure is None else None
-    failure = record.failure or walk_failure(record, summary)
+    failure = record.failure if summary is None else walk_failure(record, summary)
     doc = pipeline.walk_document(record, summary, label, failure)
     figs = walk_figures(record, summary, folder) if failure is None else []
     video, why = (None, "--no-video was given") if args.no_video else pipeline.make_video(

@@ -177,7 +177,7 @@ def build_spec(robot: Robot, mesh_files: dict[str, bytes]) -> tuple[mujoco.MjSpe
     light.castshadow = False  # shadows cost most of the offscreen render time on a CPU
 
     meshes: set[str] = set()
-    bodies = {}
+    bodies: dict[str, mujoco.MjsBody] = {}  # link -> its body in the spec
     links = list(robot.links)
     joints = {j.child: j for j in robot.joints}
     for link in links:
@@ -194,7 +194,7 @@ def build_spec(robot: Robot, mesh_files: dict[str, bytes]) -> tuple[mujoco.MjSpe
             b.quat = geo.quat_from_matrix(j.origin[:3, :3])
             b.info = str(j.location or "")
             if j.revolute:
-                servo = j.part_type.servo
+                servo = j.servo
                 hinge = b.add_joint()
                 hinge.name = j.name
                 hinge.type = mujoco.mjtJoint.mjJNT_HINGE
@@ -257,7 +257,7 @@ def build_spec(robot: Robot, mesh_files: dict[str, bytes]) -> tuple[mujoco.MjSpe
         imu_sensors[name] = s.name
 
     for j in robot.revolute_joints:
-        servo = j.part_type.servo
+        servo = j.servo
         a = servo_actuator(spec, j.name, servo, j.name,
                            [-servo.stall_torque.value, servo.stall_torque.value])
         a.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE

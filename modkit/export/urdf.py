@@ -30,7 +30,7 @@ def _geometry(shape) -> yourdfpy.Geometry:
 
 
 def build_urdf(robot: Robot, mesh_dir: str = "meshes") -> yourdfpy.URDF:
-    materials = {}
+    materials: dict[str, yourdfpy.Material] = {}
     links, joints = [], []
     for link in robot.links:
         placed = robot.bodies_in(link.name)
@@ -56,7 +56,7 @@ def build_urdf(robot: Robot, mesh_dir: str = "meshes") -> yourdfpy.URDF:
             visuals=visuals, collisions=collisions))
     for j in robot.joints:
         if j.revolute:
-            servo = j.part_type.servo
+            servo = j.servo
             lo, hi = servo.range.value
             joints.append(yourdfpy.Joint(
                 name=j.name, type="revolute", parent=j.parent, child=j.child, origin=j.origin,

@@ -106,7 +106,8 @@ def choices_text(choices: Iterable[str]) -> str:
     names = [excerpt(n) for n in names]
     if not names:
         return "(none)"
-    shown, length = [], 0
+    shown: list[str] = []
+    length = 0
     for name in names:
         if shown and length + len(name) + 2 > MAX_CHOICES_TEXT:
             break

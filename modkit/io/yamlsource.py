@@ -47,7 +47,7 @@ MAX_NUMBER_CHARS = 100
 class SourceMap:
     file: str
     marks: dict  # Path -> (line, column) of the value, both from 1
-    key_marks: dict = None  # Path -> (line, column) of the mapping key naming it
+    key_marks: dict | None = None  # Path -> (line, column) of the mapping key naming it
 
     def at(self, *path) -> SourceLocation:
         """Location of the value at ``path``, or of its nearest ancestor."""
@@ -87,7 +87,7 @@ class _Anchored:
     value: Any
     size: int  # values in it, aliases expanded, itself included
     is_scalar: bool
-    path: Path
+    path: Path | None  # None for an anchored mapping key
     marks: tuple[int, int] = (0, 0)  # slice of the value-mark entries inside it
     key_marks: tuple[int, int] = (0, 0)  # slice of the key-mark entries inside it
 
@@ -197,6 +197,7 @@ class _Builder:
         count_before = self.count
         self.grow(1, event.start_mark)
         path = self.slot(event.start_mark, False)
+        assert path is not None  # slot() returns None only for a scalar mapping key
         self.marks.append((path, _line_col(event.start_mark)))
         self.put(path, value)
         if event.anchor is not None:
@@ -229,6 +230,7 @@ class _Builder:
         if anchored.is_scalar:
             return
         # the values inside are located where the anchored value wrote them
+        assert anchored.path is not None  # only a scalar key has no path
         cut = len(anchored.path)
         start, stop = anchored.marks
         self.marks.extend((path + p[cut:], m) for p, m in self.marks[start + 1:stop])

@@ -43,7 +43,8 @@ def render_walk(compiled: CompiledRobot, qpos: np.ndarray, control_dt: float, pa
                 data.qpos[:] = q
                 mujoco.mj_forward(model, data)
                 renderer.update_scene(data, camera="track")
-                writer.append_data(renderer.render())
+                # imageio's stub types Writer.__enter__ as returning the base class; it returns self
+                writer.append_data(renderer.render())  # type: ignore[attr-defined]
     except (OSError, RuntimeError, ValueError) as exc:  # the encoder failed: no half a video
         raise NoVideo(f"the video encoder failed ({type(exc).__name__}: {exc})") from None
     finally:

@@ -12,16 +12,18 @@ import json
 import multiprocessing
 import os
 import signal
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field
 from functools import lru_cache
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
-from modkit.sim import events as ev
 from modkit.export.compiler import compile_design
-from modkit.sim.learning import OMEGA, versions
 from modkit.io.outputs import OutputFolder
+from modkit.sim import events as ev
+from modkit.sim.learning import OMEGA, versions
 from modkit.sim.walking import WalkSettings, summarize, walk, walk_failure
 
 
@@ -68,8 +70,8 @@ def run_case(case: Case) -> Outcome:
     lost = {l for e in case.events if isinstance(e, ev.Amputation) for l in e.limbs}
     remaining = tuple(l for l in record.limbs if l not in lost)
     t_event = ev.first_event_time(case.events)
-    result = {"name": case.name, "group": case.group, "failure": record.failure,
-              "wall_time": record.wall_time}
+    result: dict[str, Any] = {"name": case.name, "group": case.group, "failure": record.failure,
+                              "wall_time": record.wall_time}
     if t_event is not None and len(record.times) and t_event >= record.times[-1] - record.cycle:
         result["failure"] = result["failure"] or (
             f"the event at {t_event:g} s leaves less than a cycle of the {case.duration:g} s walk")
@@ -116,7 +118,7 @@ def case_document(case: Case) -> dict:
 
 
 def write_experiment(folder: OutputFolder, kind: str, design: str, outcomes: list[Outcome],
-                     extra: dict | None = None, notes: list[str] = ()) -> Path:
+                     extra: dict | None = None, notes: Sequence[str] = ()) -> Path:
     """``experiment.json``, the first case's gait diagram and ``report.md`` (with ``notes``
     at its end), in that order, into ``folder``."""
     from modkit.report.walk_figures import experiment_figure

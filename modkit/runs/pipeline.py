@@ -10,14 +10,13 @@ from pathlib import Path
 import numpy as np
 
 from modkit import controller
-
-from modkit.export.compiler import CompiledRobot
 from modkit.errors import ModkitError
-from modkit.sim.learning import OMEGA, LearningResult, versions
+from modkit.export.compiler import CompiledRobot
 from modkit.io.options import PHASE, numbers
 from modkit.io.outputs import OutputFolder, OutputRefused
 from modkit.io.schema import Range, excerpt, quote
 from modkit.io.userfiles import read_json
+from modkit.sim.learning import OMEGA, LearningResult, versions
 from modkit.sim.walking import WalkRecord, WalkSummary
 
 NAMED_GAITS = {"trot": controller.TROT, "tripod": controller.TRIPOD, "bipod": controller.BIPOD}

@@ -11,24 +11,37 @@ import json
 import math
 import time
 from pathlib import Path
+from typing import TypedDict
 
 import numpy as np
 
 from modkit import controller
-
-from modkit.sim import events as ev
 from modkit.export.compiler import compile_design
-from modkit.runs.experiments import Case, case_document, run_cases
-from modkit.sim.learning import OMEGA, learn, versions
 from modkit.io.outputs import OutputFolder
-from modkit.runs.pipeline import RunError, fixed_offsets
 from modkit.io.schema import name_error, quote
+from modkit.runs.experiments import Case, case_document, run_cases
+from modkit.runs.pipeline import RunError, fixed_offsets
 from modkit.shipped import shipped_designs
+from modkit.sim import events as ev
+from modkit.sim.learning import OMEGA, learn, versions
 
 RANDOM_STARTS = 10
 QUAD_S, HEX_S = 60.0, 90.0
 AMPUTATION_AT = 78.0  # s, as in the paper's Fig. 9e2
 FIGURES = "figures"  # beside the report
+
+
+class _Walk(TypedDict):
+    """Case fields that many cases share: ``Case(name, ..., **walk)``."""
+
+    design: str
+    k: tuple | None
+    sigma: float
+    duration: float
+
+
+class _SimpleWalk(_Walk):
+    coefficients: str
 
 
 def _cases(name: str, compiled, learning, duration: float) -> list[Case]:
@@ -39,9 +52,9 @@ def _cases(name: str, compiled, learning, duration: float) -> list[Case]:
     simple = controller.simple_tegotae(n)
     s_sigma = controller.sigma_from_k(simple, OMEGA, learning.weight)
     zero = tuple([0.0] * n)
-    learned = dict(design=design, k=K, sigma=learning.sigma, duration=duration)
-    plain = dict(design=design, k=tuple(map(tuple, simple)), sigma=s_sigma, duration=duration,
-                 coefficients="simple")
+    learned = _Walk(design=design, k=K, sigma=learning.sigma, duration=duration)
+    plain = _SimpleWalk(design=design, k=tuple(map(tuple, simple)), sigma=s_sigma, duration=duration,
+                        coefficients="simple")
     rng = lambda i: tuple(np.random.default_rng(i).uniform(0, 2 * math.pi, n))
     cases = [Case(f"{name} learned zero", initial_phases=zero, group="convergence", **learned),
              Case(f"{name} simple zero", initial_phases=zero, group="convergence", **plain)]
@@ -64,18 +77,18 @@ def _cases(name: str, compiled, learning, duration: float) -> list[Case]:
     cases.append(Case(f"{name} load +0.2 kg", initial_phases=zero, group="perturbation",
                       events=(ev.ExtraLoad(at, 0.2),), **learned))
     if n == 6:
-        cases.append(Case(f"{name} learned tripod start", initial_phases=tuple(fixed_offsets("tripod", labels)),
-                          group="tripod", **learned))
+        cases.append(Case(f"{name} learned tripod start", group="tripod",
+                          initial_phases=tuple(fixed_offsets("tripod", labels)), **learned))
         for lost in (("R1", "L2"), ("R2", "L3")):
             cases.append(Case(f"{name} amputate {'+'.join(lost)}", initial_phases=rng(1), seed=1,
                               group="amputation", events=(ev.Amputation(AMPUTATION_AT, lost),),
-                              **{**learned, "duration": AMPUTATION_AT + 60.0}))
+                              **(learned | {"duration": AMPUTATION_AT + 60.0})))
     if n == 4:
         for w in (OMEGA / 2, OMEGA, 2 * OMEGA):
             for c in (0.5, 1.0, 2.0):
                 cases.append(Case(f"{name} sweep omega {w:.2f} sigma x{c:g}", initial_phases=zero,
                                   group="sweep", omega=w,
-                                  **{**learned, "sigma": learning.sigma * c}))
+                                  **(learned | {"sigma": learning.sigma * c})))
     return cases
 
 
@@ -163,10 +176,11 @@ def _assignment_note(lr) -> str:
         sideways = [[r for r in range(3 * c, 3 * c + 3) if r != up] for c, up in enumerate(lr.normal_rows)]
         xy = [[np.linalg.norm(W[rows, i]) for rows in sideways] for i in wrong]
         xy_share = [row[limbs.index(lr.structural_limb[i])] / max(row) for i, row in zip(wrong, xy)]
-        text += (" A lift twitch rocks the robot on its diagonals: the normal (z) channels of all cells change "
-                 "by about the same amount, as in the paper's Fig. 3 (37 against 37 and -34), so "
-                 "eq. (7) is decided by the other two channels, and there the twitching limb's cell reaches "
-                 f"only {100 * min(xy_share):.0f}-{100 * max(xy_share):.0f} % of the largest.")
+        text += (" A lift twitch rocks the robot on its diagonals: the normal (z) channels of all "
+                 "cells change by about the same amount, as in the paper's Fig. 3 (37 against 37 "
+                 "and -34), so eq. (7) is decided by the other two channels, and there the "
+                 f"twitching limb's cell reaches only {100 * min(xy_share):.0f}-"
+                 f"{100 * max(xy_share):.0f} % of the largest.")
     return text
 
 
@@ -192,7 +206,7 @@ def _after(results, name):
 def _report(results, learned, cases, wall, workers, figures: dict) -> str:
     q, h = learned["quadruped"], learned["hexapod"]
     A = lambda n: _after(results, n)
-    L = []
+    L: list[str] = []
     add = L.append
     add("# Reproduction of the paper's results with modkit\n")
     add("Generated by `modkit reproduce` (do not edit by hand). Paper: *Emergent adaptive gait "
@@ -263,14 +277,16 @@ def _report(results, learned, cases, wall, workers, figures: dict) -> str:
     add("## Table I: speed and straightness\n")
     add("| | paper HC | modkit HC | paper Tegotae | modkit Tegotae (learned K) |\n|---|---|---|---|---|")
     hq = A("quadruped hard-coded trot")
-    add(f"| quadruped trot: speed | 4.9 cm/s | {_cm(hq.get('speed', 0))} | 4.6 cm/s | {_cm(lz.get('speed', 0))} |")
+    add(f"| quadruped trot: speed | 4.9 cm/s | {_cm(hq.get('speed', 0))} | 4.6 cm/s | "
+        f"{_cm(lz.get('speed', 0))} |")
     add(f"| quadruped trot: radius of curvature | 5.8 m | {_m(hq.get('radius_of_curvature'))} | 7.6 m | "
         f"{_m(lz.get('radius_of_curvature'))} |")
     hb = A("hexapod hard-coded bipod")
     bip = [A(f"hexapod learned random {i}") for i in range(RANDOM_STARTS)]
     bip = [b for b in bip if b.get("gait") == "(R1L3)(R2L2)(R3L1)"]
     hl = bip[0] if bip else hz
-    add(f"| hexapod bipod: speed | 6.2 cm/s | {_cm(hb.get('speed', 0))} | 5.6 cm/s | {_cm(hl.get('speed', 0))}"
+    add(f"| hexapod bipod: speed | 6.2 cm/s | {_cm(hb.get('speed', 0))} | 5.6 cm/s | "
+        f"{_cm(hl.get('speed', 0))}"
         f"{'' if bip else ' (not a bipod: ' + str(hl.get('gait')) + ')'} |")
     add(f"| hexapod bipod: radius of curvature | 37 m | {_m(hb.get('radius_of_curvature'))} | 8.5 m | "
         f"{_m(hl.get('radius_of_curvature'))} |")
@@ -310,10 +326,12 @@ def _report(results, learned, cases, wall, workers, figures: dict) -> str:
                + (": " + _hexapod_gait_note(A(f"{name} learned random 0")) if name == "hexapod"
                   else ".")) + " |")
         sg = [A(f"{name} simple random {i}").get("gait") for i in range(RANDOM_STARTS)]
-        add(f"| {name}: the same starts with simple Tegotae | (quadruped trot; hexapod depends on the start) | "
+        add(f"| {name}: the same starts with simple Tegotae | (quadruped trot; hexapod depends on "
+            "the start) | "
             f"{', '.join(f'{g} x{sg.count(g)}' for g in sorted(set(sg)))} | |")
     tp = A("hexapod learned tripod start")
-    add(f"| hexapod from a tripod start | bipod, about 50 s | {tp.get('gait')} in {_fmt_s(tp.get('convergence_time'))} | "
+    add(f"| hexapod from a tripod start | bipod, about 50 s | {tp.get('gait')} in "
+        f"{_fmt_s(tp.get('convergence_time'))} | "
         + ("Same." if tp.get("gait") == "(R1L3)(R2L2)(R3L1)" else _hexapod_gait_note(tp, capital=True))
         + " |")
     for name in ("quadruped", "hexapod"):
@@ -337,7 +355,8 @@ def _report(results, learned, cases, wall, workers, figures: dict) -> str:
                 f"{_cm(r.get('speed', 0))} | {_m(r.get('radius_of_curvature'))} |")
     add("")
     add("### Amputation (Fig. 9e2)\n")
-    add("| limbs amputated at 78 s | paper | modkit before | modkit after (remaining limbs) | re-convergence |\n|---|---|---|---|---|")
+    add("| limbs amputated at 78 s | paper | modkit before | modkit after (remaining limbs) | "
+        "re-convergence |\n|---|---|---|---|---|")
     for lost, paper in ((("R1", "L2"), "trot of the remaining limbs (R2L3)(R3L1)"),
                         (("R2", "L3"), "trot (R1L2)(R3L1)")):
         r = results[f"hexapod amputate {'+'.join(lost)}"]

@@ -207,9 +207,13 @@ def learn(compiled: CompiledRobot, seed: int = 0, protocol: TwitchProtocol = Twi
     limbs = [l.label for l in m.limbs]
     motors = [s.name for s in m.servos]
     assignment = controller.limb_assignment(W, layout.load_cell_rows)  # eq. (7)
-    lift = [motors.index(l.lift) for l in m.limbs]
-    # the "z" of eq. (8): the cell axis that points up at the neutral pose
-    normal_rows = tuple(3 * i + l.load_cell.up_axis for i, l in enumerate(m.limbs))
+    lift: list[int] = []
+    up_axes: list[int] = []  # the "z" of eq. (8): the cell axis that points up at the neutral pose
+    for l in m.limbs:
+        assert l.lift is not None and l.load_cell is not None  # Simulation() refuses a limb without
+        lift.append(motors.index(l.lift))
+        up_axes.append(l.load_cell.up_axis)
+    normal_rows = tuple(3 * i + axis for i, axis in enumerate(up_axes))
     coefficients = controller.tegotae_coefficients(W, normal_rows, lift)  # eq. (8)
     sigma = controller.sigma_from_k(coefficients.normalized, OMEGA, m.weight)
     return LearningResult(

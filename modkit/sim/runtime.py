@@ -81,7 +81,7 @@ def _runtime_model(compiled: CompiledRobot, substeps: int) -> mujoco.MjModel:
     for force in names.forces.values():
         spec.sensor(force).nsample = substeps
     for j in compiled.robot.revolute_joints:
-        servo = j.part_type.servo
+        servo = j.servo
         pull = spec.actuator(names.actuators[j.name])
         pull.forcerange = [-servo.stall_torque.value, 0.0]
         pull.ctrllimited = mujoco.mjtLimited.mjLIMITED_FALSE
@@ -130,9 +130,9 @@ class Simulation:
         self._push = np.array([m.actuator(push_actuator(s.name)).id for s in lm.servos])
         self._qpos = np.array([index.qpos[s.name] for s in lm.servos])
         self._range = np.array([m.jnt_range[index.joints[s.name]] for s in lm.servos])
-        servo_types = {j.name: j.part_type.servo for j in compiled.robot.revolute_joints}
+        servo_types = {j.name: j.servo for j in compiled.robot.revolute_joints}
         self._resolution = np.array([servo_types[s.name].resolution.value for s in lm.servos])
-        cells = [l.load_cell for l in lm.limbs]
+        cells = list(lm.load_cells)
         self.cells = cells
         force_ids = [index.forces[c.part] for c in cells]
         self._force_adr = np.array([m.sensor_adr[i] for i in force_ids], dtype=int)

@@ -17,7 +17,7 @@ import numpy as np
 
 from modkit import controller
 from modkit.controller import tegotae
-from modkit.controller.tegotae import FixedGait, LimbDrive, MotorMap, TegotaeConfig
+from modkit.controller.tegotae import FixedGait, LimbDrive, MotorMap, TegotaeConfig, TegotaeOscillators
 from modkit.controller.walker import TegotaeWalker
 from modkit.export.compiler import CompiledRobot
 from modkit.progress import Progress
@@ -95,6 +95,7 @@ def motor_map(compiled: CompiledRobot) -> MotorMap:
     names = [s.name for s in m.servos]
     drives = {}
     for limb in m.limbs:
+        assert limb.lift is not None and limb.swing is not None  # require_drivable() checked
         drives[limb.label] = LimbDrive(names.index(limb.lift), names.index(limb.swing),
                                        m.servo(limb.lift).sign, -m.servo(limb.swing).sign)
     return MotorMap.from_labels(drives, len(names))
@@ -114,6 +115,7 @@ def walk(compiled: CompiledRobot, k: np.ndarray | None, sigma: float, initial_ph
                            lift_amplitude=settings.lift_amplitude,
                            stance_lift_amplitude=settings.stance_lift_amplitude,
                            dt=sim.settings.control_dt)
+    source: FixedGait | TegotaeOscillators
     if fixed_offsets is not None:
         source = FixedGait(fixed_offsets, settings.omega, config.dt)
     else:
