@@ -13,6 +13,7 @@ from collections import deque
 import numpy as np
 
 from .errors import ControllerError, checked_array
+from .protocol import FILTER_WINDOW
 
 
 def _check_size(size: int) -> None:
@@ -32,7 +33,7 @@ def _time_series(samples: np.ndarray) -> np.ndarray:
     return x
 
 
-def moving_average(samples: np.ndarray, size: int = 5) -> np.ndarray:
+def moving_average(samples: np.ndarray, size: int = FILTER_WINDOW) -> np.ndarray:
     """Causal moving average: y[t] = mean(x[t-size+1 .. t]) over a (samples x channels) array.
 
     The first ``size - 1`` outputs average the samples seen so far (a shorter window) rather
@@ -53,7 +54,7 @@ class MovingAverage:
     ``moving_average(array, size)``.
     """
 
-    def __init__(self, size: int = 5) -> None:
+    def __init__(self, size: int = FILTER_WINDOW) -> None:
         _check_size(size)
         self.size = size
         self._window: deque[np.ndarray] = deque(maxlen=size)

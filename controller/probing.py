@@ -28,9 +28,10 @@ import numpy as np
 
 from .frame import SensorFrame
 from .hebbian import HebbianConfig, TwitchJacobian, TwitchRecord, eta_for_convergence, learn_twitch_jacobian
+from .protocol import FILTER_WINDOW
 from .twitch import TwitchProtocol, twitch_rates
 
-PRE_SAMPLES = 5  # still samples recorded before each ramp: the moving average's length
+PRE_SAMPLES = FILTER_WINDOW  # still samples recorded before each ramp: the moving average's length
 # The frame received at a ramp's first tick still shows the robot at rest (its target was
 # only just sent), so a recording holds PRE_SAMPLES + 1 still frames, then the ramp.
 STILL_FRAMES = PRE_SAMPLES + 1

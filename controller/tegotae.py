@@ -23,6 +23,7 @@ import numpy as np
 
 from .errors import ControllerError, checked_array
 from .phase import TWO_PI, wrap_phase
+from .protocol import CONTROL_PERIOD
 
 
 @dataclass(frozen=True, eq=False)
@@ -142,7 +143,7 @@ class TegotaeConfig:
     swing_amplitude: float = SWING_AMPLITUDE
     lift_amplitude: float = LIFT_AMPLITUDE
     stance_lift_amplitude: float = STANCE_LIFT_AMPLITUDE
-    dt: float = 0.02
+    dt: float = CONTROL_PERIOD
 
     def __post_init__(self) -> None:
         k = checked_array("TegotaeConfig.K", self.K, (None, None))
@@ -208,7 +209,7 @@ class FixedGait:
     """
 
     def __init__(self, phase_offsets: Sequence[float] | np.ndarray, omega: float = math.pi,
-                 dt: float = 0.02) -> None:
+                 dt: float = CONTROL_PERIOD) -> None:
         self._offsets = wrap_phase(checked_array("phase_offsets", phase_offsets, (None,)))
         if not (math.isfinite(omega) and dt > 0.0):
             raise ControllerError("omega, dt", "need a finite drive and a positive control period",

@@ -13,6 +13,7 @@ import numpy as np
 
 from .errors import ControllerError, checked_array
 from .filters import cumulative_integral, derivative, moving_average
+from .protocol import CONTROL_PERIOD, FILTER_WINDOW
 
 
 @dataclass(frozen=True)
@@ -61,7 +62,7 @@ class TwitchProtocol:
     amplitude: float = math.radians(10.0)
     ramp_duration: float = 0.5
     rest_duration: float = 1.0
-    dt: float = 0.02
+    dt: float = CONTROL_PERIOD
     cycles: int = 5
 
     def __post_init__(self) -> None:
@@ -93,7 +94,7 @@ class TwitchProtocol:
 
 
 def twitch_rates(motor_positions: np.ndarray, load_forces: np.ndarray, accelerometer: np.ndarray,
-                 gyroscope: np.ndarray, dt: float, window: int = 5,
+                 gyroscope: np.ndarray, dt: float, window: int = FILTER_WINDOW,
                  rest_samples: int = 1) -> tuple[np.ndarray, np.ndarray]:
     """Turn one twitch recording into (mdot, sdot) for eq. (6), rows as in :class:`SensorLayout`.
 

@@ -51,6 +51,9 @@ class ServoRole:
     foot_velocity: tuple[float, float, float]  # (vertical, forward, lateral) m/rad
 
 
+GRAVITY = 9.81  # m/s^2: MuJoCo's default, which the MJCF writer keeps (the runtime reads the model's)
+
+
 @dataclass(frozen=True)
 class LoadCellMap:
     """A limb's load cell. Its MuJoCo ``force`` sensor reads, in the site frame,
@@ -63,7 +66,7 @@ class LoadCellMap:
     up_sign: int
     mass_below: float  # kg of robot below the sensing plane
 
-    def normal_force(self, reading, g: float = 9.81) -> float:
+    def normal_force(self, reading, g: float = GRAVITY) -> float:
         return float(-self.up_sign * reading[self.up_axis] + self.mass_below * g)
 
 
@@ -270,7 +273,7 @@ def derive_limb_map(robot: Robot) -> tuple[LimbMap, list[Problem]]:
     fx, fy, fz = (float(c) for c in f)
     limb_map = LimbMap(robot.design.name, (fx, fy, fz), labelling,
                        tuple(sorted(limbs, key=lambda l: l.ccw_index)),
-                       tuple(roles[s] for s in robot.servos), mass, mass * 9.81)
+                       tuple(roles[s] for s in robot.servos), mass, mass * GRAVITY)
     return limb_map, problems
 
 

@@ -37,17 +37,17 @@ import mujoco
 import numpy as np
 
 from modkit.controller.frame import SensorFrame
+from modkit.controller.protocol import CONTROL_PERIOD
 from modkit.errors import ModkitError
 from modkit.export.compiler import CompiledRobot
 from modkit.export.mjcf import servo_actuator
 
-G = 9.81
 NOISE_BLOCK = 250  # control ticks of sensor noise drawn at once (5 s at 50 Hz)
 
 
 @dataclass(frozen=True)
 class RuntimeSettings:
-    control_dt: float = 0.02  # s: the paper's 50 Hz loop
+    control_dt: float = CONTROL_PERIOD  # s: the paper's 50 Hz loop
     floor_friction: float | None = None  # sliding friction of the floor; None keeps the model's
     impratio: float | None = None  # MuJoCo's friction-to-normal impedance ratio; None keeps the model's
     compliance_margin: float = 0.0  # rad, servo dead band unless step() is given others
@@ -140,7 +140,7 @@ class Simulation:
         self._up_sign = np.array([c.up_sign for c in cells], dtype=float)
         self._tare = np.zeros((len(cells), 3))
         for i, c in enumerate(cells):
-            self._tare[i, c.up_axis] = c.up_sign * c.mass_below * G
+            self._tare[i, c.up_axis] = c.up_sign * c.mass_below * -m.opt.gravity[2]
         self._gyro, self._acc = index.imu["gyro"], index.imu["accelerometer"]
         self._quat = index.imu["orientation"]
         self._root = index.root_body
