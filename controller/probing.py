@@ -52,6 +52,9 @@ class TwitchRecording:
 
 @dataclass(frozen=True, eq=False)
 class TwitchLearning:
+    """What the twitching learned: the Jacobian of eq. (6), the learning rate eta it was
+    learned with, and every twitch's record."""
+
     jacobian: TwitchJacobian
     eta: float
     records: tuple[TwitchRecord, ...]
@@ -79,6 +82,7 @@ class TwitchRoutine:
 
     @property
     def total_ticks(self) -> int:
+        """Control ticks of the whole routine: the first settling, then every twitch and rest."""
         return self._total_ticks
 
     @property
@@ -89,6 +93,7 @@ class TwitchRoutine:
 
     @property
     def done(self) -> bool:
+        """Whether every twitch has been made and recorded."""
         return self._tick >= self._total_ticks
 
     def _where(self, tick: int) -> tuple[int, int] | None:

@@ -160,6 +160,7 @@ class TegotaeConfig:
 
     @property
     def n_limbs(self) -> int:
+        """How many limbs (oscillators) K couples."""
         return len(self.K)
 
     @property
@@ -186,10 +187,12 @@ class TegotaeOscillators:
 
     @property
     def phases(self) -> np.ndarray:
+        """Each limb's phase phi_i, rad in [0, 2 pi), a copy."""
         return self._phi.copy()
 
     @property
     def time(self) -> float:
+        """Seconds since the oscillators started."""
         return self._steps * self.config.dt
 
     def step(self, normal_forces: Sequence[float] | np.ndarray) -> np.ndarray:
@@ -219,13 +222,16 @@ class FixedGait:
 
     @property
     def phases(self) -> np.ndarray:
+        """Each limb's phase omega t + offset_i, rad in [0, 2 pi)."""
         return wrap_phase(self.omega * self.time + self._offsets)
 
     @property
     def time(self) -> float:
+        """Seconds since the gait started."""
         return self._steps * self.dt
 
     def step(self, normal_forces: Sequence[float] | np.ndarray) -> np.ndarray:
+        """Advance one control period (the forces are ignored) and return the phases."""
         checked_array("normal_forces", normal_forces, (len(self._offsets),))
         self._steps += 1
         return self.phases

@@ -28,6 +28,7 @@ class SensorLayout:
 
     @property
     def n_sensors(self) -> int:
+        """Rows of the Jacobian: three per load cell, then body speed and gyro (three each)."""
         return 3 * self.n_load_cells + 6
 
     @property
@@ -42,11 +43,13 @@ class SensorLayout:
 
     @property
     def speed_rows(self) -> tuple[int, int, int]:
+        """Rows of the body speed (x, y, z), integrated from the accelerometer."""
         first = 3 * self.n_load_cells
         return first, first + 1, first + 2
 
     @property
     def gyro_rows(self) -> tuple[int, int, int]:
+        """Rows of the gyro (roll, pitch, yaw rates)."""
         first = 3 * self.n_load_cells + 3
         return first, first + 1, first + 2
 
@@ -75,10 +78,12 @@ class TwitchProtocol:
 
     @property
     def ramp_samples(self) -> int:
+        """Control ticks of one ramp (25 at the paper's 500 ms and 20 ms)."""
         return round(self.ramp_duration / self.dt)
 
     @property
     def rest_samples(self) -> int:
+        """Control ticks of the rest after a ramp."""
         return round(self.rest_duration / self.dt)
 
     def schedule(self, n_motors: int) -> tuple[tuple[int, int], ...]:

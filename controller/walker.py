@@ -16,6 +16,9 @@ from .tegotae import MotorMap, TegotaeConfig, motor_targets
 
 
 class TegotaeWalker:
+    """The walking controller: each control tick, the oscillators (eq. 3) or a fixed gait advance
+    with the load cells' normal forces, and eq. (4)/(5) turn the phases into servo targets."""
+
     def __init__(self, config: TegotaeConfig, motor_map: MotorMap, phases_source):
         self.config = config
         self.motor_map = motor_map
@@ -23,5 +26,6 @@ class TegotaeWalker:
         self.phases = np.asarray(phases_source.phases, dtype=float)
 
     def step(self, frame: SensorFrame) -> np.ndarray:
+        """The servo targets (rad, in motor order) for the sensor frame of this tick."""
         self.phases = self.oscillators.step(frame.normal_forces)
         return motor_targets(self.phases, self.config, self.motor_map)

@@ -43,6 +43,10 @@ UP = np.array([0.0, 0.0, 1.0])
 
 @dataclass(frozen=True)
 class ServoRole:
+    """What a servo does for its limb: lift or swing its foot, with the sign that makes a
+    positive angle raise it or move it forward (derived from the foot's Jacobian, or the
+    design's override)."""
+
     name: str
     limb: str | None
     role: Role
@@ -67,11 +71,15 @@ class LoadCellMap:
     mass_below: float  # kg of robot below the sensing plane
 
     def normal_force(self, reading, g: float = GRAVITY) -> float:
+        """The ground's normal reaction on the foot, N, from one force ``reading`` (3 values)."""
         return float(-self.up_sign * reading[self.up_axis] + self.mass_below * g)
 
 
 @dataclass(frozen=True)
 class Limb:
+    """One limb: a foot, the servos on its path from the body, its lift and swing servos, its
+    load cell, and its labels (R1..Rk/L1..Lk or P1..Pn, and the paper's ccw index)."""
+
     label: str
     ccw_index: int
     foot: str
@@ -96,6 +104,9 @@ class Addresses:
 
 @dataclass(frozen=True)
 class LimbMap:
+    """The limb/sensor map of a robot, derived from its graph and geometry (see the module's
+    docstring), with where its servos and sensors are in the compiled MuJoCo model."""
+
     robot: str
     forward: tuple[float, float, float]
     labelling: str  # "sides" or "radial"
@@ -106,6 +117,7 @@ class LimbMap:
     addresses: Addresses = field(default_factory=Addresses)
 
     def limb(self, label: str) -> Limb:
+        """The limb labelled ``label`` (e.g. ``R1``)."""
         return next(l for l in self.limbs if l.label == label)
 
     @property
@@ -128,9 +140,11 @@ class LimbMap:
         raise_if_errors(problems)
 
     def servo(self, name: str) -> ServoRole:
+        """The role of the servo named ``name``."""
         return next(s for s in self.servos if s.name == name)
 
     def to_dict(self) -> dict:
+        """The map as JSON-ready data (the body of ``maps.json``)."""
         d = asdict(self)
         for s in d["servos"]:
             s["role"] = s["role"].value if isinstance(s["role"], Role) else s["role"]
@@ -139,6 +153,7 @@ class LimbMap:
 
     @classmethod
     def from_dict(cls, d: dict) -> LimbMap:
+        """The map again from :meth:`to_dict`'s data."""
         limbs = tuple(Limb(**{**l, "foot_position": tuple(l["foot_position"]),
                               "servos": tuple(l["servos"]),
                               "load_cell": LoadCellMap(**l["load_cell"]) if l["load_cell"] else None})
@@ -286,4 +301,5 @@ def _dominant(servos: list[str], velocity: dict, component: int) -> str | None:
 
 
 def with_addresses(limb_map: LimbMap, addresses: Addresses) -> LimbMap:
+    """``limb_map`` with the model's ``addresses`` (filled in by the compiler)."""
     return replace(limb_map, addresses=addresses)

@@ -47,6 +47,9 @@ NOISE_BLOCK = 250  # control ticks of sensor noise drawn at once (5 s at 50 Hz)
 
 @dataclass(frozen=True)
 class RuntimeSettings:
+    """How the simulated robot is run and sensed: control period, floor and contact, servo
+    compliance, sensor noise, when it has fallen, and the seed of the noise."""
+
     control_dt: float = CONTROL_PERIOD  # s: the paper's 50 Hz loop
     floor_friction: float | None = None  # sliding friction of the floor; None keeps the model's
     impratio: float | None = None  # MuJoCo's friction-to-normal impedance ratio; None keeps the model's
@@ -182,6 +185,7 @@ class Simulation:
 
     @property
     def time(self) -> float:
+        """Simulated seconds since the last reset."""
         return float(self.data.time)
 
     def servo_angle(self, motor: int) -> float:
@@ -190,10 +194,12 @@ class Simulation:
 
     @property
     def body_position(self) -> np.ndarray:
+        """The body's position in the world, m (ground truth the controller never sees)."""
         return self.data.xpos[self._root].copy()
 
     @property
     def body_rotation(self) -> np.ndarray:
+        """The body's orientation as a 3x3 rotation matrix (ground truth)."""
         return self.data.xmat[self._root].reshape(3, 3).copy()
 
     @property
