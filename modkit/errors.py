@@ -34,6 +34,8 @@ class SourceLocation:
 
 
 class Severity(str, Enum):
+    """Whether a problem stops a compile (an error) or is only reported (a warning)."""
+
     ERROR = "error"
     WARNING = "warning"
 
@@ -60,6 +62,7 @@ class Problem:
 
     @property
     def is_error(self) -> bool:
+        """True for an error, False for a warning."""
         return self.severity is Severity.ERROR
 
 
@@ -82,6 +85,7 @@ class ProblemsFound(ModkitError):
 
     @property
     def errors(self) -> tuple[Problem, ...]:
+        """The problems that are errors, without the warnings."""
         return tuple(p for p in self.problems if p.is_error)
 
 

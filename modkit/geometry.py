@@ -56,10 +56,12 @@ def transform(rotation=None, translation=None) -> Transform:
 
 
 def translation(p) -> Transform:
+    """Homogeneous transform that moves by ``p`` without rotating."""
     return transform(translation=p)
 
 
 def invert(T: Transform) -> Transform:
+    """Inverse of the rigid transform ``T``."""
     R = T[:3, :3]
     return transform(R.T, -R.T @ T[:3, 3])
 

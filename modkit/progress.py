@@ -7,6 +7,9 @@ import time
 
 
 class Progress:
+    """A one-line bar over ``total`` steps labelled ``label``, drawn on ``stream`` (stderr by
+    default) only when ``enabled`` and the stream is a terminal."""
+
     def __init__(self, total: int, label: str, enabled: bool = True, stream=None):
         self.total, self.label = max(1, total), label
         self.stream = stream or sys.stderr
@@ -15,6 +18,8 @@ class Progress:
         self._start = time.perf_counter()
 
     def update(self, done: int) -> None:
+        """Redraw the bar for ``done`` steps when its whole percentage changed, with the elapsed
+        seconds; end the line once ``done`` reaches ``total``."""
         if not self.enabled:
             return
         percent = int(100 * done / self.total)

@@ -8,6 +8,8 @@ from pathlib import Path
 
 
 def data_dir(name: str) -> Path:
+    """The folder of shipped data ``name`` (``parts`` or ``designs``): a source checkout's own
+    when modkit runs from one, else the copy installed in ``modkit/data/``."""
     here = Path(__file__).resolve().parent
     checkout = here.parent / name
     if checkout.is_dir() and (here.parent / "pyproject.toml").is_file():

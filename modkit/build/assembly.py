@@ -49,6 +49,11 @@ class PlacedBody:
 
 @dataclass(frozen=True, eq=False)
 class Link:
+    """One link: part bodies joined rigidly, moving as one MuJoCo body or URDF link.
+
+    ``world`` is the 4x4 pose of the link frame at the neutral pose (metres); ``parent_joint`` names
+    the joint it hangs from (a joint and its child link share one name), None for the root link."""
+
     name: str
     world: np.ndarray  # pose of the link frame at the neutral pose
     parent_joint: str | None
@@ -93,6 +98,7 @@ class Robot:
     warnings: tuple[Problem, ...] = field(default=())
 
     def link(self, name: str) -> Link:
+        """The link called ``name``; raise KeyError if there is none."""
         return self._links[name]
 
     @cached_property
@@ -100,6 +106,7 @@ class Robot:
         return {l.name: l for l in self.links}
 
     def joint(self, name: str) -> Joint:
+        """The joint called ``name`` (a servo's, or ``<cell>.sensor``); raise StopIteration if none is."""
         return next(j for j in self.joints if j.name == name)
 
     def sensing_link(self, cell: str) -> str:
@@ -107,17 +114,21 @@ class Robot:
         return next(j.child for j in self.joints if j.part == cell and not j.revolute)
 
     def bodies_of(self, part: str) -> tuple[PlacedBody, ...]:
+        """The placed bodies of part ``part`` (a servo's case and horn, a load cell's two halves)."""
         return tuple(b for b in self.bodies if b.part == part)
 
     def bodies_in(self, link: str) -> tuple[PlacedBody, ...]:
+        """Every placed body in link ``link``, connectors included."""
         return tuple(b for b in self.bodies + self.connectors if b.link == link)
 
     @property
     def total_mass(self) -> float:
+        """Mass of every part body and connector, in kg."""
         return sum(float(b.body.mass.value) for b in self.bodies + self.connectors)
 
     @property
     def revolute_joints(self) -> tuple[Joint, ...]:
+        """The servo joints, parent before child."""
         return tuple(j for j in self.joints if j.revolute)
 
     def subtree(self, link: str) -> set[str]:
@@ -144,6 +155,7 @@ class Robot:
         return T[:3, 3].copy(), T[:3, :3] @ joint.axis
 
     def forward(self) -> np.ndarray:
+        """The design's walking direction as a world unit vector at the neutral pose."""
         return self.link(self.links[0].name).world[:3, :3] @ np.array(self.design.forward_vector)
 
     def lowest_point(self, part: str) -> np.ndarray:

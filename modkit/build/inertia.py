@@ -12,6 +12,9 @@ from modkit.build.assembly import PlacedBody
 
 @dataclass(frozen=True, eq=False)
 class LinkInertial:
+    """The summed inertial of one link: ``mass`` in kg, ``com`` in m (link frame) and ``inertia``
+    in kg m^2, 3x3 about the centre of mass with link-frame axes."""
+
     mass: float
     com: np.ndarray  # in the link frame
     inertia: np.ndarray  # 3x3 about the com, link-frame axes

@@ -10,6 +10,7 @@ from modkit.catalogue.shapes import Shape, union_mesh
 
 @cache
 def stl_bytes(shapes: tuple[Shape, ...]) -> bytes:
+    """Binary STL of a part body's primitive ``shapes`` (metres) as one mesh; cached per shape tuple."""
     data = union_mesh(shapes).export(file_type="stl")
     assert isinstance(data, bytes)  # trimesh types every export's result; an STL is bytes
     return data

@@ -25,6 +25,9 @@ from modkit.shipped import data_dir
 
 
 class PartKind(str, Enum):
+    """What a kit part is: a servo, the connector, a load cell, a foot, a central body (the one
+    with the IMU) or a passive structural part."""
+
     SERVO = "servo"
     CONNECTOR = "connector"
     LOAD_CELL = "load_cell"
@@ -105,6 +108,8 @@ class PartBody:
 
     @property
     def mass_properties(self) -> MassProperties:
+        """Mass (kg), centre of mass (m) and inertia (kg m^2) of this body in its part's frame, its
+        shapes at uniform density; cached."""
         return mass_properties(self.shapes, float(self.mass.value))
 
 
@@ -126,6 +131,10 @@ class ServoSpec:
 
 @dataclass(frozen=True)
 class ContactSpec:
+    """A foot's MuJoCo contact parameters, each with its source: ``friction`` (sliding, torsional
+    in m, rolling in m), ``solref`` (time constant in s, damping ratio) and ``solimp`` (dmin, dmax,
+    width in m)."""
+
     friction: Sourced[tuple[float, ...]]
     solref: Sourced[tuple[float, ...]]
     solimp: Sourced[tuple[float, ...]]
@@ -133,6 +142,10 @@ class ContactSpec:
 
 @dataclass(frozen=True)
 class PartType:
+    """One kit part type as its part file describes it: kind, bodies and ports, and what its kind
+    needs: ``servo`` (a servo), ``sensor_body`` and ``sensor_site`` (a load cell), ``imu_body`` and
+    ``imu_site`` (a central body), ``contact`` (a foot), ``length`` (the connector)."""
+
     name: str
     kind: PartKind
     description: str
@@ -150,9 +163,11 @@ class PartType:
 
     @property
     def mass(self) -> float:
+        """Mass of all the part's bodies together, in kg."""
         return sum(float(b.mass.value) for b in self.bodies)
 
     def port(self, name: str) -> Port:
+        """The port called ``name``; raise KeyError if the part has none."""
         for p in self.ports:
             if p.name == name:
                 return p
@@ -160,9 +175,11 @@ class PartType:
 
     @property
     def port_names(self) -> tuple[str, ...]:
+        """The part's port names, in the order its part file lists them."""
         return tuple(p.name for p in self.ports)
 
     def body(self, name: str) -> PartBody:
+        """The body called ``name`` (e.g. a servo's ``case`` or ``horn``); raise KeyError if none is."""
         for b in self.bodies:
             if b.name == name:
                 return b
@@ -184,13 +201,17 @@ class Catalogue:
 
     @property
     def names(self) -> tuple[str, ...]:
+        """Every part type's name, sorted, the connector's included."""
         return tuple(sorted(self.parts))
 
     @property
     def connector(self) -> PartType:
+        """The connector part type, of which every connection is one."""
         return self.parts["connector"]
 
     def unknown_type_message(self, name: str) -> str:
+        """The message for an unknown part type ``name``: the closest valid name, if any is close,
+        and the part types a design may use (every one but the connector)."""
         valid = [n for n in self.names if self.parts[n].kind is not PartKind.CONNECTOR]
         return f"unknown part type '{name}'{did_you_mean(name, valid)}; part types: {choices_text(valid)}"
 

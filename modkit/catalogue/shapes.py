@@ -22,6 +22,8 @@ _AXIS_ROTATIONS = {
 
 
 class ShapeKind(str, Enum):
+    """The kind of a part body's primitive shape: box, cylinder, sphere or hemisphere."""
+
     BOX = "box"
     CYLINDER = "cylinder"
     SPHERE = "sphere"
@@ -42,9 +44,12 @@ class Shape:
     axis: str = "z"
 
     def axis_rotation(self) -> np.ndarray:
+        """The 3x3 rotation that turns the shape's own z axis onto ``axis`` (identity for ``z``)."""
         return _AXIS_ROTATIONS[self.axis][:3, :3]
 
     def mesh(self) -> trimesh.Trimesh:
+        """The shape as a trimesh mesh in its part's frame (metres): a cylinder of 32 sections, a
+        sphere or hemisphere from an icosphere."""
         if self.kind is ShapeKind.BOX:
             m = trimesh.creation.box(extents=self.size)
         elif self.kind is ShapeKind.CYLINDER:
@@ -91,10 +96,13 @@ class MassProperties:
 
     @property
     def inertia_matrix(self) -> np.ndarray:
+        """The inertia about the centre of mass as a 3x3 array (kg m^2, part-frame axes)."""
         return np.array(self.inertia)
 
 
 def union_mesh(shapes: tuple[Shape, ...]) -> trimesh.Trimesh:
+    """The meshes of ``shapes`` concatenated into one trimesh mesh (not merged: a part body's
+    primitives are meant not to overlap)."""
     mesh = trimesh.util.concatenate([s.mesh() for s in shapes])
     # trimesh annotates the result as any Geometry; from meshes (or none) it is a Trimesh
     assert isinstance(mesh, trimesh.Trimesh)

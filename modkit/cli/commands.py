@@ -27,23 +27,31 @@ from modkit.shipped import resolve_design, shipped_designs
 
 
 class Console:
+    """What the command line prints, by verbosity: -1 (``--quiet``) errors only, 0 the results,
+    1 or more (``-v``) the details too."""
+
     def __init__(self, verbosity: int):
         self.verbosity = verbosity
 
     def info(self, text: str = "") -> None:
+        """Print ``text`` to stdout unless ``--quiet`` was given."""
         if self.verbosity >= 0:
             print(text)
 
     def detail(self, text: str) -> None:
+        """Print ``text`` to stdout only with ``-v``."""
         if self.verbosity > 0:
             print(text)
 
     @staticmethod
     def error(text: str) -> None:
+        """Print ``text`` to stderr, whatever the verbosity."""
         print(text, file=sys.stderr)
 
 
 def table(rows: list[list[str]], header: list[str]) -> str:
+    """``rows`` under ``header`` as plain text: each column left-aligned to its widest cell, the
+    header underlined with dashes."""
     widths = [max(len(str(r[i])) for r in rows + [header]) for i in range(len(header))]
     line = lambda r: "  ".join(str(c).ljust(w) for c, w in zip(r, widths)).rstrip()
     return "\n".join([line(header), line(["-" * w for w in widths])] + [line(r) for r in rows])
@@ -63,6 +71,7 @@ def _run_folder(args, compiled) -> Path:
 
 
 def cmd_parts(args, out: Console) -> int:
+    """List the part catalogue, or describe one part type (bodies, joint, ports); writes no files."""
     from modkit.catalogue.parts import load_catalogue
 
     catalogue = load_catalogue(args.catalogue)
@@ -103,6 +112,7 @@ def _vec(v, scale: float = 1.0) -> str:
 
 
 def cmd_designs(args, out: Console) -> int:
+    """List the shipped designs and their files; writes no files."""
     designs = shipped_designs()
     if args.json:
         print(json.dumps({k: str(v) for k, v in designs.items()}, indent=2))
@@ -112,6 +122,7 @@ def cmd_designs(args, out: Console) -> int:
 
 
 def cmd_validate(args, out: Console) -> int:
+    """Report every problem of the designs, exit 1 if any has an error; writes no files."""
     from modkit.catalogue.parts import load_catalogue
     from modkit.export.compiler import validate
 
@@ -141,6 +152,9 @@ def cmd_validate(args, out: Console) -> int:
 
 
 def limb_rows(limb_map) -> list[list[str]]:
+    """The rows of ``modkit show``'s table, one per servo of each limb: the limb, its ccw index,
+    the servo's role, sign and override, its foot velocity (mm/rad; up, forward, lateral),
+    and the limb's load-cell sensor and its address."""
     rows = []
     for limb in limb_map.limbs:
         for s in limb.servos:
@@ -156,6 +170,7 @@ def limb_rows(limb_map) -> list[list[str]]:
 
 
 def cmd_show(args, out: Console) -> int:
+    """Print a design's derived limb map (limbs, servos, load cells, IMU); writes no files."""
     compiled = _compiled(args)
     m = compiled.limb_map
     if args.json:
@@ -173,6 +188,7 @@ def cmd_show(args, out: Console) -> int:
 
 
 def cmd_compile(args, out: Console) -> int:
+    """Compile a design; write <name>.urdf, <name>.xml, meshes/ and maps.json to -o (build/<name>)."""
     path = resolve_design(args.design)
     compiled = _compiled(args)
     out_dir = Path(args.output or Path("build") / compiled.name)
@@ -200,6 +216,7 @@ def _limb_table(result) -> str:
 
 
 def cmd_learn(args, out: Console) -> int:
+    """Twitch every servo and learn eq. (6)-(8); write learning.json and figures (runs/<name>-learn)."""
     from modkit.controller.twitch import TwitchProtocol
     from modkit.report.figures import write_learning
     from modkit.sim.learning import TWITCH_COMPLIANCE_MARGIN, learn
@@ -327,15 +344,18 @@ def _run(args, out: Console, kind: str, with_model: bool) -> int:
 
 
 def cmd_walk(args, out: Console) -> int:
+    """Walk a design (eq. (3)-(5) or a hard-coded gait); write summary.json, report.md, figures, walk.mp4."""
     return _run(args, out, "walk", with_model=False)
 
 
 def cmd_run(args, out: Console) -> int:
+    """Compile, learn, walk from phases 0; write model/, learning.json, summary.json, report.md, figures."""
     args.coefficients, args.init, args.fixed = "learned", "zero", None
     return _run(args, out, "run", with_model=True)
 
 
 def cmd_experiment_entry(args, out: Console) -> int:
+    """Compile the design and run ``modkit experiment``: write experiment.json and report.md."""
     from modkit.cli.experiment import cmd_experiment
 
     compiled = _compiled(args)
@@ -343,6 +363,7 @@ def cmd_experiment_entry(args, out: Console) -> int:
 
 
 def cmd_reproduce(args, out: Console) -> int:
+    """Run the paper's experiments on both shipped robots; write docs/reproduction.md, its .json, figures/."""
     from modkit.runs.reproduce import reproduce
 
     path = reproduce(Path(args.output), args.workers, progress=not args.quiet, force=args.force)
@@ -351,6 +372,7 @@ def cmd_reproduce(args, out: Console) -> int:
 
 
 def parser() -> argparse.ArgumentParser:
+    """The ``modkit`` argument parser: the common options and every command's subparser."""
     p = argparse.ArgumentParser(prog="modkit", description="Author, compile and simulate modular "
                                 "legged robots built from the Robotis Bioloid kit.")
     p.add_argument("--version", action="version", version=f"modkit {__version__}")
@@ -462,12 +484,17 @@ def _stop_on(signum, frame) -> None:
 
 
 class Interrupted(KeyboardInterrupt):
+    """A KeyboardInterrupt that keeps its signal (SIGTERM, raised by the handler :func:`main`
+    installs), so that the exit code is 128 + the signal."""
+
     def __init__(self, signum: int = signal.SIGINT):
         super().__init__(signal.Signals(signum).name)
         self.signum = signum
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run the command line on ``argv`` (default ``sys.argv[1:]``) and return its exit code (see the
+    module docstring); bad usage exits 2 through argparse's SystemExit instead."""
     args = parser().parse_args(argv)
     out = Console(-1 if args.quiet else args.verbose)
     previous = signal.getsignal(signal.SIGTERM)

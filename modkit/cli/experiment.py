@@ -15,6 +15,7 @@ DIRECTIONS = {"x": (1, 0, 0), "y": (0, 1, 0), "z": (0, 0, 1), "-x": (-1, 0, 0), 
 
 
 def add_arguments(s: argparse.ArgumentParser) -> None:
+    """Add ``modkit experiment``'s kind, design and per-kind options to its subparser ``s``."""
     s.add_argument("kind", choices=KINDS, help="what to test")
     s.add_argument("design")
     s.add_argument("--duration", type=number(float, opt.DURATION), default=60.0,
@@ -119,6 +120,9 @@ def _grid(args) -> tuple[list[float], list[float]]:
 
 
 def sweep_table(outcomes, args) -> list[str]:
+    """A sweep's gait map for report.md, as markdown lines: a row per omega (rad/s), a column per
+    sigma scale, each cell the gait after; ``outcomes`` in :func:`build_cases`' order.
+    RunError for a bad ``--omega`` or ``--sigma-scale``."""
     omegas, scales = _grid(args)
     lines = ["", "Gait map (rows: omega in rad/s, columns: sigma scale):", "",
              "| omega | " + " | ".join(f"x{c:g}" for c in scales) + " |",
@@ -131,6 +135,7 @@ def sweep_table(outcomes, args) -> list[str]:
 
 
 def cmd_experiment(args, out, compiled) -> int:
+    """Learn once if need be, run the walks in parallel; write experiment.json, report.md, a gait diagram."""
     from modkit.runs.experiments import run_cases, write_experiment
     from modkit.runs.pipeline import coefficients
     from modkit.sim.learning import learn

@@ -66,6 +66,8 @@ def load_design(path: str | Path) -> Design:
 
 
 def parse_design(text: str, file: str = "<string>") -> Design:
+    """Read a design from YAML ``text``, ``file`` naming it in locations; raise DesignError with
+    every structural problem."""
     try:
         data, source = load_yaml(text, file)
     except YamlSyntaxError as exc:

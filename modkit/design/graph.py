@@ -32,6 +32,8 @@ class Role(str, Enum):
 
 @dataclass(frozen=True)
 class PortRef:
+    """A port of one part instance, written ``part.port``."""
+
     part: str
     port: str
 
@@ -41,6 +43,9 @@ class PortRef:
 
 @dataclass(frozen=True)
 class PartInstance:
+    """One part of a design: its instance name (dotted inside sub-assemblies, ``leg_r1.hip``),
+    its part type (in a :class:`SubAssembly`, possibly another sub-assembly) and where it was written."""
+
     name: str
     part_type: str
     location: SourceLocation | None = field(default=None, compare=False)
@@ -70,6 +75,10 @@ class ServoOverride:
 
 @dataclass(frozen=True)
 class Design:
+    """A robot design: concrete part instances joined port to port, the root body, the walking
+    direction ``forward`` (``+x``, ``-x``, ``+y`` or ``-y`` in the root part's frame) and the servo
+    overrides."""
+
     name: str
     root: str
     forward: str
@@ -80,6 +89,7 @@ class Design:
     location: SourceLocation | None = field(default=None, compare=False)
 
     def part(self, name: str) -> PartInstance:
+        """The part instance called ``name``; raise KeyError if there is none."""
         for p in self.parts:
             if p.name == name:
                 return p
@@ -87,6 +97,8 @@ class Design:
 
     @property
     def forward_vector(self) -> tuple[float, float, float]:
+        """The walking direction as a unit vector in the root part's frame; raise KeyError if
+        ``forward`` is not one of :data:`AXES`."""
         return AXES[self.forward]
 
     def graph(self) -> nx.MultiGraph:
@@ -147,6 +159,7 @@ class DesignBuilder:
         self.add(root, root_type, root_location)
 
     def add(self, name: str, part_type: str, location: SourceLocation | None = None) -> str:
+        """Add a part instance ``name`` of type ``part_type``; return its name."""
         self._parts.append(PartInstance(name, part_type, location))
         return name
 
@@ -179,13 +192,18 @@ class DesignBuilder:
         return PortRef(part, port)
 
     def connect(self, a: str, b: str, turn: int = 0, location: SourceLocation | None = None):
+        """Join ports ``a`` and ``b`` (``part.port``, sub-assembly port aliases followed) by one
+        connector, turned ``turn`` degrees about ``a``'s outward normal."""
         self._connections.append(Connection(self.resolve(a), self.resolve(b), turn, location))
 
     def override(self, servo: str, role: Role | str | None = None, sign: int | None = None,
                  location: SourceLocation | None = None):
+        """Set servo ``servo``'s role and/or sign instead of the derived ones; raise ValueError if
+        ``role`` is not a :class:`Role`."""
         role = Role(role) if role is not None else None
         self._overrides.append(ServoOverride(servo, role, sign, location))
 
     def build(self) -> Design:
+        """The :class:`Design` made so far, unchecked (:func:`modkit.validate` checks it)."""
         return Design(self.name, self.root, self.forward, tuple(self._parts),
                       tuple(self._connections), tuple(self._overrides), self.file, self.location)

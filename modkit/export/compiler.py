@@ -47,6 +47,7 @@ class ModelIndex:
 
     @classmethod
     def of(cls, model: mujoco.MjModel, names: SceneNames) -> ModelIndex:
+        """Look the writer's element names up in the compiled ``model``; raise KeyError if one is missing."""
         joints = {s: model.joint(j).id for s, j in names.joints.items()}
         return cls(names, {s: model.actuator(a).id for s, a in names.actuators.items()}, joints,
                    {s: int(model.jnt_qposadr[j]) for s, j in joints.items()},
@@ -72,9 +73,11 @@ class CompiledRobot:
 
     @property
     def name(self) -> str:
+        """The design's name, which the MJCF and URDF files are named after."""
         return self.robot.design.name
 
     def mjcf_xml(self) -> str:
+        """The MuJoCo spec as an MJCF document (XML text)."""
         return self.spec.to_xml()
 
     def write(self, out_dir: str | Path, force: bool = False) -> dict[str, Path]:
@@ -95,6 +98,8 @@ class CompiledRobot:
         return {**paths, "meshes": folder.path / f"{at}{MESH_DIR}"}
 
     def maps_document(self) -> dict:
+        """The content of ``maps.json``: the limb map with its model addresses, the modkit and
+        MuJoCo versions, the design and output file names, and the warnings."""
         return {
             "format": "modkit-maps/2",
             "generator": {"modkit": __version__, "mujoco": mujoco.__version__},

@@ -1,7 +1,7 @@
 """URDF writer, through yourdfpy's model classes.
 
 Links carry the same inertials as the MJCF (one per link, summed from the part
-bodies), visual meshes by relative path (``meshes/<part>_<body>.stl``) and the
+bodies), visual meshes by relative path (``meshes/<part type>.<body>.stl``) and the
 primitive collision shapes. Servo joints are ``revolute`` with the AX-12A
 limits; the load cell's two halves are joined by a ``fixed`` joint. The root
 link floats (URDF has no floating joint; consumers add one). A ``<mujoco>``
@@ -30,6 +30,9 @@ def _geometry(shape) -> yourdfpy.Geometry:
 
 
 def build_urdf(robot: Robot, mesh_dir: str = "meshes") -> yourdfpy.URDF:
+    """The robot as a yourdfpy URDF: per link its summed inertial, mesh visuals below ``mesh_dir``
+    and primitive collisions (a hemisphere as a sphere); servo joints revolute with their range, stall
+    torque, no-load speed, damping and friction; each load cell's two halves joined by a fixed joint."""
     materials: dict[str, yourdfpy.Material] = {}
     links, joints = [], []
     for link in robot.links:

@@ -50,6 +50,9 @@ FAMILIES = {"learn": "run", "walk": "run"}  # kinds whose folders may replace ea
 
 
 class Status(str, Enum):
+    """How the writing of an output folder stands, as its manifest records it: ``running``, then
+    ``complete``, ``interrupted`` or ``failed``."""
+
     RUNNING = "running"
     COMPLETE = "complete"
     INTERRUPTED = "interrupted"
@@ -102,6 +105,7 @@ class Entry:
     sha256: str
 
     def to_dict(self) -> dict:
+        """The entry as its manifest lists it: ``path``, ``bytes`` and ``sha256``."""
         return {"path": self.path, "bytes": self.bytes, "sha256": self.sha256}
 
 
@@ -283,15 +287,21 @@ class OutputFolder:
         return target
 
     def write_bytes(self, rel: str, data: bytes) -> Path:
+        """Write ``data`` to output ``rel`` (through :meth:`path_for` and :func:`atomic_path`);
+        return its path. Raise ValueError for a name that is not plain pieces, OutputRefused when a
+        file modkit did not write is in the way."""
         target = self.path_for(rel)
         with atomic_path(target) as tmp:
             tmp.write_bytes(data)
         return target
 
     def write_text(self, rel: str, text: str) -> Path:
+        """Write ``text`` to output ``rel`` as UTF-8, as :meth:`write_bytes` does; return its path."""
         return self.write_bytes(rel, text.encode("utf-8"))
 
     def write_json(self, rel: str, doc) -> Path:
+        """Write ``doc`` to output ``rel`` as indented JSON; return its path. Raise ValueError for a
+        NaN or infinite number."""
         return self.write_text(rel, json.dumps(doc, indent=1, allow_nan=False) + "\n")
 
     def _place(self, rel: str, tmp: Path, target: Path) -> None:

@@ -69,6 +69,8 @@ def name_error(value: Any, what: str) -> str | None:
 
 
 def did_you_mean(word: str, choices: Iterable[str]) -> str:
+    """A hint for a message, `` (did you mean 'x'?)``, naming the closest of ``choices`` to
+    ``word``; "" if none is close or ``word`` is longer than 100 characters."""
     if len(str(word)) > 100:
         return ""
     close = difflib.get_close_matches(str(word), [str(c) for c in choices], n=1)
@@ -126,10 +128,13 @@ class Reader:
 
     def problem(self, code: str, message: str, path: tuple, subject=None, valid=(),
                 at_key: bool = False) -> None:
+        """Record a problem located at ``path`` in the file (at the key naming it when ``at_key``)."""
         where = self.source.key_at(*path) if at_key else self.source.at(*path)
         self.problems.append(Problem(code, message, where, subject=subject, valid=tuple(valid)))
 
     def check_type(self, value: Any, kind: str, path: tuple, what: str) -> bool:
+        """Whether ``value`` is of ``kind`` (a key of :data:`TYPE_NAMES`; numbers finite, booleans
+        not numbers); record a ``wrong-type`` problem if not."""
         ok = {
             "str": lambda v: isinstance(v, str),
             "number": lambda v: isinstance(v, (int, float)) and not isinstance(v, bool)
@@ -147,6 +152,7 @@ class Reader:
         return ok
 
     def check_range(self, value: float, valid: Range, path: tuple, what: str) -> bool:
+        """Whether ``value`` lies in ``valid``; record an ``out-of-range`` problem if not."""
         if value in valid:
             return True
         self.problem("out-of-range", f"{what} is {quote(value)}; valid: {valid}", path,
@@ -154,6 +160,7 @@ class Reader:
         return False
 
     def check_name(self, value: Any, path: tuple, what: str, at_key: bool = False) -> bool:
+        """Whether ``value`` is a valid name (:data:`NAME`); record a ``bad-name`` problem if not."""
         why = name_error(value, what)
         if why:
             self.problem("bad-name", why, path, subject=quote(value), at_key=at_key)
@@ -180,6 +187,7 @@ class Reader:
         return value
 
     def only_keys(self, mapping: dict, path: tuple, allowed: Iterable[str], what: str) -> None:
+        """Record an ``unknown-field`` problem, at its key, for every key of ``mapping`` not ``allowed``."""
         allowed = tuple(allowed)
         for key in mapping:
             if key not in allowed:

@@ -45,6 +45,9 @@ MAX_NUMBER_CHARS = 100
 
 @dataclass(frozen=True)
 class SourceMap:
+    """Where each value of a YAML file was written: (line, column) by path of keys and indices,
+    of the values (``marks``) and of the keys that name them (``key_marks``)."""
+
     file: str
     marks: dict  # Path -> (line, column) of the value, both from 1
     key_marks: dict | None = None  # Path -> (line, column) of the mapping key naming it
@@ -65,6 +68,9 @@ class SourceMap:
 
 
 class YamlSyntaxError(ModkitError):
+    """A design or part file whose YAML does not parse or exceeds one of this reader's limits;
+    ``problem`` says where and why."""
+
     def __init__(self, problem: Problem):
         super().__init__(str(problem))
         self.problem = problem

@@ -151,6 +151,8 @@ def write_learning(result, folder: OutputFolder, figures: bool = True) -> list[P
 
 
 def learning_figures(result, folder: OutputFolder) -> list[Path]:
+    """Fig. 2a, 2b, 3, 4 and 5/6 of a :class:`~modkit.sim.learning.LearningResult`, as PNGs
+    into ``folder``; returns their paths."""
     return [
         twitch_signals(result, folder.path_for("fig2a_twitch.png")),
         weight_convergence(result, folder.path_for("fig2b_convergence.png")),

@@ -23,6 +23,10 @@ class NoVideo(Exception):
 
 def render_walk(compiled: CompiledRobot, qpos: np.ndarray, control_dt: float, path: Path,
                 width: int = 640, height: int = 480, fps: int = FPS) -> Path:
+    """An MP4 at ``path`` of a walk's ``qpos`` (one row per control tick of ``control_dt`` s),
+    seen from the ``track`` camera at ``fps`` frames/s, about real time.
+
+    Raises NoVideo when imageio, offscreen OpenGL or the encoder fails; then no file is left."""
     try:
         import imageio.v2 as imageio
     except ImportError as exc:  # pragma: no cover - a declared dependency

@@ -14,6 +14,8 @@ from modkit.sim.walking import stance_threshold
 
 
 def phase_plot(record, summary, path: Path) -> Path:
+    """Each limb's phase minus the first limb's (rad, wrapped to (-pi, pi]) over the walk, with
+    the convergence time dashed."""
     plt = _plt()
     fig, ax = plt.subplots(figsize=(7, 3.5))
     ref = record.phases[:, 0]
@@ -59,6 +61,8 @@ def gait_diagram(record, summary, path: Path, span: float = 8.0) -> Path:
 
 
 def path_plot(record, summary, path: Path) -> Path:
+    """The body's path on the ground (x, y in m, ground truth), titled with its forward speed and
+    radius of curvature."""
     plt = _plt()
     fig, ax = plt.subplots(figsize=(5, 5))
     xy = record.body[:, :2]
@@ -76,6 +80,7 @@ def path_plot(record, summary, path: Path) -> Path:
 
 
 def forces_plot(record, path: Path) -> Path:
+    """Each limb's load-cell normal force (N) over the last 6 s of the walk."""
     plt = _plt()
     fig, ax = plt.subplots(figsize=(7, 3))
     w = record.times >= record.times[-1] - 6.0

@@ -29,6 +29,10 @@ from modkit.sim.walking import WalkSettings, summarize, walk, walk_failure
 
 @dataclass(frozen=True)
 class Case:
+    """One walk of an experiment: the design file, K (None: a hard-coded gait with
+    ``initial_phases`` as its offsets), sigma, the initial phases (rad, limb order), the
+    duration (s), seed, events, omega (rad/s), the coefficients' label and a report group."""
+
     name: str
     design: str  # a design file
     k: tuple | None  # None: hard-coded gait
@@ -44,6 +48,9 @@ class Case:
 
 @dataclass(frozen=True, eq=False)
 class Outcome:
+    """A case's result (gait before and after its first event, re-convergence time, failure)
+    and what its walk recorded for the figures: times, phases, normal forces, body path."""
+
     case: Case
     result: dict
     times: np.ndarray = field(repr=False)
@@ -112,6 +119,7 @@ def _ignore_interrupts() -> None:
 
 
 def case_document(case: Case) -> dict:
+    """``case`` as a JSON-ready dict, each event with its ``kind`` (its class name)."""
     d = asdict(case)
     d["events"] = [{"kind": type(e).__name__, **asdict(e)} for e in case.events]
     return d

@@ -23,6 +23,8 @@ NAMED_GAITS = {"trot": controller.TROT, "tripod": controller.TRIPOD, "bipod": co
 
 
 class RunError(ModkitError):
+    """Bad inputs to a walk, run or experiment (options, coefficient file, phases), or a stage
+    of a run that failed; the command line reports it in one message and exits 1."""
     pass
 
 
@@ -96,6 +98,9 @@ def initial_phases(spec: str, labels: tuple[str, ...], seed: int,
 
 
 def fixed_offsets(gait: str, labels: tuple[str, ...]) -> np.ndarray:
+    """The phase offsets (rad) of a hard-coded gait: ``trot``, ``tripod``, ``bipod`` or
+    phases as :func:`initial_phases` reads them (e.g. comma-separated radians); RunError if the
+    robot lacks the named gait's limbs or the phases are bad."""
     if gait in NAMED_GAITS:
         try:
             return controller.gait_offsets(labels, NAMED_GAITS[gait])
@@ -140,6 +145,8 @@ def stopped_document(compiled: CompiledRobot, status: str, stage: str, exc: Base
 
 def make_video(compiled: CompiledRobot, record: WalkRecord,
                folder: OutputFolder) -> tuple[Path | None, str]:
+    """Render ``walk.mp4`` into ``folder``: (its path, ""), or (None, why not) when no frames
+    were recorded, a file of the user's has that name or no video could be made."""
     from modkit.report.video import NoVideo, render_walk
 
     if record.qpos is None or len(record.qpos) < 2:
@@ -168,6 +175,9 @@ def _phase_text(phases: dict) -> str:
 
 
 def summary_rows(doc: dict) -> list[tuple[str, str]]:
+    """The (label, value) rows of a complete walk's summary table: gait, phases (deg),
+    convergence time (s), speed (cm/s), radius of curvature and distance (m), coefficients,
+    sigma, simulated and wall time."""
     return [
         ("gait", doc["gait"]),
         ("phases (deg)", _phase_text(doc["relative_phases"])),
@@ -190,6 +200,9 @@ def failure_text(doc: dict) -> str:
 def write_report(folder: OutputFolder, compiled: CompiledRobot, learning: LearningResult | None,
                  doc: dict, walk_figs: list[Path], learn_figs: list[Path], video: Path | None,
                  no_video_reason: str) -> Path:
+    """Write ``report.md`` into ``folder`` and return its path: what emerged (or why the walk
+    failed), the video or why none, the figures, the learning (eq. (7), K of eq. (8)) when
+    there was one, and the parameters and versions."""
     m = compiled.limb_map
     lines = [f"# modkit run: {m.robot}", "",
              f"{len(m.limbs)} limbs, {len(m.servos)} servos, {m.mass:.3f} kg. "

@@ -18,6 +18,8 @@ from modkit.errors import ModkitError
 
 
 class UnknownLimb(ModkitError):
+    """An event names limbs the robot does not have."""
+
     def __init__(self, names: tuple[str, ...], limbs: tuple[str, ...]):
         super().__init__(f"no limb {', '.join(names)}; the limbs are {', '.join(limbs)}")
         self.names, self.limbs = names, limbs
@@ -95,6 +97,8 @@ class EventSchedule:
                 raise UnknownLimb(tuple(bad), tuple(self.labels))
 
     def sense(self, frame: SensorFrame) -> SensorFrame:
+        """``frame`` as the controller senses it: the lost load cells (sensor loss, amputation)
+        read 0, in all three axes and the normal force."""
         if not self.masked.any():
             return frame
         load = frame.load_forces.copy()
@@ -103,6 +107,8 @@ class EventSchedule:
         return replace(frame, load_forces=load, normal_forces=normal)
 
     def act(self, targets: np.ndarray, t: float) -> np.ndarray:
+        """Start and end the events due by ``t`` (s), and return a copy of the servo targets
+        (rad) with a blocked limb's servos held and an amputated limb's folded."""
         for i, e in enumerate(self.events):
             if i not in self._started and t >= e.at:
                 self._started.add(i)

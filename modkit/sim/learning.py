@@ -101,6 +101,7 @@ class LearningResult:
 
     @property
     def agreement(self) -> tuple[bool, ...]:
+        """Per motor, whether eq. (7) assigned it to its own limb in the compiled map."""
         return tuple(a == s for a, s in zip(self.assigned_limb, self.structural_limb))
 
     @property
@@ -118,6 +119,8 @@ class LearningResult:
         return tuple(margins)
 
     def to_dict(self) -> dict:
+        """``learning.json`` (``modkit-learning/1``): the matrices, the per-motor results, K
+        and sigma, parameters and versions, without the recordings."""
         return {
             "format": "modkit-learning/1",
             "design": self.design, "motors": list(self.motors), "limbs": list(self.limbs),
@@ -138,6 +141,8 @@ class LearningResult:
 
 
 def sensor_names(limbs: list[str]) -> tuple[str, ...]:
+    """The Jacobian's row names: each limb's load cell x, y, z, then body speed x, y, z, then
+    gyro roll, pitch, yaw."""
     names = [f"LC {l} {a}" for l in limbs for a in "xyz"]
     return tuple(names + ["speed x", "speed y", "speed z", "gyro roll", "gyro pitch", "gyro yaw"])
 
@@ -158,6 +163,7 @@ def direction_agreement(w_negative: np.ndarray, w_positive: np.ndarray, layout: 
 
 
 def versions() -> dict:
+    """The versions of modkit, MuJoCo, NumPy and Python, recorded with every result."""
     return {"modkit": __version__, "mujoco": mujoco.__version__, "numpy": np.__version__,
             "python": platform.python_version()}
 

@@ -27,6 +27,10 @@ from modkit.sim.runtime import RuntimeSettings, Simulation, SimulationError
 
 @dataclass(frozen=True)
 class WalkSettings:
+    """One walk's settings: its duration (s), the descending drive omega (rad/s), the
+    amplitudes (rad) of eq. (4)-(5) and in stance, the tolerances (rad) and hold (cycles)
+    that judge convergence and gait groups, and the seed."""
+
     duration: float = 60.0  # s
     omega: float = tegotae.OMEGA  # rad/s, descending drive
     swing_amplitude: float = tegotae.SWING_AMPLITUDE  # a, eq. (4)
@@ -40,6 +44,10 @@ class WalkSettings:
 
 @dataclass(frozen=True, eq=False)
 class WalkRecord:
+    """What a walk recorded each control tick: the limb phases and load-cell normal forces
+    (N), and ground truth the controller never sees (body position, heading, tilt); why
+    and when it stopped early if it did."""
+
     design: str
     mode: str  # "learned", "simple", "file", "fixed"
     limbs: tuple[str, ...]
@@ -62,11 +70,16 @@ class WalkRecord:
 
     @property
     def cycle(self) -> float:
+        """One period of the descending drive, 2 pi / omega (s)."""
         return 2 * math.pi / self.settings.omega
 
 
 @dataclass(frozen=True)
 class WalkSummary:
+    """What emerged from a walk or part of it: the gait in the paper's notation and its groups,
+    convergence time (s, None if never), forward speed (m/s), radius of curvature (m, inf when
+    straight), distance (m), duty factors, when the measuring began (s), relative phases (rad)."""
+
     gait: str
     groups: tuple[tuple[str, ...], ...]
     convergence_time: float | None
@@ -78,6 +91,7 @@ class WalkSummary:
     relative_phases: dict  # limb -> final phase minus the first limb's, rad in [0, 2 pi)
 
     def to_dict(self) -> dict:
+        """The summary as a JSON-ready dict, an infinite radius of curvature as None."""
         return {"gait": self.gait, "groups": [list(g) for g in self.groups],
                 "convergence_time": self.convergence_time, "speed": self.speed,
                 "radius_of_curvature": None if math.isinf(self.radius_of_curvature)
