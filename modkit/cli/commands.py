@@ -23,6 +23,7 @@ from modkit.io import options as opt
 from modkit.io.options import number
 from modkit.io.outputs import OutputFolder, Status
 from modkit.io.schema import quote
+from modkit.report.tables import text_table
 from modkit.shipped import resolve_design, shipped_designs
 
 
@@ -47,14 +48,6 @@ class Console:
     def error(text: str) -> None:
         """Print ``text`` to stderr, whatever the verbosity."""
         print(text, file=sys.stderr)
-
-
-def table(rows: list[list[str]], header: list[str]) -> str:
-    """``rows`` under ``header`` as plain text: each column left-aligned to its widest cell, the
-    header underlined with dashes."""
-    widths = [max(len(str(r[i])) for r in rows + [header]) for i in range(len(header))]
-    line = lambda r: "  ".join(str(c).ljust(w) for c, w in zip(r, widths)).rstrip()
-    return "\n".join([line(header), line(["-" * w for w in widths])] + [line(r) for r in rows])
 
 
 def _compiled(args):
@@ -87,7 +80,7 @@ def cmd_parts(args, out: Console) -> int:
                           for n in names}, indent=2))
         return 0
     if args.name is None:
-        out.info(table([[n, catalogue[n].kind.value, f"{catalogue[n].mass * 1000:.1f}",
+        out.info(text_table([[n, catalogue[n].kind.value, f"{catalogue[n].mass * 1000:.1f}",
                          ", ".join(catalogue[n].port_names) or "-", catalogue[n].description]
                         for n in names], ["part", "kind", "mass g", "ports", "description"]))
         return 0
@@ -102,7 +95,7 @@ def cmd_parts(args, out: Console) -> int:
         out.info(f"joint: axis {s.axis} through {s.point.value}, range {s.range.value} rad, "
                  f"stall torque {s.stall_torque.value} N m, no-load speed {s.no_load_speed.value} rad/s")
     if pt.ports:
-        out.info(table([[p.name, p.body, _vec(p.pos, 1000), _vec(p.normal), _vec(p.ref)]
+        out.info(text_table([[p.name, p.body, _vec(p.pos, 1000), _vec(p.normal), _vec(p.ref)]
                         for p in pt.ports], ["port", "body", "position mm", "normal", "ref"]))
     return 0
 
@@ -117,7 +110,7 @@ def cmd_designs(args, out: Console) -> int:
     if args.json:
         print(json.dumps({k: str(v) for k, v in designs.items()}, indent=2))
     else:
-        out.info(table([[k, str(v)] for k, v in designs.items()], ["design", "file"]))
+        out.info(text_table([[k, str(v)] for k, v in designs.items()], ["design", "file"]))
     return 0
 
 
@@ -180,7 +173,7 @@ def cmd_show(args, out: Console) -> int:
         out.error(str(w))
     out.info(f"{m.robot}: {len(m.limbs)} limbs, {len(m.servos)} servos, mass {m.mass:.3f} kg "
              f"(weight {m.weight:.2f} N), forward {m.forward}, labels by {m.labelling}")
-    out.info(table(limb_rows(m), ["limb", "ccw", "servo", "role", "sign", "override",
+    out.info(text_table(limb_rows(m), ["limb", "ccw", "servo", "role", "sign", "override",
                                   "foot mm/rad (up, fwd, lat)", "load cell", "sensor adr"]))
     imu = [f"{name} @ {m.addresses.sensors[name][0]}" for name in m.addresses.imu.values()]
     out.info("IMU: " + ", ".join(imu))
@@ -212,7 +205,7 @@ def _limb_table(result) -> str:
     rows = [[m, str(s or "-"), a, "yes" if s == a else "no", "-" if math.isnan(r) else f"{100 * r:.0f} %"]
             for m, s, a, r in zip(result.motors, result.structural_limb, result.assigned_limb,
                                   result.own_cell_margin)]
-    return table(rows, ["motor", "limb (map)", "limb (eq. 7)", "agree", "own / best other"])
+    return text_table(rows, ["motor", "limb (map)", "limb (eq. 7)", "agree", "own / best other"])
 
 
 def cmd_learn(args, out: Console) -> int:
@@ -278,7 +271,7 @@ def _walk_and_report(args, out: Console, compiled, coefficients, phases, learnin
     if args.json:
         print(json.dumps(doc, indent=1))
     elif failure is None:
-        out.info(table([[k, v] for k, v in pipeline.summary_rows(doc)], [compiled.name, ""]))
+        out.info(text_table([[k, v] for k, v in pipeline.summary_rows(doc)], [compiled.name, ""]))
         if video is None:
             out.info(f"no video: {why}")
     if failure is not None:

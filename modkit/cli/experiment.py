@@ -9,6 +9,7 @@ from modkit.io import options as opt
 from modkit.io.options import number, numbers
 from modkit.io.outputs import OutputFolder
 from modkit.io.schema import excerpt
+from modkit.report.tables import markdown_table
 
 KINDS = ("init", "push", "block", "load", "sensor-loss", "amputate", "sweep")
 DIRECTIONS = {"x": (1, 0, 0), "y": (0, 1, 0), "z": (0, 0, 1), "-x": (-1, 0, 0), "-y": (0, -1, 0)}
@@ -124,14 +125,11 @@ def sweep_table(outcomes, args) -> list[str]:
     sigma scale, each cell the gait after; ``outcomes`` in :func:`build_cases`' order.
     RunError for a bad ``--omega`` or ``--sigma-scale``."""
     omegas, scales = _grid(args)
-    lines = ["", "Gait map (rows: omega in rad/s, columns: sigma scale):", "",
-             "| omega | " + " | ".join(f"x{c:g}" for c in scales) + " |",
-             "|---" * (len(scales) + 1) + "|"]
     it = iter(outcomes)
-    for w in omegas:
-        lines.append(f"| {w:.2f} | " + " | ".join(next(it).result.get("after", {}).get("gait", "-")
-                                                  for _ in scales) + " |")
-    return lines
+    rows = [[f"{w:.2f}", *(next(it).result.get("after", {}).get("gait", "-") for _ in scales)]
+            for w in omegas]
+    return ["", "Gait map (rows: omega in rad/s, columns: sigma scale):", "",
+            *markdown_table(["omega", *(f"x{c:g}" for c in scales)], rows)]
 
 
 def cmd_experiment(args, out, compiled) -> int:

@@ -22,6 +22,7 @@ import numpy as np
 
 from modkit.export.compiler import compile_design
 from modkit.io.outputs import OutputFolder
+from modkit.report.tables import markdown_row, markdown_table
 from modkit.sim import events as ev
 from modkit.sim.learning import OMEGA, versions
 from modkit.sim.walking import WalkSettings, summarize, walk, walk_failure
@@ -137,16 +138,17 @@ def write_experiment(folder: OutputFolder, kind: str, design: str, outcomes: lis
     folder.write_text("experiment.json", json.dumps(doc, indent=1, default=float) + "\n")
     figure = experiment_figure(outcomes[0], folder.path_for("event_gait_diagram.png"))
     lines = [f"# modkit experiment {kind}: {Path(design).stem}", "",
-             "| case | gait before | gait after | (re)convergence s | speed cm/s | radius m |",
-             "|---|---|---|---|---|---|"]
+             *markdown_table(["case", "gait before", "gait after", "(re)convergence s",
+                              "speed cm/s", "radius m"], [])]
     for o in outcomes:
         r = o.result
         b, a = r.get("before"), r.get("after", {})
         conv = r.get("reconvergence_time", a.get("convergence_time"))
         radius = a.get("radius_of_curvature")
-        lines.append(f"| {r['name']} | {b['gait'] if b else '-'} | {a.get('gait', '-')} | "
-                     f"{'-' if conv is None else f'{conv:.1f}'} | "
-                     f"{a.get('speed', 0) * 100:.2f} | {'inf' if radius is None else f'{radius:.1f}'} |"
+        lines.append(markdown_row([r["name"], b["gait"] if b else "-", a.get("gait", "-"),
+                                   "-" if conv is None else f"{conv:.1f}",
+                                   f"{a.get('speed', 0) * 100:.2f}",
+                                   "inf" if radius is None else f"{radius:.1f}"])
                      + (f" stopped: {r['failure']}" if r["failure"] else ""))
     lines += ["", f"![gait diagram]({figure.name})", "", *notes]
     return folder.write_text("report.md", "\n".join(lines) + "\n")

@@ -16,6 +16,7 @@ from modkit.io.options import PHASE, numbers
 from modkit.io.outputs import OutputFolder, OutputRefused
 from modkit.io.schema import Range, excerpt, quote
 from modkit.io.userfiles import read_json
+from modkit.report.tables import markdown_table
 from modkit.sim.learning import OMEGA, LearningResult, versions
 from modkit.sim.walking import WalkRecord, WalkSummary
 
@@ -231,10 +232,9 @@ def write_report(folder: OutputFolder, compiled: CompiledRobot, learning: Learni
                               for role, r in learning.direction_agreement_by_role.items())
                   + "; 1 is a linear response); the feet moved at most "
                   f"{1000 * learning.foot_drift.max():.1f} mm while twitching.",
-                  "", "| limb | " + " | ".join(learning.limbs) + " |",
-                  "|---" * (len(learning.limbs) + 1) + "|"]
-        lines += [f"| {l} | " + " | ".join(f"{x:+.2f}" for x in row) + " |"
-                  for l, row in zip(learning.limbs, learning.k)]
+                  "", *markdown_table(["limb", *learning.limbs],
+                                      ([l, *(f"{x:+.2f}" for x in row)]
+                                       for l, row in zip(learning.limbs, learning.k)))]
         lines += ["", "K (eq. 8, normalised): row i is limb i, column j the feedback from limb j.",
                   ""] + [f"![{p.stem}]({p.name})" for p in learn_figs] + [""]
     lines += ["## Parameters and versions", "", "```json",
@@ -246,8 +246,7 @@ def write_report(folder: OutputFolder, compiled: CompiledRobot, learning: Learni
 def _emerged(doc: dict) -> list[str]:
     """The report's "What emerged": the summary table and what its numbers mean."""
     s = doc["settings"]
-    return ["## What emerged", "", "| | |", "|---|---|",
-            *[f"| {k} | {v} |" for k, v in summary_rows(doc)],
+    return ["## What emerged", "", *markdown_table(["", ""], summary_rows(doc)),
             "", "Convergence time: the earliest time after which every pairwise phase difference "
             f"stays within {s['convergence_tolerance']:g} rad of its final value (circular mean "
             f"over the last cycle) for the rest of the walk, at least "
