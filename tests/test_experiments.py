@@ -31,7 +31,7 @@ def test_a_push_moves_the_body_sideways():
     pushed = run_case(case(events=(ev.Push(4.0, 0.5, (0.0, 15.0, 0.0)),)))
     i = np.searchsorted(calm.times, 5.0)
     assert pushed.body[i, 1] - calm.body[i, 1] > 0.005  # m, towards +y
-    assert "before" in pushed.result and "after" in pushed.result
+    assert pushed.result.before is not None and pushed.result.after is not None
 
 
 def test_extra_load_shows_in_the_load_cells():
@@ -52,7 +52,7 @@ def test_amputated_limbs_no_longer_carry_the_body():
     assert np.all(np.abs(late[:, cols]).mean(axis=0) < 0.25)
     assert np.all(np.abs(late[:, cols]) < 1.0)
     # (on two diagonal legs the quadruped's body rests on the floor: nothing to check there)
-    groups = [l for g in out.result["after"]["groups"] for l in g]
+    groups = [l for g in out.result.after.groups for l in g]
     assert sorted(groups) == ["L1", "R2"]
 
 
@@ -85,7 +85,7 @@ def test_runs_in_a_pool_match_runs_in_process():
     alone = run_cases(cases, workers=1)
     for a, b in zip(pooled, alone):
         assert np.array_equal(a.phases, b.phases)
-        assert a.result["after"] == b.result["after"]
+        assert a.result.after == b.result.after
 
 
 KINDS = [

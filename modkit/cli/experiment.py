@@ -120,14 +120,17 @@ def _grid(args) -> tuple[list[float], list[float]]:
         raise RunError(str(exc)) from None
 
 
+def _gait_after(outcome) -> str:
+    return outcome.result.after.gait if outcome.result.after else "-"
+
+
 def sweep_table(outcomes, args) -> list[str]:
     """A sweep's gait map for report.md, as markdown lines: a row per omega (rad/s), a column per
     sigma scale, each cell the gait after; ``outcomes`` in :func:`build_cases`' order.
     RunError for a bad ``--omega`` or ``--sigma-scale``."""
     omegas, scales = _grid(args)
     it = iter(outcomes)
-    rows = [[f"{w:.2f}", *(next(it).result.get("after", {}).get("gait", "-") for _ in scales)]
-            for w in omegas]
+    rows = [[f"{w:.2f}", *(_gait_after(next(it)) for _ in scales)] for w in omegas]
     return ["", "Gait map (rows: omega in rad/s, columns: sigma scale):", "",
             *markdown_table(["omega", *(f"x{c:g}" for c in scales)], rows)]
 
@@ -153,11 +156,11 @@ def cmd_experiment(args, out, compiled) -> int:
                                   notes)
     for o in outcomes:
         r = o.result
-        after = r.get("after", {})
-        before = r.get("before", {}).get("gait", "-")
-        conv = r.get("reconvergence_time", after.get("convergence_time"))
-        out.info(f"{r['name']:<40} {before:>22} -> {after.get('gait', '-'):<22} "
+        before = r.before.gait if r.before else "-"
+        conv = r.convergence
+        out.info(f"{r.name:<40} {before:>22} -> {_gait_after(o):<22} "
                  f"conv {'-' if conv is None else f'{conv:5.1f} s'}  "
-                 f"{after.get('speed', 0) * 100:6.2f} cm/s" + (f"  {r['failure']}" if r['failure'] else ""))
+                 f"{(r.after.speed if r.after else 0) * 100:6.2f} cm/s"
+                 + (f"  {r.failure}" if r.failure else ""))
     out.info(f"report: {report}")
     return 0

@@ -113,7 +113,7 @@ def experiment_figure(outcome, path: Path, span: float = 8.0) -> Path:
             else (max(t[0], t[-1] - span), t[-1]))
     threshold = stance_threshold(N)
     fig, ax = plt.subplots(figsize=(9, 0.35 * len(outcome.limbs) + 1.2))
-    after = outcome.result.get("after", {}).get("gait", "?")
+    after = outcome.result.after.gait if outcome.result.after else "?"
     _stance_bars(ax, t, N, outcome.limbs, threshold, a, b,
                  f"{outcome.case.name}: black, foot loaded; red line, the event; after: {after}", at)
     return _save(fig, path)

@@ -9,6 +9,7 @@ event, the re-convergence time, speed and curvature.
 from __future__ import annotations
 
 import json
+import math
 import multiprocessing
 import os
 import signal
@@ -25,7 +26,7 @@ from modkit.io.outputs import OutputFolder
 from modkit.report.tables import markdown_row, markdown_table
 from modkit.sim import events as ev
 from modkit.sim.learning import OMEGA, versions
-from modkit.sim.walking import WalkSettings, summarize, walk, walk_failure
+from modkit.sim.walking import WalkSettings, WalkSummary, summarize, walk, walk_failure
 
 
 @dataclass(frozen=True)
@@ -47,13 +48,47 @@ class Case:
     group: str = ""
 
 
+@dataclass(frozen=True)
+class CaseResult:
+    """What one case's walk showed: the gait before its first event (if a cycle came before
+    it) and after it, when it re-converged (s after the event), and why it failed, if it did.
+    :meth:`to_dict` is its JSON form (``experiment.json``, ``reproduction.json``)."""
+
+    name: str
+    group: str
+    failure: str | None
+    wall_time: float  # s
+    before: WalkSummary | None = None
+    after: WalkSummary | None = None
+    reconvergence_time: float | None = None
+
+    @property
+    def convergence(self) -> float | None:
+        """The re-convergence time after the event, else the convergence time of the walk (s)."""
+        if self.reconvergence_time is not None:
+            return self.reconvergence_time
+        return None if self.after is None else self.after.convergence_time
+
+    def to_dict(self) -> dict:
+        """The JSON form: the summaries as dicts, absent keys for what was not measured."""
+        doc: dict[str, Any] = {"name": self.name, "group": self.group, "failure": self.failure,
+                               "wall_time": self.wall_time}
+        if self.before is not None:
+            doc["before"] = self.before.to_dict()
+        if self.after is not None:
+            doc["after"] = self.after.to_dict()
+        if self.reconvergence_time is not None:
+            doc["reconvergence_time"] = self.reconvergence_time
+        return doc
+
+
 @dataclass(frozen=True, eq=False)
 class Outcome:
     """A case's result (gait before and after its first event, re-convergence time, failure)
     and what its walk recorded for the figures: times, phases, normal forces, body path."""
 
     case: Case
-    result: dict
+    result: CaseResult
     times: np.ndarray = field(repr=False)
     phases: np.ndarray = field(repr=False)
     normal_forces: np.ndarray = field(repr=False)
@@ -78,20 +113,19 @@ def run_case(case: Case) -> Outcome:
     lost = {l for e in case.events if isinstance(e, ev.Amputation) for l in e.limbs}
     remaining = tuple(l for l in record.limbs if l not in lost)
     t_event = ev.first_event_time(case.events)
-    result: dict[str, Any] = {"name": case.name, "group": case.group, "failure": record.failure,
-                              "wall_time": record.wall_time}
+    failure = record.failure
+    before = after = reconvergence = None
     if t_event is not None and len(record.times) and t_event >= record.times[-1] - record.cycle:
-        result["failure"] = result["failure"] or (
+        failure = failure or (
             f"the event at {t_event:g} s leaves less than a cycle of the {case.duration:g} s walk")
     elif len(record.times) > 10:
         if t_event is not None and t_event >= record.cycle:  # a cycle to classify
             before = summarize(record, end=t_event)
-            result["before"] = before.to_dict()
         after = summarize(record, start=t_event if t_event else None, limbs=remaining)
-        result["after"] = after.to_dict()
-        result["failure"] = result["failure"] or walk_failure(record, after)
+        failure = failure or walk_failure(record, after)
         if t_event is not None and after.convergence_time is not None:
-            result["reconvergence_time"] = after.convergence_time - t_event
+            reconvergence = after.convergence_time - t_event
+    result = CaseResult(case.name, case.group, failure, record.wall_time, before, after, reconvergence)
     return Outcome(case, result, record.times, record.phases, record.normal_forces, record.body,
                    record.limbs)
 
@@ -133,7 +167,7 @@ def write_experiment(folder: OutputFolder, kind: str, design: str, outcomes: lis
     from modkit.report.walk_figures import experiment_figure
 
     doc = {"format": "modkit-experiment/1", "kind": kind, "design": design,
-           "cases": [{"case": case_document(o.case), **o.result} for o in outcomes],
+           "cases": [{"case": case_document(o.case), **o.result.to_dict()} for o in outcomes],
            "versions": versions(), **(extra or {})}
     folder.write_text("experiment.json", json.dumps(doc, indent=1, default=float) + "\n")
     figure = experiment_figure(outcomes[0], folder.path_for("event_gait_diagram.png"))
@@ -141,14 +175,12 @@ def write_experiment(folder: OutputFolder, kind: str, design: str, outcomes: lis
              *markdown_table(["case", "gait before", "gait after", "(re)convergence s",
                               "speed cm/s", "radius m"], [])]
     for o in outcomes:
-        r = o.result
-        b, a = r.get("before"), r.get("after", {})
-        conv = r.get("reconvergence_time", a.get("convergence_time"))
-        radius = a.get("radius_of_curvature")
-        lines.append(markdown_row([r["name"], b["gait"] if b else "-", a.get("gait", "-"),
-                                   "-" if conv is None else f"{conv:.1f}",
-                                   f"{a.get('speed', 0) * 100:.2f}",
-                                   "inf" if radius is None else f"{radius:.1f}"])
-                     + (f" stopped: {r['failure']}" if r["failure"] else ""))
+        r, a = o.result, o.result.after
+        radius = None if a is None else a.radius_of_curvature
+        lines.append(markdown_row([r.name, r.before.gait if r.before else "-", a.gait if a else "-",
+                                   "-" if r.convergence is None else f"{r.convergence:.1f}",
+                                   f"{(a.speed if a else 0) * 100:.2f}",
+                                   "inf" if radius is None or math.isinf(radius) else f"{radius:.1f}"])
+                     + (f" stopped: {r.failure}" if r.failure else ""))
     lines += ["", f"![gait diagram]({figure.name})", "", *notes]
     return folder.write_text("report.md", "\n".join(lines) + "\n")

@@ -152,7 +152,7 @@ def reproduce(path: Path, workers: int | None = None, progress: bool = False,
         cases += _cases(name, compiled, learning, duration)
     outcomes = run_cases(cases, workers)
     for o in outcomes:
-        results[o.case.name] = o.result
+        results[o.case.name] = o.result.to_dict()
     with OutputFolder.claim(path.parent, "reproduce", force=force) as folder:
         figures = _figures(learned, folder)
         wall = time.perf_counter() - start
