@@ -245,7 +245,7 @@ def check_references(design: Design, catalogue: Catalogue) -> list[Problem]:
 
 def _name_problems(design: Design) -> list[Problem]:
     """The design's name, every part's (pieces joined by dots) and every port's must be names
-    (:data:`modkit.schema.NAME`): they become file, body and sensor names."""
+    (:data:`modkit.io.schema.NAME`): they become file, body and sensor names."""
     problems = []
     why = name_error(design.name, "the design's name")
     if why:

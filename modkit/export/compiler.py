@@ -2,7 +2,7 @@
 
 Everything is checked and built in memory first (MuJoCo compiles the scene
 from the spec with its meshes as in-memory assets); only then is the output
-folder written (:mod:`modkit.outputs`), each file renamed into place and the
+folder written (:mod:`modkit.io.outputs`), each file renamed into place and the
 folder removed again if the writing fails, so a failed compile leaves nothing
 half-written behind.
 """
@@ -81,7 +81,7 @@ class CompiledRobot:
         return self.spec.to_xml()
 
     def write(self, out_dir: str | Path, force: bool = False) -> dict[str, Path]:
-        """Write every output into ``out_dir`` (:class:`modkit.outputs.OutputFolder`: new, empty
+        """Write every output into ``out_dir`` (:class:`modkit.io.outputs.OutputFolder`: new, empty
         or an earlier modkit output, whose files are replaced; anything else is refused); return
         the paths. The folder is complete or, if the writing fails, absent."""
         with OutputFolder.claim(out_dir, "compile", force=force, transactional=True) as folder:

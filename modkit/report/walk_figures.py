@@ -94,7 +94,7 @@ def forces_plot(record, path: Path) -> Path:
 
 
 def walk_figures(record, summary, folder, prefix: str = "walk") -> list[Path]:
-    """The walk's figures into ``folder`` (a :class:`modkit.outputs.OutputFolder`)."""
+    """The walk's figures into ``folder`` (a :class:`modkit.io.outputs.OutputFolder`)."""
     return [
         phase_plot(record, summary, folder.path_for(f"{prefix}_phases.png")),
         gait_diagram(record, summary, folder.path_for(f"{prefix}_gait_diagram.png")),

@@ -1,7 +1,7 @@
 """``modkit reproduce``: the paper's experiments (sections V-A and V-B) on the shipped
 quadruped and hexapod, side by side with the paper's numbers, in ``docs/reproduction.md``.
 
-Every walk is an independent :class:`~modkit.experiments.Case` run in a process pool,
+Every walk is an independent :class:`~modkit.runs.experiments.Case` run in a process pool,
 each fixed by its seed; the report records seeds, parameters and versions.
 """
 
@@ -137,7 +137,7 @@ def _m(r):
 def reproduce(path: Path, workers: int | None = None, progress: bool = False,
               force: bool = False) -> Path:
     """The report at ``path``, its raw results beside it (``.json``) and its figures in
-    ``figures/`` beside it: the folder is a :class:`~modkit.outputs.OutputFolder`."""
+    ``figures/`` beside it: the folder is a :class:`~modkit.io.outputs.OutputFolder`."""
     why = name_error(path.stem, "the report's name")
     if path.suffix != ".md" or why:
         raise RunError(f"{quote(str(path))}: the report must be a .md file; {why or ''}".rstrip("; "))

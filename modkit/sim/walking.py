@@ -120,7 +120,7 @@ def walk(compiled: CompiledRobot, k: np.ndarray | None, sigma: float, initial_ph
          fixed_offsets=None, progress: bool = False, keep_qpos: bool = False,
          runtime: RuntimeSettings | None = None, events=()) -> WalkRecord:
     """Walk for ``settings.duration``; with ``fixed_offsets`` the hard-coded baseline;
-    ``events`` (:mod:`modkit.events`) perturb the walk."""
+    ``events`` (:mod:`modkit.sim.events`) perturb the walk."""
     start = time.perf_counter()
     sim = Simulation(compiled, runtime or RuntimeSettings(seed=settings.seed))
     n = len(compiled.limb_map.limbs)
