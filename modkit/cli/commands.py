@@ -81,8 +81,8 @@ def cmd_parts(args, out: Console) -> int:
         return 0
     if args.name is None:
         out.info(text_table([[n, catalogue[n].kind.value, f"{catalogue[n].mass * 1000:.1f}",
-                         ", ".join(catalogue[n].port_names) or "-", catalogue[n].description]
-                        for n in names], ["part", "kind", "mass g", "ports", "description"]))
+                              ", ".join(catalogue[n].port_names) or "-", catalogue[n].description]
+                             for n in names], ["part", "kind", "mass g", "ports", "description"]))
         return 0
     pt = catalogue[args.name]
     out.info(f"{pt.name} ({pt.kind.value}): {pt.description}\nfile: {pt.file}")
@@ -96,7 +96,7 @@ def cmd_parts(args, out: Console) -> int:
                  f"stall torque {s.stall_torque.value} N m, no-load speed {s.no_load_speed.value} rad/s")
     if pt.ports:
         out.info(text_table([[p.name, p.body, _vec(p.pos, 1000), _vec(p.normal), _vec(p.ref)]
-                        for p in pt.ports], ["port", "body", "position mm", "normal", "ref"]))
+                             for p in pt.ports], ["port", "body", "position mm", "normal", "ref"]))
     return 0
 
 
@@ -174,7 +174,7 @@ def cmd_show(args, out: Console) -> int:
     out.info(f"{m.robot}: {len(m.limbs)} limbs, {len(m.servos)} servos, mass {m.mass:.3f} kg "
              f"(weight {m.weight:.2f} N), forward {m.forward}, labels by {m.labelling}")
     out.info(text_table(limb_rows(m), ["limb", "ccw", "servo", "role", "sign", "override",
-                                  "foot mm/rad (up, fwd, lat)", "load cell", "sensor adr"]))
+                                       "foot mm/rad (up, fwd, lat)", "load cell", "sensor adr"]))
     imu = [f"{name} @ {m.addresses.sensors[name][0]}" for name in m.addresses.imu.values()]
     out.info("IMU: " + ", ".join(imu))
     return 0
@@ -182,8 +182,8 @@ def cmd_show(args, out: Console) -> int:
 
 def cmd_compile(args, out: Console) -> int:
     """Compile a design; write <name>.urdf, <name>.xml, meshes/ and maps.json to -o (build/<name>)."""
-    path = resolve_design(args.design)
     compiled = _compiled(args)
+    path = compiled.robot.design.file
     out_dir = Path(args.output or Path("build") / compiled.name)
     paths = compiled.write(out_dir, force=args.force)
     for w in compiled.warnings:

@@ -14,7 +14,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Any
 
-from modkit.errors import Problem
+from modkit.errors import Problem, one_line
 from modkit.io.yamlsource import SourceMap
 
 _MISSING = object()
@@ -47,11 +47,9 @@ def quote(value: Any, limit: int = EXCERPT) -> str:
 
 
 def excerpt(text: Any, limit: int = EXCERPT) -> str:
-    """``text`` shortened to ``limit`` characters for a message, unquoted unless it holds
-    characters that cannot be printed on one line."""
-    text = str(text)
-    if not text.isprintable():
-        text = repr(text)[1:-1]
+    """``text`` shortened to ``limit`` characters for a message, unquoted, its unprintable
+    characters escaped (:func:`modkit.errors.one_line`)."""
+    text = one_line(str(text))
     return text if len(text) <= limit else text[: limit - 3] + "..."
 
 

@@ -20,6 +20,7 @@ from modkit.report.tables import markdown_table
 from modkit.sim.learning import OMEGA, LearningResult, versions
 from modkit.sim.walking import WalkRecord, WalkSummary
 
+WALK_FORMAT = "modkit-walk/2"  # summary.json of a walk or run: a status, and a failure when it failed
 NAMED_GAITS = {"trot": controller.TROT, "tripod": controller.TRIPOD, "bipod": controller.BIPOD}
 
 
@@ -117,7 +118,7 @@ def walk_document(record: WalkRecord, summary: WalkSummary | None, coefficient_l
     """The walk's ``summary.json``: its status, and the gait and speed only when it walked;
     when it failed, what happened and when instead."""
     return {
-        "format": "modkit-walk/2",
+        "format": WALK_FORMAT,
         "status": "failed" if failure else "complete",
         "design": record.design,
         "coefficients": coefficient_label,
@@ -137,7 +138,7 @@ def walk_document(record: WalkRecord, summary: WalkSummary | None, coefficient_l
 
 def stopped_document(compiled: CompiledRobot, status: str, stage: str, exc: BaseException) -> dict:
     """The ``summary.json`` of a run that did not come to its end: while ``stage``, ``exc``."""
-    return {"format": "modkit-walk/2", "status": status, "design": compiled.name,
+    return {"format": WALK_FORMAT, "status": status, "design": compiled.name,
             "failure": {"reason": f"{status} while {stage}: "
                         f"{excerpt(str(exc) or type(exc).__name__, 300)}",
                         "time": getattr(exc, "time", None)},
