@@ -71,3 +71,8 @@ connections:
   - {from: body.p5, to: leg5.mount, turn: 180}
   - {from: body.p6, to: leg6.mount, turn: 180}
   - {from: body.p7, to: leg7.mount, turn: 180}
+# The front and rear hips swing their feet along the forward axis as much as any hip of a radial
+# body can (46 mm/rad forward, 138 sideways): confirmed as swing servos.
+servos:
+  leg0.hip: {role: swing}
+  leg4.hip: {role: swing}

@@ -51,3 +51,7 @@ connections:
   - {from: body.p2, to: leg2.mount, turn: 180}
   - {from: body.p3, to: leg3.mount, turn: 180}
   - {from: body.p4, to: leg4.mount, turn: 180}
+# The front hip swings its foot along the forward axis as much as a radial hip can (46 mm/rad
+# forward, 138 sideways): confirmed as a swing servo.
+servos:
+  leg0.hip: {role: swing}

@@ -16,6 +16,12 @@ other servo with the largest forward part becomes the swing servo, provided
 that part is at least ``SWING_MIN_SHARE`` of its motion. Everything else is
 **other**.
 
+A derived lift or swing servo whose own part (vertical, forward) is less than
+``AMBIGUOUS_RATIO`` times the largest of the other two is reported as a warning
+(``ambiguous-role``, with the three parts in mm/rad): e.g. a swing servo that moves
+its foot mostly sideways pushes the robot sideways as much as it walks it. A
+servo override that sets the role confirms it, and silences the warning.
+
 Labels: with the forward axis f and up z, left is z x f. When every foot lies
 clearly on one side (|lateral| > 1 cm) and both sides have as many feet,
 limbs are R1..Rk and L1..Lk, front to back. Otherwise (radially symmetric
@@ -38,6 +44,7 @@ from modkit.errors import Problem, Severity, raise_if_errors
 
 SIDE_TOLERANCE = 0.01  # m: a foot closer than this to the forward axis is on neither side
 SWING_MIN_SHARE = 0.25  # fraction of a servo's foot motion that must be forward to swing
+AMBIGUOUS_RATIO = 1.2  # a lift (swing) servo's vertical (forward) part must beat each other part by this
 UP = np.array([0.0, 0.0, 1.0])
 
 
@@ -264,6 +271,10 @@ def derive_limb_map(robot: Robot) -> tuple[LimbMap, list[Problem]]:
                                         f"mostly {'vertically' if role is Role.LIFT else 'forward'}"
                                         " at the neutral pose", locations[foot], subject=label,
                                         severity=Severity.WARNING))
+            elif chosen is not None and not (chosen in overrides and overrides[chosen].role):
+                ambiguous = _ambiguous_role(chosen, role, label, velocity[chosen], locations[chosen])
+                if ambiguous is not None:
+                    problems.append(ambiguous)
         load = None
         if cell is not None:
             sensing = robot.sensing_link(cell)
@@ -290,6 +301,26 @@ def derive_limb_map(robot: Robot) -> tuple[LimbMap, list[Problem]]:
                        tuple(sorted(limbs, key=lambda l: l.ccw_index)),
                        tuple(roles[s] for s in robot.servos), mass, mass * GRAVITY)
     return limb_map, problems
+
+
+def _ambiguous_role(servo: str, role: Role, label: str, velocity, location) -> Problem | None:
+    """A warning when ``servo``, derived as its limb's ``role`` servo, moves the foot (``velocity``:
+    vertical, forward, lateral, m/rad) less than AMBIGUOUS_RATIO times as much that way as in
+    another; else None."""
+    up, forward, lateral = (abs(float(x)) * 1000 for x in velocity)
+    parts = {"vertically": up, "forward": forward, "sideways": lateral}
+    own = "vertically" if role is Role.LIFT else "forward"
+    other = max((k for k in parts if k != own), key=lambda k: parts[k])
+    if parts[own] >= AMBIGUOUS_RATIO * parts[other]:
+        return None
+    how = f"mostly {other}" if parts[other] > parts[own] else f"almost as much {other} as {own}"
+    square_to = "level" if role is Role.LIFT else "square to the forward axis"
+    return Problem("ambiguous-role", f"servo '{servo}' is limb {label}'s {role.value} servo, but at "
+                   f"the neutral pose it moves the foot {forward:.0f} mm/rad forward, {lateral:.0f} "
+                   f"sideways and {up:.0f} up: {how}, so its role is ambiguous; a servo moves its foot "
+                   f"square to its axis and to the line from the axis to the foot, so make both "
+                   f"{square_to}, or confirm the role with servos: {{{servo}: {{role: {role.value}}}}}",
+                   location, subject=servo, severity=Severity.WARNING)
 
 
 def _dominant(servos: list[str], velocity: dict, component: int) -> str | None:
