@@ -39,10 +39,12 @@ def best_of(repeat: int, run):
     return best
 
 
-def bare_stepping(compiled, n_steps: int, settings: RuntimeSettings = RuntimeSettings()) -> float:
-    """Seconds to step the runtime's model n_steps times with constant controls."""
+def bare_stepping(compiled, duration: float, settings: RuntimeSettings = RuntimeSettings()) -> float:
+    """Seconds to step the runtime's model through ``duration`` simulated seconds with constant
+    controls (at the runtime's timestep, which divides the control period)."""
     sim = Simulation(compiled, settings)
     m, d = sim.model, sim.data
+    n_steps = round(duration / m.opt.timestep)
     start = time.perf_counter()
     mujoco.mj_step(m, d, nstep=n_steps)
     return time.perf_counter() - start
@@ -54,14 +56,12 @@ def replayed_twitching(compiled) -> tuple[float, float]:
     filtering or the controller. Returns (seconds, simulated seconds)."""
     from modkit.controller.probing import TwitchRoutine
     from modkit.controller.twitch import TwitchProtocol
-    from modkit.sim.learning import TWITCH_COMPLIANCE_MARGIN
-
     sim = Simulation(compiled, learning_settings())
-    routine = TwitchRoutine(TwitchProtocol(), sim.n_motors, TWITCH_COMPLIANCE_MARGIN)
+    routine = TwitchRoutine(TwitchProtocol(), sim.n_motors)
     frame = sim.reset()
     plan = []
     while not routine.done:
-        plan.append((routine.step(frame), routine.compliance.copy()))
+        plan.append((routine.step(frame), routine.settings))
     sim.reset()
     start = time.perf_counter()
     for targets, compliance in plan:
@@ -84,8 +84,8 @@ def main() -> None:
                                          modkit.shipped.shipped_designs()[name])
         t_compile = time.perf_counter() - t0
         t_learn, result = best_of(args.repeat, lambda: learn(compiled, record_history=False))
-        steps = round(result.simulated_time / compiled.model.opt.timestep)
-        bare = min(bare_stepping(compiled, steps, learning_settings()) for _ in range(args.repeat))
+        bare = min(bare_stepping(compiled, result.simulated_time, learning_settings())
+                   for _ in range(args.repeat))
         print(f"{name:>10} {'learn':>6} {result.simulated_time:7.1f} {t_learn:7.2f} "
               f"{result.simulated_time / t_learn:7.1f} {bare:7.2f} {t_learn / bare:7.2f}")
         replay = min(replayed_twitching(compiled)[0] for _ in range(args.repeat))
@@ -93,8 +93,7 @@ def main() -> None:
               "   (against replaying the same twitching physics only)")
         t_walk, record = best_of(args.repeat, lambda: walk(
             compiled, result.k, result.sigma, np.zeros(len(result.limbs)), WalkSettings(duration=args.walk)))
-        walk_steps = round(args.walk / compiled.model.opt.timestep)
-        bare_walk = min(bare_stepping(compiled, walk_steps) for _ in range(args.repeat))
+        bare_walk = min(bare_stepping(compiled, args.walk) for _ in range(args.repeat))
         print(f"{name:>10} {'walk':>6} {args.walk:7.1f} {t_walk:7.2f} {args.walk / t_walk:7.1f} "
               f"{bare_walk:7.2f} {t_walk / bare_walk:7.2f}")
         total = t_compile + t_learn + t_walk

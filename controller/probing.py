@@ -1,22 +1,17 @@
 """Morphological probing: the twitching routine as a controller (paper, section III-B.1).
 
 :class:`TwitchRoutine` is driven like any controller: each control tick it gets
-a :class:`~controller.frame.SensorFrame` and returns the motor targets. It holds
-the neutral pose, then twitches each motor in turn: a ramp of +-amplitude over
-``ramp_duration``, then back to 0 and a rest of ``rest_duration`` to settle,
-``cycles`` times in both directions. It records every twitch with a few
-samples of the still robot before it, so that the causal filter and the
-accelerometer's gravity offset start from rest; eq. (6) then learns on the ramp
-samples only.
-
-Compliance (section III-B.1): the servos hold the structure but must not
-block the movement a twitch induces, so every servo but the twitching one
-works with the compliance margin (a dead band around its goal); the twitching
-servo itself (margin 0) follows its ramp, which could lie inside the margin. A
-servo turns stiff at the start of the rest before its ramp, so that it has
-settled at its neutral angle when the ramp starts, and stays stiff through the
-rest after it, while it is re-centred. :attr:`TwitchRoutine.compliance` gives
-the margins for the current period.
+a :class:`~controller.frame.SensorFrame` and returns the motor targets, and it
+sets :attr:`TwitchRoutine.settings`, every servo's compliance for the period
+(:mod:`controller.servo`). It runs :class:`~controller.twitch.TwitchProtocol`
+as the paper's robots did (their firmware, ``hardware-data.md``): after a first
+settling, each twitch holds the neutral pose with every servo at its default
+settings (``HOLDING``); ramps one motor out with that motor at ``TWITCH_MOVING``
+and every other at ``TWITCH_SOFT``; brings every servo back, from where it
+stands, to the neutral pose, the settings unchanged; and re-centres every servo
+at ``RECENTRING``. It records every ramp with the still samples before it, so
+that the causal filter and the accelerometer's gravity offset start from rest;
+eq. (6) then learns on the ramp samples only.
 """
 
 from __future__ import annotations
@@ -29,6 +24,7 @@ import numpy as np
 from .frame import SensorFrame
 from .hebbian import HebbianConfig, TwitchJacobian, TwitchRecord, eta_for_convergence, learn_twitch_jacobian
 from .protocol import FILTER_WINDOW
+from .servo import HOLDING, RECENTRING, TWITCH_MOVING, TWITCH_SOFT, ComplianceSetting
 from .twitch import TwitchProtocol, twitch_rates
 
 PRE_SAMPLES = FILTER_WINDOW  # still samples recorded before each ramp: the moving average's length
@@ -60,36 +56,58 @@ class TwitchLearning:
     records: tuple[TwitchRecord, ...]
 
 
-class TwitchRoutine:
-    """The twitching protocol for ``n_motors`` servos, one control tick at a time."""
+def within_range(load_forces: np.ndarray, limit: float) -> np.ndarray:
+    """``load_forces`` (T, cells, 3) with every reading beyond +-``limit`` replaced by the one
+    before it (or 0 for the first), as the firmware discards a load cell's out-of-range value
+    as a communication error (``LIMIT_VAL_LC_LEARNING``)."""
+    out = load_forces.copy()
+    bad = np.abs(out) > limit
+    if bad[0].any():
+        out[0][bad[0]] = 0.0
+    for t in range(1, len(out)):
+        if bad[t].any():
+            out[t][bad[t]] = out[t - 1][bad[t]]
+    return out
 
-    def __init__(self, protocol: TwitchProtocol, n_motors: int, compliance_margin: float = 0.0,
+
+class TwitchRoutine:
+    """The twitching protocol for ``n_motors`` servos, one control tick at a time.
+
+    ``soft`` is the setting of the servos that do not twitch while one does (the robots':
+    ``TWITCH_SOFT``); ``settle_duration`` the still time before the first twitch."""
+
+    def __init__(self, protocol: TwitchProtocol, n_motors: int, soft: ComplianceSetting = TWITCH_SOFT,
                  settle_duration: float = 1.0):
         self.protocol = protocol
         self.n_motors = n_motors
-        self.compliance_margin = compliance_margin
-        self._margins = np.full(n_motors, compliance_margin)
-        self.compliance = self._margins.copy()
+        self.soft = soft
         self._schedule = protocol.schedule(n_motors)
-        self._settle = max(PRE_SAMPLES, round(settle_duration / protocol.dt))
+        self._settle = max(STILL_FRAMES, round(settle_duration / protocol.dt))
+        self._hold = protocol.hold_samples
         self._ramp_samples = protocol.ramp_samples
-        self._period = self._ramp_samples + protocol.rest_samples
+        self._return = protocol.return_samples
+        self._period = protocol.twitch_samples
         self._total_ticks = self._settle + len(self._schedule) * self._period
         self._tick = 0
         self._ramps = {d: protocol.ramp(d) for d in (-1, 1)}
         self._buffer: deque[SensorFrame] = deque(maxlen=STILL_FRAMES + protocol.ramp_samples)
+        self._holding = (HOLDING,) * n_motors
+        self._recentring = (RECENTRING,) * n_motors
+        self._twitching = tuple(tuple(TWITCH_MOVING if j == motor else soft for j in range(n_motors))
+                                for motor in range(n_motors))
+        self.settings: tuple[ComplianceSetting, ...] = self._holding
         self.recordings: list[TwitchRecording] = []
 
     @property
     def total_ticks(self) -> int:
-        """Control ticks of the whole routine: the first settling, then every twitch and rest."""
+        """Control ticks of the whole routine: the first settling, then every twitch."""
         return self._total_ticks
 
     @property
     def ramp_start_ticks(self) -> tuple[int, ...]:
-        """The ticks at which each twitch's ramp begins: the robot has rested at the neutral
-        pose just before each of them."""
-        return tuple(self._settle + k * self._period for k in range(len(self._schedule)))
+        """The ticks at which each twitch's ramp begins: the robot has been held still at the
+        neutral pose just before each of them."""
+        return tuple(self._settle + k * self._period + self._hold for k in range(len(self._schedule)))
 
     @property
     def done(self) -> bool:
@@ -97,33 +115,36 @@ class TwitchRoutine:
         return self._tick >= self._total_ticks
 
     def _where(self, tick: int) -> tuple[int, int] | None:
-        """(twitch index, sample within its ramp) for a tick inside a ramp, else None."""
-        if tick < self._settle:
+        """(twitch index, sample within its period) for a tick of a twitch, else None."""
+        if tick < self._settle or tick >= self._total_ticks:
             return None
-        k, i = divmod(tick - self._settle, self._period)
-        if k >= len(self._schedule) or i >= self._ramp_samples:
-            return None
-        return k, i
+        return divmod(tick - self._settle, self._period)
 
     def step(self, frame: SensorFrame) -> np.ndarray:
         """Record ``frame`` and return the targets for the next control period."""
         self._buffer.append(frame)
         tick = self._tick
         previous = self._where(tick - 1)
-        if previous is not None and previous[1] == self._ramp_samples - 1:
+        if previous is not None and previous[1] == self._hold + self._ramp_samples - 1:
             self._close(previous[0])
         targets = np.zeros(self.n_motors)
-        self.compliance = self._margins.copy()
-        if tick < self._settle:
-            self.compliance[self._schedule[0][0]] = 0.0
-        elif tick < self._total_ticks:
-            k, i = divmod(tick - self._settle, self._period)
+        self.settings = self._holding
+        where = self._where(tick)
+        if where is not None:
+            k, i = where
             motor, direction = self._schedule[k]
-            self.compliance[motor] = 0.0  # stiff through its ramp and the re-centring
-            if i < self._ramp_samples:
-                targets[motor] = self._ramps[direction][i]
-            elif k + 1 < len(self._schedule):
-                self.compliance[self._schedule[k + 1][0]] = 0.0  # settles before its ramp
+            ramp = i - self._hold
+            if 0 <= ramp < self._ramp_samples:
+                targets[motor] = self._ramps[direction][ramp]
+                self.settings = self._twitching[motor]
+            elif 0 <= ramp - self._ramp_samples < self._return:
+                # every servo from where it stands back to the neutral pose (the firmware's
+                # twitch_part2_allrecentering): goal = position x (remaining / return samples)
+                n = ramp - self._ramp_samples + 1
+                targets = frame.servo_positions * ((self._return - n) / self._return)
+                self.settings = self._twitching[motor]
+            elif ramp >= self._ramp_samples:
+                self.settings = self._recentring
         self._tick += 1
         return targets
 
@@ -135,7 +156,7 @@ class TwitchRoutine:
             motor, direction,
             np.array([f.time for f in frames]),
             np.array([f.servo_positions for f in frames]),
-            np.array([f.load_forces for f in frames]),
+            within_range(np.array([f.load_forces for f in frames]), self.protocol.load_cell_limit),
             np.array([f.accelerometer for f in frames]),
             np.array([f.gyro for f in frames])))
 

@@ -54,37 +54,76 @@ class SensorLayout:
         return first, first + 1, first + 2
 
 
+POSITION_UNIT = math.radians(300.0 / 1024.0)  # rad: one AX-12A position step (e-manual)
+
+
 @dataclass(frozen=True)
 class TwitchProtocol:
-    """Each motor ramps by +-``amplitude`` over ``ramp_duration``, then rests; ``cycles`` times.
+    """How every motor twitches, as the paper's robots ran it (``hardware-data.md``).
 
-    Defaults are the paper's: 10 deg over 500 ms sampled at 20 ms (25 samples), 1 s of
-    recentring between twitches, 5 cycles of both directions.
+    Each twitch has four phases: ``hold_duration`` still at the neutral pose, a ramp of
+    ``amplitude`` over ``ramp_duration`` (the only samples eq. (6) learns from), a return of
+    every servo from where it stands to the neutral pose over ``return_duration``, and
+    ``recentre_duration`` at the neutral pose; each motor twitches -1 then +1, ``cycles`` times.
+
+    Defaults are the robots' firmware, where it differs from the paper's text (section
+    III-B.1: 10 deg over 500 ms sampled every 20 ms, 1 s between twitches): sampling every
+    25 ms, a ramp of 1.4 position units a sample (20 samples: 28 units, 8.2 deg), three phases
+    of 500 ms and 1500 ms of re-centring after each twitch (the firmware's
+    ``RECENTERING_BETWEEN_ACTION`` runs inside its loop over directions). A load-cell reading
+    above ``load_cell_limit`` (the cells' 50 N range) is taken as a communication error and
+    replaced by the previous one, as the firmware does.
     """
 
-    amplitude: float = math.radians(10.0)
+    amplitude: float = 20 * 1.4 * POSITION_UNIT
     ramp_duration: float = 0.5
-    rest_duration: float = 1.0
-    dt: float = CONTROL_PERIOD
+    hold_duration: float = 0.5
+    return_duration: float = 0.5
+    recentre_duration: float = 1.5
+    dt: float = 0.025
     cycles: int = 5
+    load_cell_limit: float = 50.0  # N
 
     def __post_init__(self) -> None:
         if not (self.amplitude > 0.0 and self.dt > 0.0 and self.ramp_duration >= self.dt):
             raise ControllerError("TwitchProtocol", "needs amplitude > 0 and ramp_duration >= dt > 0",
                                   value=(self.amplitude, self.ramp_duration, self.dt))
-        if self.rest_duration < self.dt or self.cycles < 1:
-            raise ControllerError("TwitchProtocol", "needs rest_duration >= dt (a twitch ends with "
-                                  "a rest) and cycles >= 1", value=(self.rest_duration, self.cycles))
+        if (self.hold_duration < FILTER_WINDOW * self.dt or self.return_duration < 0.0
+                or self.recentre_duration < 0.0 or self.cycles < 1):
+            raise ControllerError("TwitchProtocol", f"needs hold_duration >= {FILTER_WINDOW} samples "
+                                  "(the filter starts from rest), return and recentre durations >= 0 "
+                                  "and cycles >= 1", value=(self.hold_duration, self.return_duration,
+                                                            self.recentre_duration, self.cycles))
+        if not self.load_cell_limit > 0.0:
+            raise ControllerError("load_cell_limit", "must be positive", value=self.load_cell_limit)
+
+    def _samples(self, duration: float) -> int:
+        return round(duration / self.dt)
 
     @property
     def ramp_samples(self) -> int:
-        """Control ticks of one ramp (25 at the paper's 500 ms and 20 ms)."""
-        return round(self.ramp_duration / self.dt)
+        """Control ticks of one ramp (20 at the robots' 500 ms and 25 ms)."""
+        return self._samples(self.ramp_duration)
 
     @property
-    def rest_samples(self) -> int:
-        """Control ticks of the rest after a ramp."""
-        return round(self.rest_duration / self.dt)
+    def hold_samples(self) -> int:
+        """Control ticks held still at the neutral pose before each ramp."""
+        return self._samples(self.hold_duration)
+
+    @property
+    def return_samples(self) -> int:
+        """Control ticks of the return to the neutral pose after a ramp."""
+        return self._samples(self.return_duration)
+
+    @property
+    def recentre_samples(self) -> int:
+        """Control ticks of re-centring after each twitch."""
+        return self._samples(self.recentre_duration)
+
+    @property
+    def twitch_samples(self) -> int:
+        """Control ticks of one twitch, its four phases together."""
+        return self.hold_samples + self.ramp_samples + self.return_samples + self.recentre_samples
 
     def schedule(self, n_motors: int) -> tuple[tuple[int, int], ...]:
         """The (motor, direction) of every twitch in order: each cycle twitches every motor -1 then +1."""
@@ -96,6 +135,11 @@ class TwitchProtocol:
             raise ControllerError("direction", "must be +1 or -1", value=direction)
         steps = np.arange(1, self.ramp_samples + 1)
         return direction * self.amplitude * steps / self.ramp_samples
+
+
+# The paper's text, for comparison: 10 deg over 500 ms at 20 ms, 1 s between twitches.
+PAPER_TEXT_PROTOCOL = TwitchProtocol(amplitude=math.radians(10.0), dt=CONTROL_PERIOD, hold_duration=0.5,
+                                     return_duration=0.0, recentre_duration=0.5)
 
 
 def twitch_rates(motor_positions: np.ndarray, load_forces: np.ndarray, accelerometer: np.ndarray,

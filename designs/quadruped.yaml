@@ -7,6 +7,12 @@
 # fore and aft. 'lower_leg_mirrored' is the mirror image of 'lower_leg' (knee
 # mounted by its other side, shank on the other face of the ankle hub), so the
 # robot is mirror-symmetric about its forward axis.
+#
+# The femur is the shortest beam with which the knee still lifts the foot
+# (40 mm; without one the knee moves the foot sideways, not up): the paper's
+# limbs are servos in series with the foot as their end effector (II-A), and it
+# gives no dimensions; the robots' Table I speeds measure the legs' reach, and
+# the 80 mm femur walked 80 % faster than the robots (benchmarks/calibrate.py).
 name: quadruped
 forward: +x
 root: body
@@ -15,7 +21,7 @@ assemblies:
     parts: &lower_leg_parts
       knee: ax12a
       knee_hub: hub
-      femur: beam_80
+      femur: beam_40
       ankle_hub: hub
       cell: load_cell
       foot: foot

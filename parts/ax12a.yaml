@@ -22,13 +22,14 @@ servo:
   axis: [0, 0, 1]
   point: {value: [0, 0.0135, 0], source: "horn axis 13.5 mm off the case centre along the 50 mm side (Webots proto, Roblibs model.sdf)"}
   range: {value: [-2.618, 2.618], source: "e-manual: 0-300 deg about the 150 deg centre"}
-  resolution: {value: 0.005061, source: "e-manual: 1024 steps over 300 deg = 0.29 deg"}
+  resolution: {value: 0.005113, source: "e-manual: 1024 position units over 300 deg = 0.293 deg; also the unit of the compliance margin and slope"}
   stall_torque: {value: 1.5, source: "e-manual: 1.5 N m at 12 V"}
   no_load_speed: {value: 6.18, source: "e-manual: 59 rpm at 12 V"}
-  kp: {value: 9.2, source: "derived: 1.5 N m over the default compliance slope 32 x 0.00512 rad"}
+  kp: {value: 9.2, source: "derived: 1.5 N m over the default compliance slope 32 x 0.00512 rad (the exported models' gain; the simulation takes it from each period's compliance setting)"}
+  load_friction: {value: 0.0, source: "none identified for the AX-12A (arXiv 2410.08650 model M3); benchmarks/calibrate.py: 0.3 changes K by less than 0.01"}
   damping: {value: 0.24, source: "derived: stall torque / no-load speed (back-EMF); matches Menagerie OP3"}
   armature: {value: 0.002, source: "estimate: makes a 60 deg step reach 90 % in 0.16 s as the datasheet speed implies"}
-  frictionloss: {value: 0.03, source: "estimate: Rhoban/bam identified XL-320 dry friction 0.030 N m"}
+  frictionloss: {value: 0.1, source: "estimate: the identified dry friction of Dynamixel MX-64/MX-106 gearboxes (0.1 N m, Menagerie dynamixel_2r; the smaller XL-320: 0.030, Rhoban/bam). The paper finds the two twitch directions' weights very similar (III-B.2); with the robots' soft setting they become so as friction rises (swing twitches r 0.64 / 0.74 / 0.92 on the quadruped at 0.03 / 0.05 / 0.1); benchmarks/calibrate.py"}
 ports:
   horn:   {body: horn, pos: [0, 0.0135, 0.024], normal: [0, 0, 1], ref: [0, 1, 0]}
   back:   {body: case, pos: [0, 0.0135, -0.020], normal: [0, 0, -1], ref: [0, 1, 0]}

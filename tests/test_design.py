@@ -38,7 +38,7 @@ def test_the_builder_makes_the_same_design_as_yaml():
     inner = (("knee.horn", "knee_hub.nx"), ("knee_hub.pz", "femur.end_a"),
              ("femur.end_b", "ankle_hub.ny"))
     parts = tuple(PartInstance(n, t) for n, t in (
-        ("knee", "ax12a"), ("knee_hub", "hub"), ("femur", "beam_80"), ("ankle_hub", "hub"),
+        ("knee", "ax12a"), ("knee_hub", "hub"), ("femur", "beam_40"), ("ankle_hub", "hub"),
         ("cell", "load_cell"), ("foot", "foot")))
     def lower_leg(shank_face: str, mount: str) -> SubAssembly:
         connections = tuple(AssemblyConnection(a, b) for a, b in inner) + (

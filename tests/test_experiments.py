@@ -140,14 +140,15 @@ def test_reproduce_covers_every_result_of_the_paper(tmp_path, monkeypatch):
     text = path.read_text()
     for heading in ("## Learning", "## Gait convergence (section V-A)", "## Table I",
                     "## Robustness (section V-B)", "### Table II", "### Amputation",
-                    "## Gait transitions (section V-C)", "## Parameters and versions"):
+                    "## Gait transitions (section V-C)", "## Parameters and versions",
+                    "### The learned K against the real robots' K"):
         assert heading in text
     for paper_value in ("about 10 s", "4.9 cm/s", "4.6 cm/s", "6.2 cm/s", "5.6 cm/s", "37 m",
                         "(R1L3)(R2R3L1), L2 not sync", "bipod, about 50 s"):
         assert paper_value in text
     # the figures it embeds are written beside it
     images = [line[line.index("](") + 2:-1] for line in text.splitlines() if line.startswith("![")]
-    assert len(images) == 7
+    assert len(images) == 9
     assert all((tmp_path / image).stat().st_size > 10_000 for image in images)
     raw = json.loads(path.with_suffix(".json").read_text())
     assert all(c["failure"] is None for c in raw["cases"])

@@ -11,7 +11,8 @@ from conftest import compiled
 
 from modkit.cli import main
 from modkit.controller.frame import SensorFrame
-from modkit.controller.probing import STILL_FRAMES, TwitchRoutine
+from modkit.controller.probing import STILL_FRAMES, TwitchRoutine, within_range
+from modkit.controller.servo import HOLDING, RECENTRING, TWITCH_MOVING, TWITCH_SOFT
 from modkit.controller.twitch import TwitchProtocol
 from modkit.sim.learning import learn
 
@@ -23,27 +24,48 @@ def still_frame(t: float, n: int) -> SensorFrame:
                        np.array([0, 0, 9.81]), np.array([1.0, 0, 0, 0]))
 
 
-def test_twitch_routine_follows_the_protocol():
+def test_twitch_routine_follows_the_robots_protocol():
+    """hardware-data.md: hold 500 ms, ramp 500 ms, return 500 ms, re-centre 1500 ms, at 25 ms;
+    the twitching servo at TWITCH_MOVING, the others soft, all re-centred at RECENTRING."""
     p = TwitchProtocol(cycles=2)
-    r = TwitchRoutine(p, 3, compliance_margin=0.2)
-    assert r.total_ticks == 50 + 2 * 3 * 2 * (25 + 50)
-    targets, compliance = [], []
+    r = TwitchRoutine(p, 3)
+    settle, hold, ramp, back, period = 40, 20, 20, 20, 120
+    assert r.total_ticks == settle + 2 * 3 * 2 * period
+    targets, settings = [], []
     tick = 0
     while not r.done:
-        targets.append(r.step(still_frame(tick * 0.02, 3)))
-        compliance.append(r.compliance.copy())
+        frame = still_frame(tick * 0.025, 3)
+        frame = SensorFrame(frame.time, np.full(3, 0.05), frame.load_forces, frame.normal_forces,
+                            frame.gyro, frame.accelerometer, frame.orientation)
+        targets.append(r.step(frame))
+        settings.append(r.settings)
         tick += 1
-    targets, compliance = np.array(targets), np.array(compliance)
-    first_ramp = targets[50:75, 0]
-    assert np.allclose(first_ramp, -np.radians(10) * np.arange(1, 26) / 25)
-    assert np.all(targets[75:125] == 0)
-    assert np.allclose(targets[125:150, 0], np.radians(10) * np.arange(1, 26) / 25)
-    assert np.allclose(targets[50:75, 1:], 0)
-    # the twitching servo is stiff, the others compliant; the next one stiffens a rest ahead
-    assert np.all(compliance[50:75, 0] == 0) and np.all(compliance[50:75, 1:] == 0.2)
-    assert np.all(compliance[200:275, 1] == 0)
+    targets = np.array(targets)
+    first = settle + hold
+    assert np.all(targets[settle:first] == 0)
+    assert np.allclose(targets[first:first + ramp, 0], -p.amplitude * np.arange(1, 21) / 20)
+    assert p.amplitude == pytest.approx(math.radians(20 * 1.4 * 300 / 1024))  # 8.2 deg
+    assert np.allclose(targets[first:first + ramp, 1:], 0)
+    # the return: every servo from where it reads (0.05 rad here) to neutral in 20 samples
+    returning = 0.05 * (20 - np.arange(1, 21))[:, None] / 20
+    assert np.allclose(targets[first + ramp:first + ramp + back], returning)
+    assert np.all(targets[first + ramp + back:settle + period] == 0)
+    assert settings[settle] == (HOLDING,) * 3
+    assert settings[first] == (TWITCH_MOVING, TWITCH_SOFT, TWITCH_SOFT)
+    assert settings[first + ramp] == (TWITCH_MOVING, TWITCH_SOFT, TWITCH_SOFT)
+    assert settings[first + ramp + back] == (RECENTRING,) * 3
+    assert settings[settle + 2 * period + hold][1] == TWITCH_MOVING  # the second motor's ramp
     assert len(r.recordings) == 12
-    assert all(len(rec.time) == STILL_FRAMES + 25 for rec in r.recordings)
+    assert all(len(rec.time) == STILL_FRAMES + 20 for rec in r.recordings)
+
+
+def test_out_of_range_load_readings_are_replaced_by_the_one_before():
+    forces = np.zeros((4, 1, 3))
+    forces[:, 0, 2] = [3.0, 80.0, -60.0, 4.0]
+    forces[0, 0, 0] = 51.0
+    out = within_range(forces, 50.0)
+    assert list(out[:, 0, 2]) == [3.0, 3.0, 3.0, 4.0] and out[0, 0, 0] == 0.0
+    assert forces[1, 0, 2] == 80.0  # the recording itself is left as it was
 
 
 def test_same_design_and_seed_give_identical_results():
@@ -63,7 +85,7 @@ def test_learning_result_has_the_papers_shapes_and_limits():
     assert r.impact.shape == (n_lc, n_m)
     assert r.k.shape == (n_lc, n_lc) and np.max(np.abs(r.k)) == pytest.approx(1.0)
     assert np.all(np.diag(r.k) < 0)  # eq. (8): the diagonal carries the sign correction
-    assert r.simulated_time == pytest.approx(1.0 + 12 * 2 * 1.5, abs=0.05)
+    assert r.simulated_time == pytest.approx(1.0 + 12 * 2 * 3.0, abs=0.05)  # the robots: 3 s a twitch
     # sigma from omega / 2 = sigma |tr K| / n N_robot
     assert r.sigma * abs(np.trace(r.k)) / 6 * r.weight == pytest.approx(math.pi / 2)
 

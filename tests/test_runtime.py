@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 from conftest import REPO, compiled
 
+from modkit.controller.servo import ComplianceSetting
 from modkit.sim.runtime import RuntimeSettings, Simulation, SimulationError
 
 
@@ -66,25 +67,61 @@ def test_noise_is_fixed_by_the_seed():
     assert not np.array_equal(runs[0], runs[2])
 
 
-def test_compliance_margin_is_a_dead_band():
+def test_compliance_setting_is_the_control_tables_torque_curve():
+    """AX-12A: no torque within the margin; beyond it the punch plus the slope's gain times the
+    error past the margin (the punch folded into the ramp just inside the margin's edge)."""
     c = compiled("quadruped")
-    margin = math.radians(10)
-    sim = Simulation(c, RuntimeSettings(compliance_margin=margin))
+    setting = ComplianceSetting(margin=20, slope=32, punch=64)
+    servo = c.robot.joint(c.limb_map.servos[0].name).part_type.servo
+    unit, stall = servo.resolution.value, servo.stall_torque.value
+    margin, kp, punch = 20 * unit, stall / (32 * unit), 64 / 1023 * stall
+    sim = Simulation(c, RuntimeSettings(compliance=setting))
     j = 0
     name = c.limb_map.servos[j].name
     q = sim.data.qpos[c.limb_map.addresses.qpos[name]]
     dof = sim.model.jnt_dofadr[sim.model.joint(name).id]
-    for offset, pushes in ((0.5 * margin, False), (1.5 * margin, True)):
+    beyond = punch + kp * 0.5 * margin
+    for offset, expected in ((0.5 * margin, 0.0), (-0.5 * margin, 0.0), (1.5 * margin, beyond),
+                             (-1.5 * margin, -beyond), (1.0 * margin, punch), (100 * margin, stall)):
         targets = np.zeros(8)
         targets[j] = q + offset
         sim._set_targets(targets)
         mujoco.mj_forward(sim.model, sim.data)
-        torque = sim.data.qfrc_actuator[dof]
-        if pushes:
-            expected = c.robot.joint(name).part_type.servo.kp.value * (offset - margin)
-            assert torque == pytest.approx(expected, rel=1e-6)
-        else:
-            assert torque == 0.0
+        assert sim.data.qfrc_actuator[dof] == pytest.approx(expected, rel=1e-6, abs=1e-12), offset
+    # a softer slope is a smaller gain, set for this period only
+    soft = (ComplianceSetting(0, 128, 0),) + (setting,) * 7
+    targets = np.zeros(8)
+    targets[j] = q + 0.01
+    sim._set_targets(targets, soft)
+    mujoco.mj_forward(sim.model, sim.data)
+    assert sim.data.qfrc_actuator[dof] == pytest.approx(stall / (128 * unit) * 0.01, rel=1e-6)
+
+
+def test_load_dependent_friction_follows_the_motor_torque():
+    """Gearbox friction = frictionloss + load_friction x |motor torque| (arXiv 2410.08650, M3)."""
+    import dataclasses
+
+    from modkit.catalogue.parts import Catalogue, Sourced, load_catalogue
+    from modkit.export.compiler import compile_design
+    from modkit.shipped import resolve_design
+
+    cat = load_catalogue(None)
+    ax = cat["ax12a"]
+    parts = dict(cat.parts, ax12a=dataclasses.replace(ax, servo=dataclasses.replace(
+        ax.servo, load_friction=Sourced(0.5, "test"))))
+    c = compile_design(resolve_design("quadruped"), Catalogue(parts, cat.directory))
+    sim = Simulation(c, RuntimeSettings(seed=0))
+    for _ in range(30):
+        sim.step(np.zeros(8))
+    dofs = [sim.model.jnt_dofadr[sim.model.joint(s.name).id] for s in c.limb_map.servos]
+    pull = [sim.model.actuator(s.name).id for s in c.limb_map.servos]
+    push = [sim.model.actuator(f"{s.name}.push").id for s in c.limb_map.servos]
+    torque = np.abs(sim.data.actuator_force[pull] + sim.data.actuator_force[push])
+    sim.step(np.zeros(8))
+    assert np.allclose(sim.model.dof_frictionloss[dofs], ax.servo.frictionloss.value + 0.5 * torque)
+    assert torque.max() > 0.05  # the knees hold the body up
+    sim.reset()
+    assert np.allclose(sim.model.dof_frictionloss[dofs], ax.servo.frictionloss.value)
 
 
 @pytest.mark.parametrize("control_dt", [0.02, 0.006])

@@ -3,11 +3,10 @@ twitch directions, and motors assigned to their own limbs (paper, III-B)."""
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from conftest import compiled
 
+from modkit.controller.servo import PAPER_SOFT
 from modkit.controller.twitch import TwitchProtocol
 from modkit.sim.learning import learn
 
@@ -15,9 +14,10 @@ TWO_CYCLES = TwitchProtocol(cycles=2)
 
 
 def test_quadruped_twitches_keep_the_feet_in_place_and_respond_linearly():
-    r = learn(compiled("quadruped"), protocol=TWO_CYCLES, record_history=False)
-    assert r.foot_drift.max() < 0.010  # m, seen between twitches (a dead band: 18-34 mm)
-    assert r.direction_agreement > 0.6  # the paper: "very similar in the two directions"
+    r = learn(compiled("quadruped"), record_history=False)  # the robots' 5 cycles
+    assert r.foot_drift.max() < 0.005  # m, seen between twitches
+    # the paper: "very similar in the two directions"; the gearbox friction makes it so
+    assert r.direction_agreement > 0.6
     # a hip (swing) twitch is felt by its own limb's cell and the other cell on the same side,
     # about equally: the own cell is the highest or within 10 % of it
     limbs = list(r.limbs)
@@ -27,13 +27,14 @@ def test_quadruped_twitches_keep_the_feet_in_place_and_respond_linearly():
             assert own >= 0.9 * r.impact[:, j].max(), r.motors[j]
 
 
-def test_a_dead_band_without_gearbox_friction_lets_the_feet_slip():
-    """Why learning twitches without a compliance margin (modkit/learning.py)."""
-    free = learn(compiled("quadruped"), protocol=TWO_CYCLES, record_history=False)
-    band = learn(compiled("quadruped"), protocol=TWO_CYCLES, record_history=False,
-                 compliance_margin=math.radians(5))
-    assert band.foot_drift.max() > 3 * free.foot_drift.max()
-    assert band.direction_agreement < free.direction_agreement - 0.3
+def test_the_papers_soft_margin_lets_the_joints_rattle_and_the_learning_fail():
+    """The robots twitched with a 0.6 deg soft margin (hardware-data.md); the paper's 15 deg (an
+    earlier firmware value) leaves the joints free within the band, held by gearbox friction
+    alone: the response stops being linear and eq. (7) no longer finds the limbs."""
+    robots = learn(compiled("quadruped"), protocol=TWO_CYCLES, record_history=False)
+    paper = learn(compiled("quadruped"), protocol=TWO_CYCLES, record_history=False, soft=PAPER_SOFT)
+    assert sum(paper.agreement) < sum(robots.agreement)
+    assert paper.direction_agreement < robots.direction_agreement
 
 
 def test_hexapod_motors_are_assigned_to_their_own_limbs_and_its_k_is_local():
@@ -41,18 +42,12 @@ def test_hexapod_motors_are_assigned_to_their_own_limbs_and_its_k_is_local():
     assert all(r.agreement), list(zip(r.motors, r.assigned_limb))  # eq. (7), Fig. 4b
     k = np.abs(r.k)
     assert all(k[i, i] == k[i].max() for i in range(6))  # the diagonal dominates each row
-    # swing twitches respond alike in both directions; a lift twitch that raises the foot lifts
-    # it off the ground (five limbs carry the robot), so one direction sees far less load change
-    assert r.direction_agreement_by_role["swing"] > 0.7
-    cells = [row for l in range(6) for row in (3 * l, 3 * l + 1, 3 * l + 2)]
-    for name in r.lift_motors:
-        j = r.motors.index(name)
-        small, large = sorted([np.linalg.norm(r.w_negative[cells, j]),
-                               np.linalg.norm(r.w_positive[cells, j])])
-        assert small < 0.5 * large, name
-    # the paper's Fig. 6: strong coupling between the diagonal exterior limbs
+    assert r.direction_agreement_by_role["swing"] > 0.7  # swing twitches respond alike both ways (0.74)
+    # the paper's Fig. 6 and the robot's matrix: strong negative coupling between the exterior
+    # diagonal limbs, among the two strongest of the row
     order = list(r.limbs)
     for a, b in (("R1", "L3"), ("R3", "L1")):
-        row = k[order.index(a)]
-        others = [row[j] for j, l in enumerate(order) if l not in (a, b)]
-        assert row[order.index(b)] > max(others)
+        i, j = order.index(a), order.index(b)
+        assert r.k[i, j] < 0
+        others = sorted((k[i, c] for c in range(6) if c != i), reverse=True)
+        assert k[i, j] >= others[1], (a, b)

@@ -52,6 +52,7 @@ SERVO_RANGES = {
     "damping": Range(0.0, 100.0, "N m s/rad"),
     "armature": Range(0.0, 1.0, "kg m^2"),
     "frictionloss": Range(0.0, 10.0, "N m"),
+    "load_friction": Range(0.0, 1.0, "N m per N m of motor torque"),
 }
 CONTACT_RANGES = {  # MuJoCo's meaning: solref (time constant, damping ratio), solimp (dmin, dmax, width)
     "friction": (Range(0.0, 10.0), Range(0.0, 1.0, "m"), Range(0.0, 1.0, "m")),
@@ -127,6 +128,7 @@ class ServoSpec:
     damping: Sourced[float]
     armature: Sourced[float]
     frictionloss: Sourced[float]
+    load_friction: Sourced[float] = Sourced(0.0, "not given: no load-dependent friction")
 
 
 @dataclass(frozen=True)
@@ -454,14 +456,17 @@ def _read_part(path: Path, problems: list[Problem]) -> PartType | None:
         joint_range = _sourced(r, raw, sp, "range", 2, SERVO_RANGES["range"])
         scalars = {k: _sourced(r, raw, sp, k, None, SERVO_RANGES[k]) for k in (
             "resolution", "stall_torque", "no_load_speed", "kp", "damping", "armature", "frictionloss")}
-        r.only_keys(raw, sp, ("axis", "point", "range") + tuple(scalars), "'servo'")
+        optional = {k: _sourced(r, raw, sp, k, None, SERVO_RANGES[k]) for k in ("load_friction",)
+                    if k in raw}
+        r.only_keys(raw, sp, ("axis", "point", "range") + tuple(scalars) + ("load_friction",), "'servo'")
         scalars_read = {k: v for k, v in scalars.items() if v is not None}
         if joint_range is not None and joint_range.value[0] >= joint_range.value[1]:
             r.problem("out-of-range", f"'range' is {list(joint_range.value)}: its lower end must be "
                       "below its upper end", sp + ("range", "value"))
         elif axis is not None and point is not None and joint_range is not None \
                 and len(scalars_read) == len(scalars):
-            extra["servo"] = ServoSpec(axis, point, joint_range, **scalars_read)
+            extra["servo"] = ServoSpec(axis, point, joint_range, **scalars_read,
+                                       **{k: v for k, v in optional.items() if v is not None})
         if raw_ports and not any(isinstance(p, dict) and p.get("body") == "horn"
                                  for p in raw_ports.values()):
             r.problem("no-horn-port", "a servo needs at least one port on its 'horn' body", ("ports",))

@@ -163,9 +163,16 @@ def limb_rows(limb_map) -> list[list[str]]:
 
 
 def cmd_show(args, out: Console) -> int:
-    """Print a design's derived limb map (limbs, servos, load cells, IMU); writes no files."""
+    """Print a design's derived limb map (limbs, servos, load cells, IMU); with ``--picture PATH``
+    also render its picture there (:mod:`modkit.report.render`), else write no files."""
     compiled = _compiled(args)
     m = compiled.limb_map
+    picture = None
+    if args.picture:
+        from modkit.report.render import check_picture_path, render_design, write_picture
+
+        target = check_picture_path(_picture_path(args.picture, compiled.name))  # before rendering
+        picture = write_picture(render_design(compiled), target)
     if args.json:
         print(json.dumps(compiled.maps_document(), indent=2))
         return 0
@@ -177,17 +184,33 @@ def cmd_show(args, out: Console) -> int:
                                        "foot mm/rad (up, fwd, lat)", "load cell", "sensor adr"]))
     imu = [f"{name} @ {m.addresses.sensors[name][0]}" for name in m.addresses.imu.values()]
     out.info("IMU: " + ", ".join(imu))
+    if picture is not None:
+        out.info(f"picture: {picture}")
     return 0
 
 
 def cmd_compile(args, out: Console) -> int:
-    """Compile a design; write <name>.urdf, <name>.xml, meshes/ and maps.json to -o (build/<name>)."""
+    """Compile a design; write <name>.urdf, <name>.xml, meshes/, maps.json and the picture
+    <name>.png (unless ``--no-picture``) to -o (build/<name>), all or nothing."""
     compiled = _compiled(args)
     path = compiled.robot.design.file
     out_dir = Path(args.output or Path("build") / compiled.name)
-    paths = compiled.write(out_dir, force=args.force)
+    no_picture = None
+    with OutputFolder.claim(out_dir, "compile", force=args.force, transactional=True) as folder:
+        paths = compiled.write_into(folder)
+        if not args.no_picture:
+            from modkit.report.render import NoPicture, render_design
+
+            try:
+                picture = render_design(compiled)
+            except NoPicture as exc:  # the model is complete without it
+                no_picture = str(exc)
+            else:
+                paths["picture"] = folder.write_bytes(f"{compiled.name}.png", picture.png)
     for w in compiled.warnings:
         out.error(str(w))
+    if no_picture:
+        out.error(no_picture)
     if args.json:
         print(json.dumps({k: str(v) for k, v in paths.items()}, indent=2))
         return 0
@@ -196,6 +219,63 @@ def cmd_compile(args, out: Console) -> int:
              f"{compiled.model.nu} servos, {len(m.limbs)} limbs, mass {m.mass:.3f} kg")
     for kind, p in paths.items():
         out.detail(f"  {kind}: {p}")
+    return 0
+
+
+def _picture_path(output: str, name: str) -> Path:
+    """Where a picture of design ``name`` goes for ``-o OUTPUT``: OUTPUT itself, or
+    ``OUTPUT/<name>.png`` when OUTPUT is a folder (one that exists, or a name ending in /)."""
+    if output.endswith("/") or Path(output).is_dir():
+        return Path(output) / f"{name}.png"
+    return Path(output)
+
+
+def cmd_render(args, out: Console) -> int:
+    """Render each design's neutral pose (perspective, top and side panels, limbs labelled) to a
+    PNG: -o FILE.png for one design, -o DIR for <name>.png each (default ./<name>.png); writes
+    only those pictures, and none unless every design compiled and rendered."""
+    from modkit.catalogue.parts import load_catalogue
+    from modkit.errors import DesignError
+    from modkit.export.compiler import compile_design
+    from modkit.io.outputs import OutputRefused
+    from modkit.report.render import check_picture_path, render_design, write_picture
+
+    catalogue = load_catalogue(args.catalogue)
+    compiled: list = []
+    problems: list = []  # every design's problems are reported before anything is written
+    for design in args.designs:
+        try:
+            compiled.append(compile_design(resolve_design(design), catalogue))
+        except DesignError as exc:
+            problems.extend(exc.problems)
+    if problems:
+        raise DesignError(tuple(problems))
+    several = len(compiled) > 1
+    if several and args.output and Path(args.output).exists() and not Path(args.output).is_dir():
+        raise OutputRefused(Path(args.output), "is a file; the pictures of several designs go into a "
+                            "folder (-o DIR)")
+    targets: list[Path] = []
+    for c in compiled:
+        if args.output is None:
+            target = Path(f"{c.name}.png")
+        else:
+            target = Path(args.output) / f"{c.name}.png" if several else _picture_path(args.output, c.name)
+        if target in targets:
+            raise OutputRefused(target, "would hold the pictures of two designs of one name; "
+                                "render them one at a time, each with its own -o FILE.png")
+        targets.append(check_picture_path(target))
+    pictures = [render_design(c) for c in compiled]
+    written = {}
+    for c, picture, target in zip(compiled, pictures, targets):
+        for w in c.warnings:
+            out.error(str(w))
+        written[str(c.robot.design.file)] = write_picture(picture, target)
+        if not args.json:
+            limbs = len(picture.drawn(picture.panels[1], "limb"))
+            out.info(f"rendered {c.robot.design.file} -> {target} ({picture.width}x{picture.height}"
+                     f", {limbs} limb{'' if limbs == 1 else 's'} labelled, {picture.render_time:.1f} s)")
+    if args.json:
+        print(json.dumps({k: str(v) for k, v in written.items()}, indent=2))
     return 0
 
 
@@ -210,17 +290,22 @@ def _limb_table(result) -> str:
 
 def cmd_learn(args, out: Console) -> int:
     """Twitch every servo and learn eq. (6)-(8); write learning.json and figures (runs/<name>-learn)."""
+    import dataclasses
+
+    from modkit.controller.servo import TWITCH_SOFT
     from modkit.controller.twitch import TwitchProtocol
     from modkit.report.figures import write_learning
-    from modkit.sim.learning import TWITCH_COMPLIANCE_MARGIN, learn
+    from modkit.sim.learning import learn
 
     compiled = _compiled(args)
     out_dir = Path(args.output or Path("runs") / f"{compiled.name}-learn")
-    protocol = TwitchProtocol(amplitude=math.radians(args.amplitude), cycles=args.cycles)
+    protocol = TwitchProtocol(cycles=args.cycles)
+    if args.amplitude is not None:
+        protocol = dataclasses.replace(protocol, amplitude=math.radians(args.amplitude))
+    soft = TWITCH_SOFT if args.soft_margin is None else dataclasses.replace(TWITCH_SOFT,
+                                                                          margin=args.soft_margin)
     with OutputFolder.claim(out_dir, "learn", force=args.force) as folder:
-        result = learn(compiled, seed=args.seed, protocol=protocol, progress=not args.quiet,
-                       compliance_margin=math.radians(args.margin) if args.margin is not None
-                       else TWITCH_COMPLIANCE_MARGIN)
+        result = learn(compiled, seed=args.seed, protocol=protocol, progress=not args.quiet, soft=soft)
         paths = write_learning(result, folder, figures=not args.no_figures)
     if args.json:
         print(json.dumps(result.to_dict(), indent=1))
@@ -356,7 +441,8 @@ def cmd_experiment_entry(args, out: Console) -> int:
 
 
 def cmd_reproduce(args, out: Console) -> int:
-    """Run the paper's experiments on both shipped robots; write docs/reproduction.md, its .json, figures/."""
+    """Run the paper's experiments on both shipped robots; write docs/reproduction/reproduction.md,
+    its .json and figures/."""
     from modkit.runs.reproduce import reproduce
 
     path = reproduce(Path(args.output), args.workers, progress=not args.quiet, force=args.force)
@@ -384,7 +470,19 @@ def parser() -> argparse.ArgumentParser:
                        "<name>.urdf, <name>.xml (MuJoCo), meshes/ and maps.json into one folder.")
     s.add_argument("design", help="design file, or the name of a shipped design")
     s.add_argument("-o", "--output", metavar="DIR", help="output folder (default build/<name>)")
+    s.add_argument("--no-picture", action="store_true", help="skip the picture <name>.png "
+                   "(see `modkit render`)")
     s.set_defaults(func=cmd_compile)
+    s = sub.add_parser("render", parents=[common], help="pictures of designs at their neutral pose",
+                       description="Compile each DESIGN in memory and render its neutral pose "
+                       "(perspective, top and side; limbs labelled with their name and paper index, "
+                       "servos marked by role, load cells, the forward arrow) to a PNG.")
+    s.add_argument("designs", nargs="+", metavar="DESIGN",
+                   help="design file, or the name of a shipped design")
+    s.add_argument("-o", "--output", metavar="FILE.png|DIR", help="the picture (one design), or a "
+                   "folder for <name>.png each (default ./<name>.png); replaces only pictures "
+                   "modkit rendered")
+    s.set_defaults(func=cmd_render)
     s = sub.add_parser("validate", parents=[common], help="report every problem of designs",
                        description="Check designs completely, report every problem with its "
                        "location, and exit 1 if any has an error.")
@@ -393,6 +491,8 @@ def parser() -> argparse.ArgumentParser:
     s = sub.add_parser("show", parents=[common], help="the limb/sensor map of a design as a table",
                        description="Compile DESIGN in memory and print its derived limb map.")
     s.add_argument("design")
+    s.add_argument("-o", "--picture", metavar="FILE.png|DIR", help="also render the design's "
+                   "picture (as `modkit render -o` does)")
     s.set_defaults(func=cmd_show)
     s = sub.add_parser("learn", parents=[common, writes], help="twitch in simulation and learn the "
                        "Jacobian, the limb assignment and the Tegotae matrix",
@@ -404,11 +504,12 @@ def parser() -> argparse.ArgumentParser:
                    help="fixes the sensor noise (default 0)")
     s.add_argument("--cycles", type=number(int, opt.CYCLES), default=5,
                    help="twitch cycles per direction, 1-100 (default 5)")
-    s.add_argument("--amplitude", type=number(float, opt.AMPLITUDE), default=10.0, metavar="DEG",
-                   help="twitch ramp amplitude, up to 45 (default 10, the paper's)")
-    s.add_argument("--margin", type=number(float, opt.MARGIN), default=None, metavar="DEG",
-                   help="compliance margin of the servos that are not twitching (default: the "
-                   "twitching model's, none)")
+    s.add_argument("--amplitude", type=number(float, opt.AMPLITUDE), default=None, metavar="DEG",
+                   help="twitch ramp amplitude, up to 45 (default 8.2, the robots' firmware: 20 "
+                   "samples of 1.4 position units; the paper's text says 10)")
+    s.add_argument("--soft-margin", type=number(int, opt.MARGIN), default=None, metavar="UNITS",
+                   help="compliance margin, in AX-12A position units of 0.29 deg, of the servos "
+                   "that are not twitching (default 2, the robots'; 50 is the paper's 15 deg)")
     s.add_argument("--no-figures", action="store_true", help="skip the figures")
     s.set_defaults(func=cmd_learn)
     walk_opts = argparse.ArgumentParser(add_help=False)
@@ -445,8 +546,8 @@ def parser() -> argparse.ArgumentParser:
     add_arguments(s)
     s.set_defaults(func=cmd_experiment_entry)
     s = sub.add_parser("reproduce", parents=[common, writes], help="run the paper's experiments on the "
-                       "shipped quadruped and hexapod and write docs/reproduction.md")
-    s.add_argument("-o", "--output", default="docs/reproduction.md", metavar="FILE")
+                       "shipped quadruped and hexapod and write docs/reproduction/reproduction.md")
+    s.add_argument("-o", "--output", default="docs/reproduction/reproduction.md", metavar="FILE")
     s.add_argument("--workers", type=number(int, opt.WORKERS), default=None,
                    help="processes (default: every core)")
     s.set_defaults(func=cmd_reproduce)

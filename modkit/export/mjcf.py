@@ -9,11 +9,14 @@ collide with the floor only (contype 2 / conaffinity 1 against the floor's
 Servos (AX-12A, see ``parts/ax12a.yaml`` for every number and its source):
 
 * position actuator, gain ``kp`` (the default compliance slope's equivalent P
-  gain), force limited to +- the stall torque;
+  gain), force limited to +- the stall torque; the simulation runtime
+  (``modkit.sim.runtime``) replaces it by the control table's compliance model,
+  whose gain follows each period's compliance setting;
 * joint damping = stall torque / no-load speed: with the torque saturated the
   joint cannot turn faster than the no-load speed, which is how the speed limit
   is enforced (the back-EMF line of a DC motor);
-* armature (reflected rotor inertia) and dry friction (frictionloss).
+* armature (reflected rotor inertia) and the gearbox's dry friction
+  (frictionloss; the runtime adds the catalogue's load-dependent term).
 
 Sensors: per load cell a 3-axis ``force`` sensor at the site between its two
 halves (the lower half and the foot form their own welded body); at the IMU

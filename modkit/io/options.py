@@ -19,7 +19,7 @@ CYCLES = Range(1, 100)
 RUNS = Range(1, 1000)
 WORKERS = Range(1, 256)
 AMPLITUDE = Range(0.0, 45.0, "degrees", closed_low=False)  # the paper's twitch: 10
-MARGIN = Range(0.0, 30.0, "degrees")
+MARGIN = Range(0, 254, "AX-12A position units")
 FORCE = Range(0.0, 1000.0, "N", closed_low=False)
 LOAD = Range(0.0, 10.0, "kg")
 OMEGA = Range(0.0, 100.0, "rad/s", closed_low=False)

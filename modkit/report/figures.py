@@ -141,6 +141,21 @@ def tegotae_matrix(result, path: Path) -> Path:
     return _save(fig, path)
 
 
+def matrix_comparison(result, robot_k: np.ndarray, path: Path, note: str = "") -> Path:
+    """The learned K beside the real robot's (both in the learned K's limb order), with their
+    difference: where the simulated kit learns otherwise than the robot did."""
+    plt = _plt()
+    fig, axes = plt.subplots(1, 3, figsize=(12, 4))
+    _heatmap(axes[0], result.k, result.limbs, result.limbs, "learned in modkit", fmt="{:.2f}", vmax=1.0)
+    _heatmap(axes[1], robot_k, result.limbs, result.limbs, "learned by the real robot", fmt="{:.2f}",
+             vmax=1.0)
+    _heatmap(axes[2], result.k - robot_k, result.limbs, result.limbs, "modkit minus robot", fmt="{:.2f}",
+             vmax=1.0)
+    fig.suptitle(f"{result.design}: normalised Tegotae matrix K (rows: limb i, columns: load cell j)"
+                 + (f"; {note}" if note else ""), fontsize=9)
+    return _save(fig, path)
+
+
 def write_learning(result, folder: OutputFolder, figures: bool = True) -> list[Path]:
     """``learning.json`` (and the figures) of a :class:`~modkit.sim.learning.LearningResult`
     into ``folder``; returns the paths."""

@@ -1,5 +1,5 @@
 """``modkit reproduce``: the paper's experiments (sections V-A and V-B) on the shipped
-quadruped and hexapod, side by side with the paper's numbers, in ``docs/reproduction.md``.
+quadruped and hexapod, side by side with the paper's numbers, in ``docs/reproduction/reproduction.md``.
 
 Every walk is an independent :class:`~modkit.runs.experiments.Case` run in a process pool,
 each fixed by its seed; the report records seeds, parameters and versions.
@@ -20,6 +20,7 @@ from modkit.export.compiler import compile_design
 from modkit.io.outputs import OutputFolder
 from modkit.io.schema import name_error, quote
 from modkit.runs.experiments import Case, case_document, run_cases
+from modkit.runs.hardware import ROBOTS, RobotMatrix, agreement
 from modkit.runs.pipeline import RunError, fixed_offsets
 from modkit.shipped import shipped_designs
 from modkit.sim import events as ev
@@ -62,6 +63,16 @@ def _cases(name: str, compiled, learning, duration: float) -> list[Case]:
                    **learned) for i in range(RANDOM_STARTS)]
     cases += [Case(f"{name} simple random {i}", initial_phases=rng(i), seed=i, group="random-simple",
                    **plain) for i in range(RANDOM_STARTS)]
+    robot = ROBOTS.get(name)
+    if robot is not None:  # the real robot's K on the simulated robot: the walking model's check
+        rk = robot_k(robot, labels)
+        walked = _Walk(design=design, k=tuple(map(tuple, rk)), duration=duration,
+                       sigma=controller.sigma_from_k(rk, OMEGA, learning.weight))
+        cases.append(Case(f"{name} robot K zero", initial_phases=zero, group="robot-k",
+                          coefficients="robot", **walked))
+        cases += [Case(f"{name} robot K random {i}", initial_phases=rng(i), seed=i,
+                       group="robot-k-random", coefficients="robot", **walked)
+                  for i in range(RANDOM_STARTS)]
     gaits = ("trot",) if n == 4 else ("bipod", "tripod")
     for g in gaits:
         cases.append(Case(f"{name} hard-coded {g}", design=design, k=None, sigma=0.0,
@@ -92,6 +103,22 @@ def _cases(name: str, compiled, learning, duration: float) -> list[Case]:
     return cases
 
 
+def robot_k(robot: RobotMatrix, labels: tuple[str, ...]) -> np.ndarray:
+    """The robot's K with rows and columns in ``labels``' order."""
+    order = [robot.limbs.index(l) for l in labels]
+    return robot.k[np.ix_(order, order)]
+
+
+PAPER_GAITS = {"quadruped": (("R1", "L2"), ("R2", "L1")),
+               "hexapod": (("R1", "L3"), ("R2", "L2"), ("R3", "L1"))}
+
+
+def _paper_gait(doc: dict, design: str) -> bool:
+    """Whether a walk's final gait groups are the paper's for ``design``."""
+    groups = doc.get("groups") or []
+    return sorted(tuple(sorted(g)) for g in groups) == sorted(tuple(sorted(g)) for g in PAPER_GAITS[design])
+
+
 def _figures(learned: dict, folder: OutputFolder) -> dict:
     """The paper's figures for both robots into ``folder``: the quadruped's Jacobian (Fig. 3),
     the limb assignments (Fig. 4), K (Fig. 5, 6) and the gait diagrams (Fig. 7, 8) of the walks
@@ -109,6 +136,9 @@ def _figures(learned: dict, folder: OutputFolder) -> dict:
             out[f"{name} jacobian"] = lf.jacobian(lr, at(f"{name}_fig3_jacobian.png"))
         out[f"{name} assignment"] = lf.limb_assignment(lr, at(f"{name}_fig4_limb_assignment.png"))
         out[f"{name} k"] = lf.tegotae_matrix(lr, at(f"{name}_{k_fig}_tegotae.png"))
+        out[f"{name} robot k"] = lf.matrix_comparison(lr, robot_k(ROBOTS[name], lr.limbs),
+                                                      at(f"{name}_k_against_robot.png"),
+                                                      ROBOTS[name].source.split(";")[0])
         compiled = compile_design(shipped_designs()[name])
         record = walk(compiled, lr.k, lr.sigma, np.zeros(len(lr.limbs)), WalkSettings(duration=duration))
         out[f"{name} gait"] = gait_diagram(record, summarize(record),
@@ -143,10 +173,12 @@ def reproduce(path: Path, workers: int | None = None, progress: bool = False,
         raise RunError(f"{quote(str(path))}: the report must be a .md file; {why or ''}".rstrip("; "))
     OutputFolder.check(path.parent, "reproduce", force=force)  # before minutes of walking, not after
     start = time.perf_counter()
-    results, learned = {}, {}
+    results, learned, reach = {}, {}, {}
     cases = []
     for name, duration in (("quadruped", QUAD_S), ("hexapod", HEX_S)):
         compiled = compile_design(shipped_designs()[name])
+        reach[name] = float(np.mean([abs(s.foot_velocity[1]) for s in compiled.limb_map.servos
+                                     if s.role.value == "swing"]))
         learning = learn(compiled, seed=0, record_history=False, progress=progress)
         learned[name] = learning
         cases += _cases(name, compiled, learning, duration)
@@ -159,7 +191,8 @@ def reproduce(path: Path, workers: int | None = None, progress: bool = False,
         raw = {"cases": [{"case": case_document(c), **results[c.name]} for c in cases],
                "versions": versions(), "wall_time": wall}
         folder.write_text(f"{path.stem}.json", json.dumps(raw, indent=1, default=float))
-        return folder.write_text(path.name, _report(results, learned, cases, wall, workers, figures))
+        return folder.write_text(path.name, _report(results, learned, cases, wall, workers, figures,
+                                                    reach))
 
 
 def _assignment_note(lr) -> str:
@@ -203,7 +236,51 @@ def _after(results, name):
     return results[name].get("after", {})
 
 
-def _report(results, learned, cases, wall, workers, figures: dict) -> str:
+def _matrices_md(learned: np.ndarray, robot: np.ndarray, limbs) -> str:
+    """Both matrices in one markdown table: the learned K's columns, then the robot's."""
+    head = "| limb i | " + " | ".join(limbs) + " | robot: " + " | ".join(limbs) + " |"
+    rows = [head, "|---" * (2 * len(limbs) + 1) + "|"]
+    rows += [f"| {limbs[i]} | " + " | ".join(f"{v:+.2f}" for v in (*learned[i], *robot[i])) + " |"
+             for i in range(len(limbs))]
+    return "\n".join(rows)
+
+
+def _robot_section(results, learned, figures: dict) -> str:
+    """The learned K against the real robots' (issue: the simulated kit against the robots'
+    data), and the robots' K walked on the simulated robots."""
+    L = ["### The learned K against the real robots' K\n",
+         "The real robots' matrices (Fig. 5b, 6b, published with their firmware) are a check "
+         "only: the learner never reads them. Agreement: Pearson correlation over the entries and "
+         "over their magnitudes, entries of the same sign, rows whose diagonal is the largest. "
+         "The robots' K is also walked on modkit's robots (sigma from the same formula): that "
+         "tests the walking model apart from the learning.\n",
+         "| robot | own limb, eq. (7) | r (entries) | r (magnitudes) | same sign | diagonal largest "
+         "(learned / robot) | paper's gait from phi = 0: learned K / robot's K | from 10 random "
+         "starts: learned K / robot's K |",
+         "|---|---|---|---|---|---|---|---|"]
+    for name, lr in learned.items():
+        a = agreement(lr.k, ROBOTS[name], lr.limbs)
+        zero = {who: _after(results, f"{name} {who} zero") for who in ("learned", "robot K")}
+        random = {who: sum(_paper_gait(_after(results, f"{name} {who} random {i}"), name)
+                           for i in range(RANDOM_STARTS)) for who in ("learned", "robot K")}
+        walked = " / ".join(f"{'yes' if _paper_gait(doc, name) else 'no'} ({doc.get('gait')})"
+                            for doc in zero.values())
+        L.append(f"| {name} | {sum(lr.agreement)}/{len(lr.motors)} | {a.entries:.2f} | "
+                 f"{a.magnitudes:.2f} | {a.signs}/{a.n_entries} | {a.diagonal_largest}/{a.rows} / "
+                 f"{a.robot_diagonal_largest}/{a.rows} | {walked} | "
+                 + " / ".join(f"{n}/{RANDOM_STARTS}" for n in random.values()) + " |")
+    L.append("")
+    for name, lr in learned.items():
+        L.append(f"{name}: K learned in modkit, then the real robot's (columns: load cell j):\n")
+        L.append(_matrices_md(lr.k, robot_k(ROBOTS[name], lr.limbs), lr.limbs))
+        L.append("")
+    L.append(_images(figures, ("quadruped robot k", "hexapod robot k")))
+    return "\n".join(L)
+
+
+def _report(results, learned, cases, wall, workers, figures: dict, reach: dict) -> str:
+    """The report's markdown; ``reach`` is each robot's foot travel per radian of its swing
+    servos (m/rad)."""
     q, h = learned["quadruped"], learned["hexapod"]
     A = lambda n: _after(results, n)
     L: list[str] = []
@@ -253,6 +330,7 @@ def _report(results, learned, cases, wall, workers, figures: dict) -> str:
     add("")
     add(_images(figures, ("quadruped jacobian", "quadruped assignment", "hexapod assignment",
                           "quadruped k", "hexapod k")))
+    add(_robot_section(results, learned, figures))
 
     add("## Gait convergence (section V-A)\n")
     add("| result | paper | modkit | note |\n|---|---|---|---|")
@@ -300,9 +378,12 @@ def _report(results, learned, cases, wall, workers, figures: dict) -> str:
                        "ones." if len(slower) == 2 else
                        f"the paper's emergent gaits are a little slower than its hard-coded ones; here "
                        f"that holds for {' and '.join('the ' + n for n in slower) or 'neither robot'}.")
-        + " The simulated robot is faster overall: its legs are modkit's estimate of a Bioloid leg "
-        "(138 mm from hip axis to foot, so a 20 degree swing moves the foot 48 mm each way); the "
-        "paper does not give its robots' dimensions. "
+        + " The speed measures the legs' reach, which the paper does not give: modkit's estimate "
+        f"swings the foot {1000 * reach['quadruped']:.0f} mm per radian (quadruped) and "
+        f"{1000 * reach['hexapod']:.0f} (hexapod), so a 20 degree swing moves it "
+        f"{1000 * reach['quadruped'] * math.radians(20):.0f} mm each way; the femur row of "
+        "`python benchmarks/calibrate.py` walks the same robots with an 80 mm femur, 40 mm more "
+        "reach. "
         + ("In the paper the hard-coded gait walked straighter for the hexapod (37 m against "
            "8.5 m) and the emergent one for the quadruped (7.6 m against 5.8 m); here the "
            "hard-coded ones walk straighter for "

@@ -2,14 +2,15 @@
 
 ``learn(compiled)`` runs :class:`controller.probing.TwitchRoutine` on the
 simulated robot, on a high-friction floor (the paper's rubber mats) with the
-contact and compliance chosen below (``LEARNING_IMPRATIO``,
-``TWITCH_COMPLIANCE_MARGIN``), then learns the Jacobian with eq. (6),
+contact chosen below (``LEARNING_IMPRATIO``) and the servo settings the
+routine chooses (``controller.servo``), then learns the Jacobian with eq. (6),
 assigns motors to limbs with eq. (7) and computes the Tegotae matrix with
 eq. (8) and sigma (section IV).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import platform
 import time
@@ -22,6 +23,7 @@ from modkit import controller
 from modkit._version import __version__
 from modkit.controller import tegotae
 from modkit.controller.probing import TwitchLearning, TwitchRoutine
+from modkit.controller.servo import HOLDING, RECENTRING, TWITCH_MOVING, TWITCH_SOFT, ComplianceSetting
 from modkit.controller.twitch import SensorLayout, TwitchProtocol
 from modkit.design.graph import Role
 from modkit.export.compiler import CompiledRobot
@@ -29,31 +31,14 @@ from modkit.progress import Progress
 from modkit.sim.runtime import RuntimeSettings, Simulation
 
 LEARNING_FLOOR_FRICTION = 2.0  # estimate: rubber feet on anti-slip rubber mats
-# Contact and compliance while twitching. The paper needs the twitch to "progress through the
-# body", not to be lost in foot slip (III-B.1), and finds the two twitch directions' weights
-# "very similar" (III-B.2): the response is linear. Two modelling choices decide both here
-# (measured on the quadruped over its 2 min of twitching, feet seen at the neutral pose between
-# twitches; see the README):
-# * MuJoCo's friction impedance ratio. With impratio 10 (the walking model's, against slip in
-#   gait), friction is much stiffer than the soft normal contact: the splay of the legs as the
-#   robot settles is locked in as a tangential preload (median 0.8 of the normal force), every
-#   twitch pushes some feet to the edge of the friction cone (9 % of the contacts), the feet slide
-#   13-40 mm, and the two directions' load weights are uncorrelated (r = 0.06). With MuJoCo's
-#   default 1, the preload relaxes as the robot settles (median 0.15), 2 % of the contacts reach
-#   the cone's edge, the feet slide 5-7 mm, and r = 0.85.
-# * The compliance margin of the servos that are not twitching. The paper used 15 degrees; the
-#   real servos then still hold the robot by gearbox friction, which a dead band in this model
-#   does not have (frictionloss 0.03 N m): the joints rattle freely between the band's edges, so
-#   a twitch's response depends on where the last one left them, and the feet slide further
-#   (with impratio 1: r = 0.18 and 18-34 mm at 5 degrees, r = 0.19 and 45-76 mm at 15). Without
-#   a margin every servo is compliant through its compliance slope alone (9.2 N m/rad, about 1
-#   degree under the weight of a leg): the induced movement deflects them all as torsion
-#   springs. `modkit learn --margin` keeps the dead-band model available (modkit/runtime.py).
-# The quadruped's response is then close to linear (swing servos r = 0.99, lift servos 0.69);
-# robots with more limbs keep one-sided lift twitches, for the reason given in
-# direction_agreement().
+# MuJoCo's friction impedance ratio while twitching. The paper needs the twitch to "progress
+# through the body", not to be lost in foot slip (III-B.1), and finds the two twitch directions'
+# weights "very similar" (III-B.2). With impratio 10 (the walking model's, against slip in gait)
+# friction is much stiffer than the soft normal contact: the splay of the legs as the robot
+# settles is locked in as a tangential preload (median 0.8 of the normal force) and twitches push
+# feet to the edge of the friction cone; with MuJoCo's default 1 the preload relaxes as the robot
+# settles (median 0.15). Measured on the quadruped, see the README.
 LEARNING_IMPRATIO = 1.0
-TWITCH_COMPLIANCE_MARGIN = 0.0  # rad
 OMEGA = tegotae.OMEGA  # rad/s, the paper's descending drive, for sigma (section IV)
 
 
@@ -177,17 +162,17 @@ def learning_settings(protocol: TwitchProtocol = TwitchProtocol(), seed: int = 0
 
 def learn(compiled: CompiledRobot, seed: int = 0, protocol: TwitchProtocol = TwitchProtocol(),
           settings: RuntimeSettings | None = None, progress: bool = False,
-          record_history: bool = True,
-          compliance_margin: float = TWITCH_COMPLIANCE_MARGIN) -> LearningResult:
+          record_history: bool = True, soft: ComplianceSetting = TWITCH_SOFT) -> LearningResult:
     """Twitch every servo of ``compiled`` in simulation and learn from it.
 
     ``settings`` replaces the learning runtime as a whole: without it, the floor friction and
-    impratio above and the control period of ``protocol``."""
+    impratio above and the control period of ``protocol``. ``soft`` is the compliance of the
+    servos that do not twitch while one does (the robots': ``controller.servo.TWITCH_SOFT``)."""
     settings = settings or learning_settings(protocol, seed)
     start = time.perf_counter()
     sim = Simulation(compiled, settings)  # refuses a limb without lift, swing or load cell
     m = compiled.limb_map
-    routine = TwitchRoutine(protocol, sim.n_motors, compliance_margin)
+    routine = TwitchRoutine(protocol, sim.n_motors, soft)
     bar = Progress(routine.total_ticks, "twitching", progress)
     frame = sim.reset()
     at_rest = set(routine.ramp_start_ticks)
@@ -197,7 +182,7 @@ def learn(compiled: CompiledRobot, seed: int = 0, protocol: TwitchProtocol = Twi
         if tick in at_rest:
             feet_at_rest.append(sim.foot_positions)
         targets = routine.step(frame)
-        frame = sim.step(targets, routine.compliance)
+        frame = sim.step(targets, routine.settings)
         tick += 1
         if tick % 25 == 0:
             bar.update(tick)
@@ -238,11 +223,12 @@ def learn(compiled: CompiledRobot, seed: int = 0, protocol: TwitchProtocol = Twi
         lift_motors=tuple(motors[i] for i in lift), normal_rows=normal_rows,
         k_raw=coefficients.raw, k=coefficients.normalized,
         sigma=sigma, omega=OMEGA, eta=learning.eta, weight=m.weight,
-        parameters={"protocol": {"amplitude": protocol.amplitude, "ramp_duration": protocol.ramp_duration,
-                                 "rest_duration": protocol.rest_duration, "dt": protocol.dt,
-                                 "cycles": protocol.cycles},
-                    "runtime": {k: getattr(settings, k) for k in settings.__dataclass_fields__},
-                    "twitch_compliance_margin": compliance_margin,
+        parameters={"protocol": dataclasses.asdict(protocol),
+                    "runtime": dataclasses.asdict(settings),
+                    "compliance": {"holding": dataclasses.asdict(HOLDING),
+                                   "twitching": dataclasses.asdict(TWITCH_MOVING),
+                                   "soft": dataclasses.asdict(soft),
+                                   "recentring": dataclasses.asdict(RECENTRING)},
                     "impratio": float(sim.model.opt.impratio),
                     "physics_timestep": float(sim.model.opt.timestep)},
         seed=seed, versions=versions(), simulated_time=sim.time,

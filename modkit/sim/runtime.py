@@ -19,13 +19,29 @@ Noise, seeded, is added to the load cells and the IMU (estimates, see
 :class:`RuntimeSettings`): it also breaks the perfect mirror symmetry of a
 simulated robot, which a real robot never has.
 
-**Compliance margin** (AX-12A control table): within +-margin of its goal the
-servo applies no torque; beyond it the torque rises with the usual gain,
-limited to the stall torque. It is modelled exactly with two one-sided
-position actuators per servo: the compiled one, limited to pulling back
-(force <= 0) and aimed at goal + margin, and a twin limited to pushing
-(force >= 0) aimed at goal - margin. With margin 0 the pair is the plain
-position servo. The runtime adds the twins to its own copy of the model.
+**The AX-12A** (Robotis e-manual, control table; ``controller.servo``): every
+servo is driven by its compliance setting, three control-table values that the
+controller may change each period (:meth:`Simulation.step`). Within +-margin of
+its goal the servo applies no torque; beyond it the torque starts at the punch
+and rises with the slope's gain, kp = stall torque / (slope x position unit),
+up to the stall torque. It is modelled with two one-sided position actuators
+per servo, whose gains and aims the runtime sets from the setting: the compiled
+one limited to pulling back (force <= 0), aimed at goal + m, and a twin limited
+to pushing (force >= 0), aimed at goal - m. A linear actuator cannot jump from 0
+to the punch at the margin's edge, so the punch is folded into the ramp: the dead
+band narrows to m = margin - punch / kp, which makes the torque exactly punch at
+the margin and exact beyond it, and rises from 0 to punch across the last
+punch / kp inside the band. Where punch / kp exceeds the margin (the robots' soft
+setting: 12.7 mrad against 10.2) no dead band is left and the torque beyond the
+margin falls short by punch - kp x margin (6 mN m there).
+
+**The gearbox** holds a joint as the real gears do: MuJoCo's joint friction loss
+(``frictionloss``, dry friction that also holds a joint at rest up to its value,
+from the catalogue) plus, where the catalogue gives a ``load_friction``, a
+load-dependent term, friction = frictionloss + load_friction x |motor torque|
+(Duclusaud, Passault et al., arXiv 2410.08650, model M3), updated every control
+period from the torque of the period before; viscous damping (back-EMF) is the
+joint's ``damping``.
 """
 
 from __future__ import annotations
@@ -38,6 +54,7 @@ import numpy as np
 
 from modkit.controller.frame import SensorFrame
 from modkit.controller.protocol import CONTROL_PERIOD
+from modkit.controller.servo import WALKING, ComplianceSetting
 from modkit.errors import ModkitError
 from modkit.export.compiler import CompiledRobot
 from modkit.export.mjcf import servo_actuator
@@ -47,13 +64,14 @@ NOISE_BLOCK = 250  # control ticks of sensor noise drawn at once (5 s at 50 Hz)
 
 @dataclass(frozen=True)
 class RuntimeSettings:
-    """How the simulated robot is run and sensed: control period, floor and contact, servo
-    compliance, sensor noise, when it has fallen, and the seed of the noise."""
+    """How the simulated robot is run and sensed: control period (the physics timestep is
+    shortened, if need be, to divide it), floor and contact, servo compliance, sensor noise,
+    when it has fallen, and the seed of the noise."""
 
     control_dt: float = CONTROL_PERIOD  # s: the paper's 50 Hz loop
     floor_friction: float | None = None  # sliding friction of the floor; None keeps the model's
     impratio: float | None = None  # MuJoCo's friction-to-normal impedance ratio; None keeps the model's
-    compliance_margin: float = 0.0  # rad, servo dead band unless step() is given others
+    compliance: ComplianceSetting = WALKING  # every servo's, unless step() is given others
     load_cell_noise: float = 0.02  # N, std per axis (estimate: small strain-gauge cell)
     gyro_noise: float = 0.005  # rad/s std (estimate: MEMS gyro)
     accelerometer_noise: float = 0.02  # m/s^2 std (estimate: MEMS accelerometer)
@@ -117,9 +135,11 @@ class Simulation:
         compiled.limb_map.require_drivable(compiled.robot.design.location)
         self.compiled = compiled
         self.settings = settings
-        self.substeps = max(1, round(settings.control_dt / compiled.model.opt.timestep))
+        # whole physics steps to a control period, none longer than the compiled timestep
+        self.substeps = max(1, math.ceil(settings.control_dt / compiled.model.opt.timestep - 1e-9))
         self.model = _runtime_model(compiled, self.substeps)
         m = self.model
+        m.opt.timestep = settings.control_dt / self.substeps
         index = compiled.index
         if settings.floor_friction is not None:
             m.geom_friction[index.floor, 0] = settings.floor_friction
@@ -134,7 +154,17 @@ class Simulation:
         self._qpos = np.array([index.qpos[s.name] for s in lm.servos])
         self._range = np.array([m.jnt_range[index.joints[s.name]] for s in lm.servos])
         servo_types = {j.name: j.servo for j in compiled.robot.revolute_joints}
-        self._resolution = np.array([servo_types[s.name].resolution.value for s in lm.servos])
+        kinds = [servo_types[s.name] for s in lm.servos]
+        self._resolution = np.array([k.resolution.value for k in kinds])
+        self._stall = np.array([k.stall_torque.value for k in kinds])
+        self._dofs = np.array([m.jnt_dofadr[index.joints[s.name]] for s in lm.servos])
+        self._friction = np.array([k.frictionloss.value for k in kinds])
+        self._load_friction = np.array([k.load_friction.value for k in kinds])
+        self._load_dependent = bool(np.any(self._load_friction > 0.0))
+        self._compliance_cache: dict[tuple[ComplianceSetting, ...], tuple[np.ndarray, np.ndarray]] = {}
+        self._compliance_now: tuple[ComplianceSetting, ...] | None = None
+        self._default_compliance = (settings.compliance,) * len(lm.servos)
+        self._band = np.zeros(len(lm.servos))
         cells = list(lm.load_cells)
         self.cells = cells
         force_ids = [index.forces[c.part] for c in cells]
@@ -234,27 +264,56 @@ class Simulation:
         """Back to the neutral standing pose at t = 0, and the noise generator to its seed."""
         mujoco.mj_resetDataKeyframe(self.model, self.data, self.model.key("neutral").id)
         self._rng = np.random.default_rng(self.settings.seed)
+        self.model.dof_frictionloss[self._dofs] = self._friction
         self._noise_block, self._noise_next = np.empty((0, self._noise_scale.size)), 0
         self._set_targets(np.zeros(self.n_motors))
         mujoco.mj_forward(self.model, self.data)
         return self._frame(self.data.sensordata[self._force_idx].reshape(-1, 3))
 
-    def _set_targets(self, targets: np.ndarray, margins=None) -> None:
-        goal = np.minimum(np.maximum(targets, self._lower), self._upper)
-        margin = self.settings.compliance_margin if margins is None else margins
-        self._ctrl[self._pull_index] = goal + margin
-        self._ctrl[self._push_index] = goal - margin
+    def servo_gains(self, compliance: tuple[ComplianceSetting, ...]) -> tuple[np.ndarray, np.ndarray]:
+        """Per servo, the gain kp (N m/rad) and the half-width m (rad) of the actuators' dead
+        band for these compliance settings (the module's docstring gives the model)."""
+        cached = self._compliance_cache.get(compliance)
+        if cached is None:
+            margin = np.array([c.margin for c in compliance]) * self._resolution
+            kp = self._stall / (np.array([c.slope for c in compliance]) * self._resolution)
+            punch = np.array([c.punch for c in compliance]) / 1023.0 * self._stall
+            cached = kp, np.maximum(margin - punch / kp, 0.0)
+            self._compliance_cache[compliance] = cached
+        return cached
 
-    def step(self, targets, compliance=None) -> SensorFrame:
+    def _set_compliance(self, compliance: tuple[ComplianceSetting, ...]) -> None:
+        if compliance is self._compliance_now:
+            return
+        if len(compliance) != self.n_motors:
+            raise ValueError(f"expected {self.n_motors} compliance settings, got {len(compliance)}")
+        kp, band = self.servo_gains(tuple(compliance))
+        m = self.model
+        for actuators in (self._pull, self._push):
+            m.actuator_gainprm[actuators, 0] = kp
+            m.actuator_biasprm[actuators, 1] = -kp
+        self._band = band
+        self._compliance_now = compliance
+
+    def _set_targets(self, targets: np.ndarray, compliance=None) -> None:
+        self._set_compliance(self._default_compliance if compliance is None else compliance)
+        goal = np.minimum(np.maximum(targets, self._lower), self._upper)
+        self._ctrl[self._pull_index] = goal + self._band
+        self._ctrl[self._push_index] = goal - self._band
+
+    def step(self, targets, compliance: tuple[ComplianceSetting, ...] | None = None) -> SensorFrame:
         """Apply ``targets`` (rad, per servo) for one control period and read the sensors.
 
-        ``compliance``: per-servo compliance margins (rad) for this period;
-        by default the settings' margin for every servo.
+        ``compliance``: every servo's compliance setting for this period, by default the
+        runtime settings' one (the same tuple object again costs nothing to apply).
         """
         targets = np.asarray(targets, dtype=float)
         if targets.shape != (self.n_motors,):
             raise ValueError(f"expected {self.n_motors} motor targets, got shape {targets.shape}")
         self._set_targets(targets, compliance)
+        if self._load_dependent:  # eq. M3 of arXiv 2410.08650, from the last period's torque
+            torque = np.abs(self.data.actuator_force[self._pull] + self.data.actuator_force[self._push])
+            self.model.dof_frictionloss[self._dofs] = self._friction + self._load_friction * torque
         started = self.data.time
         mujoco.mj_step(self.model, self.data, nstep=self.substeps)
         self._check(started)

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from modkit.controller import ControllerError, SensorLayout, TwitchProtocol, twitch_rates
+from modkit.controller.twitch import PAPER_TEXT_PROTOCOL
 
 
 def test_sensor_layout_matches_fig3_rows():
@@ -16,11 +17,15 @@ def test_sensor_layout_matches_fig3_rows():
     assert layout.speed_rows == (12, 13, 14) and layout.gyro_rows == (15, 16, 17)
 
 
-def test_paper_protocol():
+def test_robots_protocol():
     protocol = TwitchProtocol()
-    assert protocol.ramp_samples == 25 and protocol.rest_samples == 50
+    assert protocol.ramp_samples == 20 and protocol.hold_samples == 20
+    assert protocol.return_samples == 20 and protocol.recentre_samples == 60
+    assert protocol.twitch_samples * protocol.dt == pytest.approx(3.0)
     ramp = protocol.ramp(-1)
-    assert len(ramp) == 25 and ramp[-1] == pytest.approx(-math.radians(10))
+    assert len(ramp) == 20 and ramp[-1] == pytest.approx(-math.radians(8.203), abs=1e-4)
+    assert PAPER_TEXT_PROTOCOL.ramp_samples == 25
+    assert PAPER_TEXT_PROTOCOL.ramp(1)[-1] == pytest.approx(math.radians(10))
     assert np.all(np.diff(ramp) < 0)
     schedule = protocol.schedule(8)
     assert len(schedule) == 80 and schedule[:3] == ((0, -1), (0, 1), (1, -1))
@@ -33,7 +38,7 @@ def test_twitch_rates_follow_the_paper_processing():
     rng = np.random.default_rng(4)
     dt, n_samples, n_motors, n_cells = 0.02, 40, 3, 2
     positions = np.zeros((n_samples, n_motors))
-    positions[5:30, 1] = TwitchProtocol().ramp(1)
+    positions[5:30, 1] = PAPER_TEXT_PROTOCOL.ramp(1)
     positions[30:, 1] = math.radians(10)
     stiffness = rng.normal(size=(n_cells * 3, n_motors))  # forces linear in the motor angles
     forces = (positions @ stiffness.T + 5.0).reshape(n_samples, n_cells, 3)
