@@ -9,16 +9,23 @@ Units: radians, seconds, newtons.
 from .errors import ControllerError, DivergentLearningRate, ShapeError
 from .filters import MovingAverage, cumulative_integral, derivative, moving_average
 from .gait import (
+    GAIT_NAMES,
     Circle,
     Gait,
+    GaitMatch,
     classify_gait,
+    closest_named_gait,
     convergence_time,
     duty_factors,
     fit_circle,
+    gait_name,
     label_order,
+    limb_location,
     limb_pairs,
+    named_gaits,
     path_curvature_radius,
     phase_differences,
+    side_labels,
     speed_along,
     stance_mask,
 )
@@ -56,15 +63,16 @@ from .tegotae import (
 from .twitch import SensorLayout, TwitchProtocol, twitch_rates
 
 __all__ = [
-    "BIPOD", "TRIPOD", "TROT",
-    "Circle", "ControllerError", "DivergentLearningRate", "FixedGait", "Gait", "HebbianConfig",
+    "BIPOD", "GAIT_NAMES", "TRIPOD", "TROT",
+    "Circle", "ControllerError", "DivergentLearningRate", "FixedGait", "Gait", "GaitMatch", "HebbianConfig",
     "HebbianLearner", "LimbAssignment", "LimbDrive", "MotorMap", "MovingAverage", "SensorLayout",
     "ShapeError", "TegotaeCoefficients", "TegotaeConfig", "TegotaeOscillators", "TwitchJacobian",
     "TwitchProtocol", "TwitchRecord",
-    "bipod_offsets", "circular_mean", "classify_gait", "convergence_time", "cumulative_integral",
-    "derivative", "duty_factors", "eta_for_convergence", "fit_circle", "gait_offsets", "label_order",
-    "learn_twitch_jacobian", "limb_assignment", "limb_pairs", "limb_targets", "motor_targets",
-    "moving_average", "path_curvature_radius", "phase_differences", "sigma_from_k", "simple_tegotae",
+    "bipod_offsets", "circular_mean", "classify_gait", "closest_named_gait", "convergence_time",
+    "cumulative_integral", "derivative", "duty_factors", "eta_for_convergence", "fit_circle",
+    "gait_name", "gait_offsets", "label_order", "learn_twitch_jacobian", "limb_assignment",
+    "limb_location", "limb_pairs", "limb_targets", "motor_targets", "moving_average", "named_gaits",
+    "path_curvature_radius", "phase_differences", "side_labels", "sigma_from_k", "simple_tegotae",
     "speed_along", "stance_mask", "tegotae_coefficients", "tripod_offsets", "trot_offsets",
     "twitch_rates", "wrap_difference", "wrap_phase",
 ]

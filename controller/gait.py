@@ -1,4 +1,6 @@
-"""Gait analysis of recorded runs: convergence, gait type, straightness, speed, stance (section V).
+"""Gait analysis of recorded runs: convergence, gait type, straightness, speed, stance (section V),
+and the words reports use: a gait's common name (trot, pace, bound, pronk, tripod, bipod, wave)
+and where a limb is on the body.
 
 Phase records are arrays (T samples x n_limbs) in radians; positions are (T x 2) or (T x 3)
 with z up, so the ground plane is x, y. Limb labels follow the paper: R or L, then the
@@ -9,7 +11,7 @@ from __future__ import annotations
 
 import math
 import re
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from itertools import combinations
 
@@ -221,3 +223,186 @@ def stance_mask(normal_forces: np.ndarray, threshold: float) -> np.ndarray:
 def duty_factors(normal_forces: np.ndarray, threshold: float) -> np.ndarray:
     """The fraction of samples each limb spends in stance, per :func:`stance_mask`."""
     return np.mean(stance_mask(normal_forces, threshold), axis=0)
+
+
+# --- naming a gait (the reports' words) --------------------------------------------------------
+
+GAIT_NAMES = ("pronk", "trot", "pace", "bound", "tripod", "bipod", "wave")
+
+
+def side_labels(labels: Sequence[str]) -> int | None:
+    """k when ``labels`` are exactly R1..Rk and L1..Lk (the two-sided labelling), else None
+    (e.g. the radial designs' P1..Pn)."""
+    k = len(labels) // 2
+    wanted = {f"{side}{i}" for side in "RL" for i in range(1, k + 1)}
+    return k if k >= 1 and len(labels) == 2 * k and set(labels) == wanted else None
+
+
+def _as_groups(groups: Sequence[Sequence[str]]) -> set[frozenset[str]]:
+    return {frozenset(g) for g in groups}
+
+
+def named_gaits(labels: Sequence[str]) -> dict[str, tuple[tuple[str, ...], ...]]:
+    """The named gaits a body of limbs ``labels`` can walk, as groups of labels: pronk for any
+    body of two or more limbs; for R1, R2, L1, L2 trot (diagonal pairs), pace (same-side pairs)
+    and bound (front pair, rear pair); for R1..R3, L1..L3 tripod and the paper's bipod
+    (R1L3)(R2L2)(R3L1). A wave has no fixed groups and is not listed."""
+    out: dict[str, tuple[tuple[str, ...], ...]] = {}
+    if len(labels) >= 2:
+        out["pronk"] = (tuple(sorted(labels, key=label_order)),)
+    k = side_labels(labels)
+    if k == 2:
+        out.update(trot=(("R1", "L2"), ("R2", "L1")), pace=(("R1", "R2"), ("L1", "L2")),
+                   bound=(("R1", "L1"), ("R2", "L2")))
+    elif k == 3:
+        out.update(tripod=(("R1", "R3", "L2"), ("R2", "L1", "L3")),
+                   bipod=(("R1", "L3"), ("R2", "L2"), ("R3", "L1")))
+    return out
+
+
+def _evenly_spread(group_phases: Sequence[float], tolerance: float) -> bool:
+    """Whether the groups' phases divide the cycle into equal parts, each gap within
+    ``tolerance`` (rad) of 2 pi / G."""
+    g = len(group_phases)
+    if g < 2:
+        return True
+    ordered = np.sort(wrap_phase(np.asarray(group_phases, dtype=float)))
+    gaps = np.diff(np.append(ordered, ordered[0] + TWO_PI))
+    return bool(np.all(np.abs(gaps - TWO_PI / g) <= tolerance))
+
+
+def gait_name(groups: Sequence[Sequence[str]], phases: Mapping[str, float] | None = None,
+              tolerance: float = 0.5) -> str | None:
+    """The common name of a gait given as its groups of limbs in phase (those of
+    :func:`classify_gait`), one of :data:`GAIT_NAMES`, or None ("no named gait").
+
+    * **pronk**: one group, every limb together (two or more limbs).
+    * Limbs R1, R2, L1, L2 in two pairs: **trot** for the diagonal pairs (R1L2)(R2L1),
+      **pace** for the same-side pairs (R1R2)(L1L2), **bound** for the front and the rear pair
+      (R1L1)(R2L2).
+    * Limbs R1..R3, L1..L3: **tripod** for the two triples (R1R3L2)(R2L1L3); **bipod** for
+      three pairs each of one right and one left limb (the paper's is (R1L3)(R2L2)(R3L1)).
+    * **wave**: three or more groups evenly spread round the cycle, the step running from back
+      to front: on a two-sided body no group holds two limbs of one side and each rear limb
+      leads the one in front of it in phase (one foot a side at a time: the quadruped's walk,
+      the hexapod's one-leg-at-a-time wave, the octopod's (R1L3)(R2L4)(R3L1)(R4L2)); on other
+      bodies every limb in a group of its own. Needs ``phases``; a bipod is named a bipod.
+
+    With ``phases`` (limb label -> rad, e.g. the summary's relative phases) a name also needs
+    its groups evenly spaced in phase: the gaps between the groups' circular mean phases within
+    ``tolerance`` of 2 pi / G (a trot's pairs half a cycle apart, a bipod's a third). Without
+    them the groups alone decide, and no wave is named.
+    """
+    members = [tuple(g) for g in groups]
+    labels = [label for g in members for label in g]
+    if len(set(labels)) != len(labels) or len(labels) < 2:
+        return None
+    group_phases = None
+    if phases is not None:
+        if any(label not in phases for label in labels):
+            return None
+        group_phases = [float(circular_mean(np.array([phases[l] for l in g]))) for g in members]
+        if not _evenly_spread(group_phases, tolerance):
+            return None
+    if len(members) == 1:
+        return "pronk"
+    k = side_labels(labels)
+    found = _as_groups(members)
+    for name, template in named_gaits(labels).items():
+        if name != "bipod" and found == _as_groups(template):
+            return name
+    if k == 3 and len(members) == 3 and all(
+            len(g) == 2 and {l[0] for l in g} == {"R", "L"} for g in members):
+        return "bipod"
+    if phases is not None and len(members) >= 3 and _wave(members, phases, labels):
+        return "wave"
+    return None
+
+
+def _wave(groups: Sequence[Sequence[str]], phases: Mapping[str, float], labels: Sequence[str]) -> bool:
+    """Whether evenly spread ``groups`` make a wave (:func:`gait_name`): on a two-sided body at
+    most one limb of a side in each group and each limb leading in phase the one in front of it
+    (the step runs from back to front); on other bodies every limb alone."""
+    k = side_labels(labels)
+    if k is None:
+        return all(len(g) == 1 for g in groups)
+    if any(sum(l[0] == side for l in g) > 1 for g in groups for side in "RL"):
+        return False
+    return all(float(wrap_difference(phases[f"{side}{i + 1}"] - phases[f"{side}{i}"])) > 0.0
+               for side in "RL" for i in range(1, k))
+
+
+@dataclass(frozen=True)
+class GaitMatch:
+    """How near final phases came to one named gait of :func:`named_gaits`: its name and
+    groups, the two limbs of one group that ended furthest apart (None when every group is a
+    single limb) and how far (rad), and the largest error of the groups' spacing (rad, against
+    2 pi / G)."""
+
+    name: str
+    groups: tuple[tuple[str, ...], ...]
+    furthest: tuple[str, str] | None
+    apart: float
+    spacing_error: float
+
+    @property
+    def error(self) -> float:
+        """The larger of :attr:`apart` and :attr:`spacing_error` (rad): 0 for the gait itself."""
+        return max(self.apart, self.spacing_error)
+
+
+def closest_named_gait(phases: Mapping[str, float]) -> GaitMatch | None:
+    """Of the named gaits of these limbs (:func:`named_gaits`; ``phases``: label -> rad), the
+    one the phases come nearest, by :attr:`GaitMatch.error`; None if the body has none."""
+    best: GaitMatch | None = None
+    for name, template in named_gaits(list(phases)).items():
+        furthest, apart = None, 0.0
+        for g in template:
+            for a, b in combinations(g, 2):
+                d = abs(float(wrap_difference(phases[a] - phases[b])))
+                if d > apart or furthest is None:
+                    furthest, apart = (a, b), d
+        means = [float(circular_mean(np.array([phases[l] for l in g]))) for g in template]
+        ordered = np.sort(means)
+        gaps = np.diff(np.append(ordered, ordered[0] + TWO_PI)) if len(means) > 1 else np.array([TWO_PI])
+        match = GaitMatch(name, template, furthest, apart,
+                          float(np.max(np.abs(gaps - TWO_PI / len(means)))) if len(means) > 1 else 0.0)
+        if best is None or match.error < best.error:
+            best = match
+    return best
+
+
+_PLACES = ("front", "front left", "left", "rear left", "rear", "rear right", "right", "front right")
+
+
+def limb_location(label: str, labels: Sequence[str],
+                  position: Sequence[float] | None = None) -> str:
+    """Where limb ``label`` is on the body, in words ("front right", "middle left",
+    "rear right", "2nd right from the front").
+
+    On a two-sided body (R1..Rk, L1..Lk) from the label: 1 is the front, k the rear, the
+    middle one of three the middle. Otherwise from ``position``, the foot's (forward, left)
+    offset from the body's centre (m), as one of eight directions; without it, "" .
+    """
+    k = side_labels(labels)
+    match = re.fullmatch(r"([RL])(\d+)", label)
+    if k is not None and match is not None:
+        side = "right" if match[1] == "R" else "left"
+        i = int(match[2])
+        if k == 1:
+            return side
+        if i == 1:
+            return f"front {side}"
+        if i == k:
+            return f"rear {side}"
+        if k == 3:
+            return f"middle {side}"
+        ordinal = {2: "2nd", 3: "3rd"}.get(i, f"{i}th")
+        return f"{ordinal} {side} from the front"
+    if position is None:
+        return ""
+    forward, left = float(position[0]), float(position[1])
+    if math.hypot(forward, left) < 1e-9:
+        return "centre"
+    sector = round(math.atan2(left, forward) / (math.pi / 4)) % 8
+    return _PLACES[sector]

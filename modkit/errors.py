@@ -6,7 +6,8 @@ what is wrong and what would be valid, so the CLI can print it as one line.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+import re
+from dataclasses import dataclass, field, replace
 from enum import Enum
 
 
@@ -77,7 +78,7 @@ class ProblemsFound(ModkitError):
     problems: tuple[Problem, ...] = field(default_factory=tuple)
 
     def __post_init__(self) -> None:
-        self.problems = tuple(self.problems)
+        self.problems = tuple(deduplicated(self.problems))  # one per distinct problem
         super().__init__(str(self))
 
     def __str__(self) -> str:
@@ -110,15 +111,43 @@ def summarised(problems) -> list[str]:
     return lines
 
 
+# the instance path in front of a part's name inside sub-assemblies: "leg_fl." of "leg_fl.femur"
+_INSTANCE_PATH = re.compile(r"\b(?:[A-Za-z][A-Za-z0-9_-]*\.)+(?=[A-Za-z])")
+
+
+def _same_problem(p: Problem) -> tuple:
+    """What makes two problems one: the same code and severity at the same line and column, with
+    messages that differ at most in the instance paths of the parts they name (a line of a
+    sub-assembly expands once per instance). Without a line, only the same message."""
+    if p.location is None or p.location.line is None:
+        return (str(p.location), p.code, p.severity, p.message)
+    return (str(p.location), p.code, p.severity, _INSTANCE_PATH.sub("", p.message))
+
+
 def deduplicated(problems) -> list[Problem]:
-    """One problem per (location, code): a sub-assembly used six times errs once."""
-    out, seen = [], set()
+    """One problem per distinct problem (:func:`_same_problem`), in the order they came: a bad
+    line of a sub-assembly used four times is reported once, and says so. Two different
+    mistakes on one line (two unknown ports of one connection) stay two."""
+    first: dict[tuple, Problem] = {}
+    count: dict[tuple, int] = {}
     for p in problems:
-        key = (str(p.location), p.code)
-        if key not in seen:
-            seen.add(key)
-            out.append(p)
+        key = _same_problem(p)
+        first.setdefault(key, p)
+        count[key] = count.get(key, 0) + 1
+    out = []
+    for key, p in first.items():
+        if count[key] > 1 and p.location is not None and p.location.line is not None:
+            p = replace(p, message=_merged(p.message, count[key]))
+        out.append(p)
     return out
+
+
+def _merged(message: str, uses: int) -> str:
+    """``message`` of a problem that stands for ``uses`` identical ones; unchanged when the
+    copies were identical to the letter (no sub-assembly involved)."""
+    if _INSTANCE_PATH.search(message) is None:
+        return message
+    return f"{message} (reported once for the {uses} uses of this line by sub-assembly instances)"
 
 
 def raise_if_errors(problems, error_type=DesignError) -> None:

@@ -250,7 +250,7 @@ def test_non_scalar_key_is_located(parser):
     ("a: !!int twelve\n", (1, 4), "not a valid !!int"),
     ("a: !!bool maybe\n", (1, 4), "not a valid !!bool"),
     ("a: 1" + ":30" * 5000 + "\n", (1, 4), "at most 100 characters"),
-    ("a: [1, 2\n", (2, 1), "YAML syntax error"),
+    ("a: [1, 2\n", (1, 4), "YAML syntax error"),
     ("--- 1\n--- 2\n", (2, 1), "single document"),
 ])
 def test_other_bad_yaml_is_one_located_problem(text, location, words, parser):

@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import compiled
+from conftest import REPO, compiled
 
 from modkit.cli import main
 from modkit.controller.frame import SensorFrame
@@ -116,3 +116,15 @@ def test_limb_table_gives_the_own_cell_against_the_best_other():
     assert rows[0] == ["a", "R1", "R1", "yes", "150", "%"]  # wins: 12 against 8
     assert rows[1] == ["b", "L1", "R1", "no", "90", "%"]  # loses: 9 against 10
 
+
+
+def test_learn_compares_the_paper_robots_k_with_the_real_robots(tmp_path, capsys):
+    """The shipped quadruped is the paper's: `learn` reports how its K agrees with the robot's;
+    a copy of it elsewhere is another robot, and gets no comparison."""
+    assert main(["learn", "quadruped", "-o", str(tmp_path / "a"), "--cycles", "1", "--no-figures"]) == 0
+    said = capsys.readouterr().out
+    assert "against the real quadruped's K" in said and "16/16 signs alike" in said
+    copy = tmp_path / "copy.yaml"
+    copy.write_text((REPO / "designs/quadruped.yaml").read_text())
+    assert main(["learn", str(copy), "-o", str(tmp_path / "b"), "--cycles", "1", "--no-figures"]) == 0
+    assert "against the real" not in capsys.readouterr().out

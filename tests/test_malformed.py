@@ -52,7 +52,7 @@ def with_second_leg(femur: str = "beam_80", hip_turn: int = 180, knee_port: str 
 CASES = [
     ("yaml syntax", LEG.replace("{from: hip.horn, to: knee.left, turn: 90}",
                                 "{from: hip.horn, to: knee.left, turn: 90"),
-     "yaml-syntax", "15:5", ["YAML syntax error", "expected ',' or '}'"]),
+     "yaml-syntax", "14:5", ["YAML syntax error", "expected ',' or '}'", "noticed at line 15"]),
     ("unknown part type", LEG.replace("hub: hub", "hub: hubb"),
      "unknown-part-type", "7:8", ["'hubb'", "did you mean 'hub'", "part types:", "beam_80"]),
     ("unknown port", LEG.replace("hip.horn, to", "hip.hron, to"),

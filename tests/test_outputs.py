@@ -128,7 +128,8 @@ def test_the_manifest_lists_every_file_with_its_hash_and_the_summary_comes_last(
     doc = manifest(out)
     assert doc["status"] == "complete" and doc["kind"] == "run"
     order = [e["path"] for e in doc["files"]]
-    assert order[-2:] == ["summary.json", "report.md"]
+    assert order[-1] == "report.md"  # after the summary only the report and its design picture
+    assert set(order[order.index("summary.json") + 1:-1]) <= {"design.png"}
     assert {"model/quadruped.xml", "model/maps.json", "learning.json"} <= set(order)
     for e in doc["files"]:
         assert (out / e["path"]).stat().st_size == e["bytes"] and len(e["sha256"]) == 64

@@ -269,6 +269,29 @@ def _name_problems(design: Design) -> list[Problem]:
     return problems
 
 
+def _cut_off(design: Design, reached: set[str]) -> list[Problem]:
+    """A ``disconnected`` problem for each part not in ``reached``; the parts of a sub-assembly
+    instance that is cut off as a whole (every part named ``instance.*``) are one problem,
+    located where its first part is (a YAML design reports such an instance at its own line
+    before it gets here: :func:`modkit.design.dsl.parse_design`)."""
+    problems, done = [], set()
+    for p in design.parts:
+        if p.name in reached or p.name in done:
+            continue
+        instance = p.name.split(".")[0]
+        members = [q.name for q in design.parts if q.name.startswith(instance + ".")]
+        if "." in p.name and not any(m in reached for m in members):
+            done.update(members)
+            problems.append(Problem("disconnected", f"sub-assembly '{instance}' ({len(members)} parts: "
+                                    f"{choices_text(members)}) is not connected to the root "
+                                    f"'{design.root}': connect one of its ports to the robot",
+                                    p.location, subject=instance))
+        else:
+            problems.append(Problem("disconnected", f"part '{p.name}' is not connected to the root "
+                                    f"'{design.root}'", p.location, subject=p.name))
+    return problems
+
+
 def _child_pose(T_parent: np.ndarray, parent_port, child_port, turn_deg: int,
                 connector_length: float) -> np.ndarray:
     """Pose of the child part: its port faces the parent's, one connector away."""
@@ -314,10 +337,7 @@ def assemble(design: Design, catalogue: Catalogue) -> Robot:
             world[v] = _child_pose(world[u], types[u].port(mine.port), types[v].port(theirs.port),
                                    c.turn, L)
             queue.append(v)
-    for p in design.parts:
-        if p.name not in world:
-            problems.append(Problem("disconnected", f"part '{p.name}' is not connected to the root "
-                                    f"'{design.root}'", p.location, subject=p.name))
+    problems += _cut_off(design, set(world))
     raise_if_errors(problems)
 
     # 2. links: union of rigidly joined part bodies

@@ -14,15 +14,17 @@ import math
 import signal
 import sys
 import threading
+import time
 import traceback
 from pathlib import Path
 
 from modkit._version import __version__
-from modkit.errors import ModkitError, ProblemsFound, deduplicated, summarised
+from modkit.errors import DesignError, ModkitError, ProblemsFound, deduplicated, summarised
 from modkit.io import options as opt
 from modkit.io.options import number
 from modkit.io.outputs import OutputFolder, Status
 from modkit.io.schema import quote
+from modkit.progress import clear_stage_times, stage_times
 from modkit.report.tables import text_table
 from modkit.shipped import resolve_design, shipped_designs
 
@@ -122,8 +124,12 @@ def cmd_validate(args, out: Console) -> int:
     status = 0
     report = {}
     for arg in args.designs:
-        path = resolve_design(arg)
-        problems = validate(path, load_catalogue(args.catalogue))
+        try:
+            path = resolve_design(arg)
+        except DesignError as exc:  # no such file nor shipped design: reported, the others checked
+            path, problems = Path(arg), list(exc.problems)
+        else:
+            problems = validate(path, load_catalogue(args.catalogue))
         report[str(path)] = [{"code": p.code, "severity": p.severity.value, "message": p.message,
                               "location": str(p.location) if p.location else None,
                               "subject": p.subject, "valid": list(p.valid)} for p in problems]
@@ -176,7 +182,7 @@ def cmd_show(args, out: Console) -> int:
     if args.json:
         print(json.dumps(compiled.maps_document(), indent=2))
         return 0
-    for w in compiled.warnings:
+    for w in deduplicated(compiled.warnings):
         out.error(str(w))
     out.info(f"{m.robot}: {len(m.limbs)} limbs, {len(m.servos)} servos, mass {m.mass:.3f} kg "
              f"(weight {m.weight:.2f} N), forward {m.forward}, labels by {m.labelling}")
@@ -207,7 +213,7 @@ def cmd_compile(args, out: Console) -> int:
                 no_picture = str(exc)
             else:
                 paths["picture"] = folder.write_bytes(f"{compiled.name}.png", picture.png)
-    for w in compiled.warnings:
+    for w in deduplicated(compiled.warnings):
         out.error(str(w))
     if no_picture:
         out.error(no_picture)
@@ -235,7 +241,6 @@ def cmd_render(args, out: Console) -> int:
     PNG: -o FILE.png for one design, -o DIR for <name>.png each (default ./<name>.png); writes
     only those pictures, and none unless every design compiled and rendered."""
     from modkit.catalogue.parts import load_catalogue
-    from modkit.errors import DesignError
     from modkit.export.compiler import compile_design
     from modkit.io.outputs import OutputRefused
     from modkit.report.render import check_picture_path, render_design, write_picture
@@ -267,7 +272,7 @@ def cmd_render(args, out: Console) -> int:
     pictures = [render_design(c) for c in compiled]
     written = {}
     for c, picture, target in zip(compiled, pictures, targets):
-        for w in c.warnings:
+        for w in deduplicated(c.warnings):
             out.error(str(w))
         written[str(c.robot.design.file)] = write_picture(picture, target)
         if not args.json:
@@ -277,6 +282,18 @@ def cmd_render(args, out: Console) -> int:
     if args.json:
         print(json.dumps({k: str(v) for k, v in written.items()}, indent=2))
     return 0
+
+
+def _robot_matrix(compiled, result):
+    """The real robot's K when ``compiled`` is the shipped design that models it, else None."""
+    from modkit.runs.hardware import ROBOTS
+
+    robot = ROBOTS.get(compiled.name)
+    shipped = shipped_designs().get(compiled.name)
+    file = compiled.robot.design.file
+    if robot is None or shipped is None or file is None or Path(file).resolve() != shipped.resolve():
+        return None
+    return robot if set(robot.limbs) == set(result.limbs) else None
 
 
 def _limb_table(result) -> str:
@@ -306,7 +323,9 @@ def cmd_learn(args, out: Console) -> int:
                                                                           margin=args.soft_margin)
     with OutputFolder.claim(out_dir, "learn", force=args.force) as folder:
         result = learn(compiled, seed=args.seed, protocol=protocol, progress=not args.quiet, soft=soft)
-        paths = write_learning(result, folder, figures=not args.no_figures)
+        from modkit.report.figures import foot_layout
+
+        paths = write_learning(result, folder, figures=not args.no_figures, feet=foot_layout(compiled))
     if args.json:
         print(json.dumps(result.to_dict(), indent=1))
         return 0
@@ -320,6 +339,15 @@ def cmd_learn(args, out: Console) -> int:
     out.info("K (rows and columns: " + " ".join(result.limbs) + "):")
     for label, row in zip(result.limbs, result.k):
         out.info(f"  {label:>3} " + " ".join(f"{x:+.2f}" for x in row))
+    robot = _robot_matrix(compiled, result)
+    if robot is not None:
+        from modkit.runs.hardware import agreement
+
+        a = agreement(result.k, robot, result.limbs)
+        out.info(f"against the real {robot.design}'s K (paper, Fig. {5 if len(robot.limbs) == 4 else 6}b): "
+                 f"r = {a.entries:+.2f} over the entries, {a.magnitudes:+.2f} over their magnitudes, "
+                 f"{a.signs}/{a.n_entries} signs alike, diagonal largest in {a.diagonal_largest}/{a.rows} "
+                 f"rows (the robot's: {a.robot_diagonal_largest}/{a.rows})")
     out.info(f"written: {out_dir}/ ({', '.join(p.name for p in paths)})")
     return 0
 
@@ -345,9 +373,11 @@ def _walk_and_report(args, out: Console, compiled, coefficients, phases, learnin
     summary = summarize(record) if record.failure is None else None
     failure = record.failure if summary is None else walk_failure(record, summary)
     doc = pipeline.walk_document(record, summary, label, failure)
-    figs = walk_figures(record, summary, folder) if failure is None else []
+    from modkit.report.figures import foot_layout
+
+    figs = walk_figures(record, summary, folder, feet=foot_layout(compiled)) if failure is None else []
     video, why = (None, "--no-video was given") if args.no_video else pipeline.make_video(
-        compiled, record, folder)
+        compiled, record, folder, progress=not args.quiet)
     doc["video"] = video.name if video else None
     doc["no_video_reason"] = why or None
     folder.write_text("summary.json", json.dumps(doc, indent=1) + "\n")
@@ -371,7 +401,9 @@ def _learning_for(args, compiled, folder: OutputFolder, out: Console):
     from modkit.sim.learning import learn
 
     learning = learn(compiled, seed=args.seed, progress=not args.quiet)
-    figs = write_learning(learning, folder, figures=True)[1:]
+    from modkit.report.figures import foot_layout
+
+    figs = write_learning(learning, folder, figures=True, feet=foot_layout(compiled))[1:]
     out.detail(f"learned: {sum(learning.agreement)}/{len(learning.motors)} motors on their own limb")
     return learning, figs
 
@@ -486,11 +518,12 @@ def parser() -> argparse.ArgumentParser:
     s = sub.add_parser("validate", parents=[common], help="report every problem of designs",
                        description="Check designs completely, report every problem with its "
                        "location, and exit 1 if any has an error.")
-    s.add_argument("designs", nargs="+", metavar="DESIGN")
+    s.add_argument("designs", nargs="+", metavar="DESIGN",
+                   help="design files, or names of shipped designs (`modkit designs`)")
     s.set_defaults(func=cmd_validate)
     s = sub.add_parser("show", parents=[common], help="the limb/sensor map of a design as a table",
                        description="Compile DESIGN in memory and print its derived limb map.")
-    s.add_argument("design")
+    s.add_argument("design", help="design file, or the name of a shipped design (`modkit designs`)")
     s.add_argument("-o", "--picture", metavar="FILE.png|DIR", help="also render the design's "
                    "picture (as `modkit render -o` does)")
     s.set_defaults(func=cmd_show)
@@ -498,7 +531,7 @@ def parser() -> argparse.ArgumentParser:
                        "Jacobian, the limb assignment and the Tegotae matrix",
                        description="Compile DESIGN, twitch every servo in MuJoCo (paper III-B) and "
                        "write learning.json and figures.")
-    s.add_argument("design")
+    s.add_argument("design", help="design file, or the name of a shipped design (`modkit designs`)")
     s.add_argument("-o", "--output", metavar="DIR", help="output folder (default runs/<name>-learn)")
     s.add_argument("--seed", type=number(int, opt.SEED), default=0,
                    help="fixes the sensor noise (default 0)")
@@ -523,7 +556,7 @@ def parser() -> argparse.ArgumentParser:
                        "controller and report the gait", description="Walk DESIGN with the "
                        "generalized Tegotae controller (eq. 3-5) or a hard-coded gait, and write "
                        "summary.json, report.md, figures and walk.mp4 into the run folder.")
-    s.add_argument("design")
+    s.add_argument("design", help="design file, or the name of a shipped design (`modkit designs`)")
     s.add_argument("--coefficients", default="learned", metavar="learned|simple|FILE",
                    help="learned by twitching now (default), simple Tegotae (eq. 1), or a JSON "
                    "file with 'k' such as a learning.json")
@@ -535,7 +568,7 @@ def parser() -> argparse.ArgumentParser:
     s = sub.add_parser("run", parents=[common, writes, walk_opts], help="compile, learn and walk with "
                        "defaults: the main job", description="Compile DESIGN, learn by twitching, "
                        "walk it from phases 0 with the learned coefficients and report what emerged.")
-    s.add_argument("design")
+    s.add_argument("design", help="design file, or the name of a shipped design (`modkit designs`)")
     s.set_defaults(func=cmd_run)
     from modkit.cli.experiment import add_arguments
 
@@ -546,8 +579,13 @@ def parser() -> argparse.ArgumentParser:
     add_arguments(s)
     s.set_defaults(func=cmd_experiment_entry)
     s = sub.add_parser("reproduce", parents=[common, writes], help="run the paper's experiments on the "
-                       "shipped quadruped and hexapod and write docs/reproduction/reproduction.md")
-    s.add_argument("-o", "--output", default="docs/reproduction/reproduction.md", metavar="FILE")
+                       "shipped quadruped and hexapod and write docs/reproduction/reproduction.md",
+                       description="Learn and walk the shipped quadruped and hexapod through the "
+                       "paper's experiments (sections V-A and V-B), the walks in parallel, and write "
+                       "FILE with the paper's numbers side by side, its raw results (.json) beside it "
+                       "and its figures in figures/ (about 2 minutes).")
+    s.add_argument("-o", "--output", default="docs/reproduction/reproduction.md", metavar="FILE",
+                   help="the report to write (default docs/reproduction/reproduction.md)")
     s.add_argument("--workers", type=number(int, opt.WORKERS), default=None,
                    help="processes (default: every core)")
     s.set_defaults(func=cmd_reproduce)
@@ -555,9 +593,24 @@ def parser() -> argparse.ArgumentParser:
                        description="List the part catalogue, or describe one part type.")
     s.add_argument("name", nargs="?", help="a part type to describe")
     s.set_defaults(func=cmd_parts)
-    s = sub.add_parser("designs", parents=[common], help="the shipped designs")
+    s = sub.add_parser("designs", parents=[common], help="the shipped designs",
+                       description="List the designs shipped with modkit, by the name that every "
+                       "command accepts in place of a design file, and their files.")
     s.set_defaults(func=cmd_designs)
     return p
+
+
+TIMED = ("compile", "render", "learn", "walk", "run", "experiment", "reproduce")  # end on their wall time
+
+
+def wall_time_line(command: str, seconds: float, stages: list[tuple[str, float]]) -> str:
+    """The last line of a command that works for a while: its whole wall time, and that of the
+    stages that showed progress (:func:`modkit.progress.stage_times`), with what is left over."""
+    shown = [(label, t) for label, t in stages if t >= 0.05]
+    parts = [f"{label} {t:.1f} s" for label, t in shown]
+    if parts:
+        parts.append(f"other {max(0.0, seconds - sum(t for _, t in shown)):.1f} s")
+    return f"modkit {command}: {seconds:.1f} s wall time" + (f" ({', '.join(parts)})" if parts else "")
 
 
 EXIT_INTERRUPTED = {signal.SIGINT: 130, signal.SIGTERM: 143}  # 128 + the signal, as shells do
@@ -595,8 +648,13 @@ def main(argv: list[str] | None = None) -> int:
     in_main_thread = threading.current_thread() is threading.main_thread()
     if in_main_thread:
         signal.signal(signal.SIGTERM, _stop_on)
+    start = time.perf_counter()
+    clear_stage_times()
     try:
-        return args.func(args, out)
+        code = args.func(args, out)
+        if args.command in TIMED and not args.json:
+            out.info(wall_time_line(args.command, time.perf_counter() - start, stage_times()))
+        return code
     except ProblemsFound as exc:
         for line in summarised(deduplicated(exc.problems)):
             out.error(line)

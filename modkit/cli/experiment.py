@@ -18,11 +18,15 @@ DIRECTIONS = {"x": (1, 0, 0), "y": (0, 1, 0), "z": (0, 0, 1), "-x": (-1, 0, 0), 
 def add_arguments(s: argparse.ArgumentParser) -> None:
     """Add ``modkit experiment``'s kind, design and per-kind options to its subparser ``s``."""
     s.add_argument("kind", choices=KINDS, help="what to test")
-    s.add_argument("design")
+    s.add_argument("design", help="design file, or the name of a shipped design (`modkit designs`)")
     s.add_argument("--duration", type=number(float, opt.DURATION), default=60.0,
                    help="seconds per walk, 1-3600 (default 60)")
-    s.add_argument("--seed", type=number(int, opt.SEED), default=0)
-    s.add_argument("--coefficients", default="learned", metavar="learned|simple|FILE")
+    s.add_argument("--seed", type=number(int, opt.SEED), default=0,
+                   help="fixes the sensor noise and the random initial phases (init: run i uses "
+                   "seed + i; default 0)")
+    s.add_argument("--coefficients", default="learned", metavar="learned|simple|FILE",
+                   help="learned by twitching once before the walks (default), simple Tegotae "
+                   "(eq. 1), or a JSON file with 'k' such as a learning.json")
     s.add_argument("--workers", type=number(int, opt.WORKERS), default=None,
                    help="processes (default: every core)")
     s.add_argument("-o", "--output", metavar="DIR", help="folder (default runs/<name>-<kind>)")
@@ -146,7 +150,8 @@ def cmd_experiment(args, out, compiled) -> int:
     given = None if args.coefficients == "learned" else coefficients(args.coefficients, compiled, None)
     build_cases(args, compiled, given or coefficients("simple", compiled, None))
     OutputFolder.check(folder_path, f"experiment {args.kind}", force=args.force)
-    learning = learn(compiled, seed=args.seed, record_history=False) if given is None else None
+    learning = learn(compiled, seed=args.seed, record_history=False,
+                     progress=not args.quiet) if given is None else None
     cases = build_cases(args, compiled, given or coefficients("learned", compiled, learning))
     outcomes = run_cases(cases, args.workers)
     extra = {"learned": None if learning is None else {"k": learning.k.tolist(), "sigma": learning.sigma}}

@@ -197,6 +197,12 @@ def _read(data, source: SourceMap, r: Reader, file: str) -> Design | None:
         return None
     b = DesignBuilder(name, root, root_part.part_type, forward or "+x", file, source.at(),
                       root_part.location)
+    connections = _connections(r, r.field(data, (), "connections", "list", default=[]),
+                               ("connections",))
+    overrides = _servos(r, r.field(data, (), "servos", "mapping", default={}), ("servos",))
+    if any(problem.is_error for problem in r.problems):
+        return None
+    _cut_off(r, parts, connections, root, assemblies)
     if any(problem.is_error for problem in r.problems):
         return None
     for p in parts:
@@ -206,12 +212,50 @@ def _read(data, source: SourceMap, r: Reader, file: str) -> Design | None:
             b.use(p.name, assemblies[p.part_type], assemblies, p.location)
         else:
             b.add(p.name, p.part_type, p.location)
-    for c in _connections(r, r.field(data, (), "connections", "list", default=[]),
-                          ("connections",)):
+    for c in connections:
         b.connect(c.a, c.b, c.turn, c.location)
-    for o in _servos(r, r.field(data, (), "servos", "mapping", default={}), ("servos",)):
+    for o in overrides:
         b.override(o.servo, o.role, o.sign, o.location)
     return b.build()
+
+
+def _cut_off(r: Reader, parts: list[PartInstance], connections: list[AssemblyConnection], root: str,
+             assemblies: dict[str, SubAssembly]) -> None:
+    """One ``disconnected`` problem at each part of ``parts`` (a part type or a sub-assembly
+    instance) that the design's connections do not join to the root, however many parts it
+    expands to. Skipped when a connection names a part that is not there, or a part's name has
+    dots (it may collide with a part inside an instance): the assembly then reports that, with
+    the valid names, and what is cut off."""
+    names = {p.name for p in parts}
+    if any("." in n for n in names):
+        return
+    joined: dict[str, set[str]] = {n: set() for n in names}
+    for c in connections:
+        a, b = c.a.split(".")[0], c.b.split(".")[0]
+        if a not in names or b not in names:
+            return
+        joined[a].add(b)
+        joined[b].add(a)
+    reached, todo = {root}, [root]
+    while todo:
+        for n in joined[todo.pop()] - reached:
+            reached.add(n)
+            todo.append(n)
+    for p in parts:
+        if p.name in reached:
+            continue
+        what = f"part '{p.name}'"
+        how = "connect it to the robot"
+        if p.part_type in assemblies:
+            ports = [alias for alias, _ in assemblies[p.part_type].ports]
+            what += f" (assembly '{p.part_type}')"
+            how = (f"connect one of its ports ({choices_text(ports)}) to the robot" if ports else
+                   f"connect one of its parts' ports ({p.name}.PART.PORT) to the robot")
+        islanders = sorted(joined[p.name])
+        through = (f"; it is joined only to {choices_text(islanders)}, not connected either"
+                   if islanders else "; no connection names it")
+        r.problem("disconnected", f"{what} is not connected to the root '{root}'{through}: {how}",
+                  ("parts", p.name), subject=p.name)
 
 
 def _check_size(r: Reader, parts: list[PartInstance], sizes: dict[str, tuple[int, int]]) -> bool:

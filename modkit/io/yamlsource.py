@@ -244,6 +244,28 @@ class _Builder:
         self.key_marks.extend((path + p[cut:], m) for p, m in self.key_marks[start:stop])
 
 
+# Contexts of PyYAML's errors that name something opened before the problem was noticed: a
+# '{' or '[' not closed, a quote not closed, a key without its ':'. The parser notices only at the
+# next token, often on the next line; the mistake is where the thing was opened.
+_OPENED = ("while parsing a flow mapping", "while parsing a flow sequence",
+           "while scanning a quoted scalar", "while scanning a simple key")
+
+
+def syntax_error_place(exc: yaml.MarkedYAMLError) -> tuple[Any, str]:
+    """Where a YAML syntax error is, and what it is, for a message: PyYAML's ``problem_mark``
+    (where the parser noticed it), except when the error's context is something opened on an
+    earlier line and never finished (:data:`_OPENED`): then its ``context_mark``, where it was
+    opened, and the message says where the parser noticed. (A block mapping's context, also
+    given, is the start of the enclosing mapping: no help.)"""
+    problem, context = exc.problem_mark, exc.context_mark
+    what = exc.problem or str(exc)
+    if problem is None or context is None or exc.context not in _OPENED or \
+            context.line >= problem.line:
+        return problem or context, what
+    return context, (f"{what} {exc.context} that begins here (noticed at line {problem.line + 1}, "
+                     f"column {problem.column + 1})")
+
+
 def _too_deep(file: str, mark) -> YamlSyntaxError:
     return YamlSyntaxError(Problem("yaml-too-deep", f"the values nest more than {MAX_DEPTH} "
                                    "levels deep", _location(file, mark)))
@@ -313,10 +335,10 @@ def load_yaml(text: str, file: str) -> tuple[Any, SourceMap]:
                     raise b.error("yaml-syntax", "YAML syntax error: expected a single document "
                                   "in the stream, but found another document", event.start_mark)
     except yaml.MarkedYAMLError as exc:
-        mark = exc.problem_mark or exc.context_mark
         what = exc.problem or str(exc)
         if "maximum nesting depth" in what:  # libyaml's own limit, met while looking ahead
-            raise _too_deep(file, mark) from None
+            raise _too_deep(file, exc.problem_mark or exc.context_mark) from None
+        mark, what = syntax_error_place(exc)
         raise YamlSyntaxError(Problem("yaml-syntax", f"YAML syntax error: {what}",
                                       _location(file, mark))) from None
     except yaml.reader.ReaderError as exc:  # a character YAML does not allow: no mark, a position

@@ -1,119 +1,286 @@
-"""Figures of a walk: phase differences, gait diagram (paper Fig. 7/8), path, forces."""
+"""Figures of a walk: phases relative to one limb (unwrapped, and on a clock), the gait diagram
+(paper Fig. 7/8), the body's path and the feet's loads, each with a caption that says how to
+read it and, where it is about limbs, a top view of which limb is where
+(:func:`modkit.report.figures.limb_map`)."""
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
 
 from modkit import controller
-from modkit.controller.phase import wrap_difference
-from modkit.report.figures import _plt, _save
+from modkit.controller.gait import label_order
+from modkit.report.figures import Drawn, _finish, _plt, _save, limb_map, locations
 from modkit.sim.events import first_event_time
 from modkit.sim.walking import stance_threshold
 
+GROUP_COLOURS = ("#1b9e77", "#d95f02", "#7570b3", "#e7298a", "#66a61e", "#e6ab02", "#a6761d", "#666666")
+LINE_STYLES = (("-", 3.4), ("--", 2.4), ("-.", 1.7), (":", 1.4), ("-", 1.0), ("--", 0.9), (":", 0.8))
+BELOW_ZERO = math.radians(22.5)  # an unwrapped relative phase ends in [-22.5, 337.5) degrees
 
-def phase_plot(record, summary, path: Path) -> Path:
-    """Each limb's phase minus the first limb's (rad, wrapped to (-pi, pi]) over the walk, with
-    the convergence time dashed."""
+
+def _limb_colours(labels) -> dict[str, str]:
+    return {label: f"C{i % 10}" for i, label in enumerate(labels)}
+
+
+def group_colours(groups, labels) -> dict[str, str]:
+    """A colour per limb, the same for the limbs of one gait group (``groups`` as in the
+    summary); limbs in no group grey."""
+    colours = {label: "0.45" for label in labels}
+    for g, members in enumerate(groups):
+        for label in members:
+            colours[label] = GROUP_COLOURS[g % len(GROUP_COLOURS)]
+    return colours
+
+
+def relative_phases_unwrapped(record) -> np.ndarray:
+    """(T, n_limbs) each limb's phase minus the first limb's (rad), followed continuously
+    (``np.unwrap``, no jump at +-pi) and shifted by whole cycles so that its mean over the last
+    cycle lies in [-22.5, 337.5) degrees: where the summary's relative phase (0-360) is, with a
+    phase just below 360 shown near 0."""
+    rel = np.unwrap(record.phases - record.phases[:, :1], axis=0)
+    last = record.times >= record.times[-1] - record.cycle
+    end = rel[last].mean(axis=0)
+    target = np.mod(end + BELOW_ZERO, 2 * math.pi) - BELOW_ZERO
+    return rel + 2 * math.pi * np.round((target - end) / (2 * math.pi))
+
+
+def phase_plot(record, summary, path: Path, feet=None) -> Path:
+    """Each limb's phase minus the first limb's (degrees, unwrapped) over the walk, with the
+    convergence time dashed; the last cycle's phases on a clock; which limb is where."""
+    return _save(_draw_phase_plot(record, summary, feet), path)
+
+
+def _draw_phase_plot(record, summary, feet=None) -> Drawn:
     plt = _plt()
-    fig, ax = plt.subplots(figsize=(7, 3.5))
-    ref = record.phases[:, 0]
-    for i, label in enumerate(record.limbs[1:], start=1):
-        ax.plot(record.times, wrap_difference(record.phases[:, i] - ref), lw=1,
-                label=f"{label} - {record.limbs[0]}")
-    if summary.convergence_time is not None:
-        ax.axvline(summary.convergence_time, color="k", ls="--", lw=1, label="converged")
-    ax.set_ylim(-np.pi, np.pi)
-    ax.set_yticks([-np.pi, -np.pi / 2, 0, np.pi / 2, np.pi], ["-π", "-π/2", "0", "π/2", "π"])
+    from matplotlib.ticker import MultipleLocator
+
+    labels, ref = record.limbs, record.limbs[0]
+    colours = _limb_colours(labels)
+    rel = np.degrees(relative_phases_unwrapped(record))
+    fig = plt.figure(figsize=(11, 4.4))
+    grid = fig.add_gridspec(2, 2, width_ratios=[3.2, 1.1], height_ratios=[1.15, 1])
+    ax = fig.add_subplot(grid[:, 0])
+    clock = fig.add_subplot(grid[0, 1], projection="polar")
+    ax.plot(record.times, rel[:, 0], color="0.5", lw=0.8, label=f"{ref} (the reference)")
+    for k, i in enumerate(range(1, len(labels))):
+        style, width = LINE_STYLES[k % len(LINE_STYLES)]
+        ax.plot(record.times, rel[:, i], ls=style, lw=width, color=colours[labels[i]], alpha=0.9,
+                label=f"{labels[i]} − {ref}")
+    ends = rel[record.times >= record.times[-1] - record.cycle].mean(axis=0)
+    placed: list[tuple[float, list[str]]] = []
+    for i in np.argsort(ends):
+        if placed and abs(ends[i] - placed[-1][0]) < 12.0:
+            placed[-1][1].append(labels[i])
+        else:
+            placed.append((float(ends[i]), [labels[i]]))
+    for y, names in placed:
+        ax.annotate(", ".join(sorted(names, key=label_order)), (1.0, y), xycoords=ax.get_yaxis_transform(),
+                    xytext=(4, 0), textcoords="offset points", va="center", fontsize=7, annotation_clip=False)
+    if summary is not None and summary.convergence_time is not None:
+        ax.axvline(summary.convergence_time, color="k", ls="--", lw=1,
+                   label=f"converged, {summary.convergence_time:.1f} s")
+        ax.axvspan(summary.convergence_time, record.times[-1], color="0.5", alpha=0.07, lw=0)
+    low, high = float(np.min(rel)), float(np.max(rel))
+    step = 90.0 * max(1, math.ceil((high - low) / 900.0))
+    ax.yaxis.set_major_locator(MultipleLocator(step))
+    ax.set_ylim(min(low, -30.0) - 15, max(high, 210.0) + 15)
+    ax.grid(axis="y", color="0.9", lw=0.6)
     ax.set_xlabel("time (s)")
-    ax.set_ylabel("phase difference (rad)")
-    ax.set_title(f"{record.design}, {record.mode} K: {summary.gait}", fontsize=9)
-    ax.legend(fontsize=7, ncol=3, loc="lower right")
-    return _save(fig, path)
+    ax.set_ylabel(f"phase relative to {ref} (deg, unwrapped)")
+    ax.set_xlim(record.times[0], record.times[-1])
+    ax.legend(fontsize=7, ncol=min(4, len(labels) + 1), loc="upper center", bbox_to_anchor=(0.5, -0.13),
+              frameon=False)
+    clock.set_theta_zero_location("N")
+    clock.set_theta_direction(1)
+    final = np.radians(ends)
+    for i, label in enumerate(labels):
+        r = 1.0 + 0.15 * i
+        clock.plot([final[i], final[i]], [0, r], color=colours[label], lw=1.2)
+        clock.plot([final[i]], [r], "o", color=colours[label], ms=6)
+        clock.annotate(label, (final[i], r), xytext=(5, 0), textcoords="offset points", fontsize=7,
+                       va="center")
+    clock.set_rticks([])
+    clock.set_ylim(0, 1.3 + 0.15 * len(labels))
+    clock.set_xticks(np.radians([0, 90, 180, 270]), ["0°", "90°", "180°", "270°"], fontsize=7)
+    clock.set_title(f"last cycle, relative to {ref}", fontsize=7.5)
+    limb_map(fig.add_subplot(grid[1, 1]), labels, feet, colours=colours, highlight=(ref,))
+    fig.tight_layout()
+    gait = summary.gait if summary is not None else "?"
+    name = (controller.gait_name(summary.groups, summary.relative_phases, record.settings.gait_tolerance)
+            if summary is not None else None)
+    title = (f"{record.design}, {record.mode} K: {name + ' ' if name else ''}{gait}"
+             + (f", locked after {summary.convergence_time:.1f} s" if summary is not None
+                and summary.convergence_time is not None else ", never locked"))
+    caption = (f"Each line is a limb's phase minus {ref}'s, in degrees, unwrapped: followed "
+               "continuously through the walk instead of folded into ±180° (where an antiphase pair "
+               "would jump between the two ends), then shifted by whole cycles so that it ends at "
+               "the phase the summary gives (0-360°, a phase just below 360° near 0). A flat line is "
+               f"a locked phase relation: at 0° the limb moves with {ref}, at 180° half a cycle "
+               "apart; a line that keeps rising or falling drifts. Lines that lie on one another "
+               "are drawn thinner and dashed; the labels at the right name the limbs at each end "
+               "value. Dashed vertical: the convergence time, from which every pairwise difference "
+               "stays within the tolerance of its final value (shaded: measured from there on). "
+               f"Top right: the last cycle's phases on a clock, 0° at the top, counter-clockwise "
+               "(the radius only keeps the limbs apart). Bottom right: where each limb is, in the "
+               "lines' colours.")
+    return _finish(fig, title, caption)
 
 
-def _stance_bars(ax, t, N, labels, threshold, a, b, title, event=None) -> None:
+def _stance_bars(ax, t, N, labels, threshold, a, b, title, event=None, colours=None, order=None) -> None:
+    """Stance (foot loaded) of each limb as bars from ``a`` to ``b`` (s), one row per limb in
+    ``order`` (top first), coloured by ``colours`` (label -> colour; black without)."""
     w = (t >= a) & (t <= b)
     stance = controller.stance_mask(N[w], threshold)
-    for i in range(len(labels)):
-        ax.fill_between(t[w], i - 0.4, i + 0.4, where=stance[:, i], color="k", step="mid", lw=0)
+    rows = list(order or labels)[::-1]
+    for row, label in enumerate(rows):
+        i = labels.index(label)
+        ax.fill_between(t[w], row - 0.4, row + 0.4, where=stance[:, i],
+                        color=(colours or {}).get(label, "k"), step="mid", lw=0)
     if event is not None:
         ax.axvline(event, color="C3", lw=1.5)
     ax.set_xlim(a, b)
+    ax.set_ylim(-0.6, len(rows) - 0.4)
     ax.set_xlabel("time (s)")
-    ax.set_yticks(range(len(labels)), labels)
+    ax.set_yticks(range(len(rows)), rows)
     ax.set_title(title, fontsize=9)
 
 
-def gait_diagram(record, summary, path: Path, span: float = 8.0) -> Path:
-    """Stance (loaded foot) as black bars, at the start and at the end of the walk (Fig. 7/8)."""
+def gait_diagram(record, summary, path: Path, span: float = 8.0, feet=None) -> Path:
+    """Stance (loaded foot) as bars coloured by the gait's groups, at the start and at the end
+    of the walk (Fig. 7/8), with each limb's duty factor and place on the body."""
+    return _save(_draw_gait_diagram(record, summary, span, feet), path)
+
+
+def _draw_gait_diagram(record, summary, span: float = 8.0, feet=None) -> Drawn:
     plt = _plt()
     t, N = record.times, record.normal_forces
     threshold = stance_threshold(N)
-    windows = [((t[0], min(t[-1], t[0] + span)), "start"),
-               ((max(t[0], t[-1] - span), t[-1]), f"end: {summary.gait}")]
-    fig, axes = plt.subplots(1, 2, figsize=(9, 0.35 * len(record.limbs) + 1.2), sharey=True)
-    for ax, ((a, b), title) in zip(axes, windows):
-        _stance_bars(ax, t, N, record.limbs, threshold, a, b, title)
-    fig.suptitle(f"{record.design}: gait diagram (black: foot loaded)", fontsize=9)
-    return _save(fig, path)
+    labels = list(record.limbs)
+    order = sorted(labels, key=label_order)
+    where = locations(labels, feet)
+    colours = group_colours(summary.groups, labels)
+    name = controller.gait_name(summary.groups, summary.relative_phases, record.settings.gait_tolerance)
+    windows = [((t[0], min(t[-1], t[0] + span)), "start of the walk"),
+               ((max(t[0], t[-1] - span), t[-1]), f"end: {name + ' ' if name else ''}{summary.gait}")]
+    fig, axes = plt.subplots(1, 3, figsize=(11.5, 0.38 * len(labels) + 1.6),
+                             gridspec_kw={"width_ratios": [1, 1, 0.42]})
+    for ax, ((a, b), title) in zip(axes[:2], windows):
+        _stance_bars(ax, t, N, labels, threshold, a, b, title, colours=colours, order=order)
+    axes[0].set_yticks(range(len(order)), [f"{l} {where[l]}".strip() for l in order[::-1]], fontsize=7.5)
+    axes[1].set_yticks(range(len(order)), [f"{100 * summary.duty_factors.get(l, math.nan):.0f} %"
+                                           for l in order[::-1]], fontsize=7.5)
+    axes[1].yaxis.tick_right()
+    axes[1].set_ylabel("duty factor", fontsize=7.5)
+    axes[1].yaxis.set_label_position("right")
+    limb_map(axes[2], labels, feet, colours=colours, title="groups on the body")
+    fig.tight_layout()
+    title = f"{record.design}: gait diagram, {record.mode} K"
+    caption = (f"Each row is a limb; a bar where its foot is loaded (stance: its load cell's normal "
+               f"force above {threshold:.2g} N, 5 % of an equal share of the weight), a gap where it "
+               "is in the air (swing). Bars of one colour belong to one gait group, limbs in phase "
+               "(the colours on the body at the right). Left: the first seconds, from the initial "
+               "phases; middle: the last. Duty factor, at the right: the fraction of the time each "
+               "foot is in stance, from convergence on (above 50 %: more feet on the ground than in "
+               "the air, on average).")
+    return _finish(fig, title, caption)
 
 
 def path_plot(record, summary, path: Path) -> Path:
     """The body's path on the ground (x, y in m, ground truth), titled with its forward speed and
     radius of curvature."""
+    return _save(_draw_path_plot(record, summary), path)
+
+
+def _draw_path_plot(record, summary) -> Drawn:
     plt = _plt()
-    fig, ax = plt.subplots(figsize=(5, 5))
+    fig, ax = plt.subplots(figsize=(5.5, 5))
     xy = record.body[:, :2]
-    ax.plot(xy[:, 0], xy[:, 1], lw=1.2)
-    ax.plot(*xy[0], "go", label="start")
-    ax.plot(*xy[-1], "rs", label="end")
+    ax.plot(xy[:, 0], xy[:, 1], lw=1.2, color="C0", label="body centre")
+    measured = record.times >= summary.measured_from
+    ax.plot(xy[measured, 0], xy[measured, 1], lw=2.4, color="C0", alpha=0.35,
+            label=f"measured, from {summary.measured_from:.1f} s")
+    ax.plot(*xy[0], "o", color="#1a9641", label="start")
+    ax.plot(*xy[-1], "s", color="#d7191c", label="end")
     ax.set_aspect("equal", "datalim")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
+    ax.grid(color="0.92", lw=0.6)
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=2, frameon=False)
+    fig.tight_layout()
     r = summary.radius_of_curvature
-    ax.set_title(f"body path: {summary.speed * 100:.1f} cm/s forward, radius of curvature "
-                 f"{'inf' if np.isinf(r) else f'{r:.1f} m'}", fontsize=8)
-    ax.legend(fontsize=7)
-    return _save(fig, path)
+    radius = "a straight line" if math.isinf(r) else f"a radius of curvature of {r:.3g} m"
+    title = (f"{record.design}: body path, {summary.speed * 100:.1f} cm/s forward, "
+             f"{'straight' if math.isinf(r) else f'radius {r:.3g} m'}")
+    caption = (f"The body's centre seen from above (ground truth the controller never sees), the robot "
+               f"starting at the green dot. Speed is measured along the body's forward axis as it "
+               f"turns, over the thick part (from convergence on); the path there, averaged over each "
+               f"stride, fits {radius} (a straight walk gives hundreds of metres, a tight circle a "
+               "few).")
+    return _finish(fig, title, caption)
 
 
-def forces_plot(record, path: Path) -> Path:
-    """Each limb's load-cell normal force (N) over the last 6 s of the walk."""
+def forces_plot(record, path: Path, feet=None) -> Path:
+    """Each limb's load-cell normal force (N) over the last 6 s of the walk, one row per limb."""
+    return _save(_draw_forces_plot(record, feet), path)
+
+
+def _draw_forces_plot(record, feet=None) -> Drawn:
     plt = _plt()
-    fig, ax = plt.subplots(figsize=(7, 3))
+    labels = list(record.limbs)
+    order = sorted(labels, key=label_order)
+    where = locations(labels, feet)
+    colours = _limb_colours(labels)
+    threshold = stance_threshold(record.normal_forces)
     w = record.times >= record.times[-1] - 6.0
-    for i, label in enumerate(record.limbs):
-        ax.plot(record.times[w], record.normal_forces[w, i], lw=1, label=label)
-    ax.set_xlabel("time (s)")
-    ax.set_ylabel("normal force N (N)")
-    ax.legend(fontsize=7, ncol=len(record.limbs))
-    ax.set_title(f"{record.design}: ground reaction normal forces, last 6 s", fontsize=9)
-    return _save(fig, path)
+    top = float(np.max(record.normal_forces[w])) if w.any() else 1.0
+    fig, axes = plt.subplots(len(order), 1, figsize=(8, 0.75 * len(order) + 1.2), sharex=True,
+                             squeeze=False)
+    for ax, label in zip(axes[:, 0], order):
+        i = labels.index(label)
+        ax.plot(record.times[w], record.normal_forces[w, i], lw=1, color=colours[label])
+        ax.axhline(threshold, color="0.4", lw=0.7, ls=":")
+        ax.set_ylim(-0.05 * top, 1.1 * top)
+        ax.set_ylabel(f"{label}\n{where[label]}".strip(), fontsize=7, rotation=0, ha="right", va="center")
+        ax.tick_params(labelsize=7)
+    axes[-1, 0].set_xlabel("time (s)")
+    fig.tight_layout()
+    title = f"{record.design}: each foot's load (normal force, N), the last 6 s"
+    caption = (f"One row per limb, all on the same scale (0 to {1.1 * top:.2g} N). The normal force "
+               "N is the force along the load cell's up axis (tared in the air at the neutral pose): "
+               "a foot carrying weight reads several newtons, a foot in the air about 0; dotted, the "
+               f"stance threshold ({threshold:.2g} N) of the gait diagram. Short spikes are feet "
+               "touching down.")
+    return _finish(fig, title, caption)
 
 
-def walk_figures(record, summary, folder, prefix: str = "walk") -> list[Path]:
-    """The walk's figures into ``folder`` (a :class:`modkit.io.outputs.OutputFolder`)."""
+def walk_figures(record, summary, folder, prefix: str = "walk", feet=None) -> list[Path]:
+    """The walk's figures into ``folder`` (a :class:`modkit.io.outputs.OutputFolder`);
+    ``feet`` (:func:`modkit.report.figures.foot_layout`) places the limbs in the top views."""
     return [
-        phase_plot(record, summary, folder.path_for(f"{prefix}_phases.png")),
-        gait_diagram(record, summary, folder.path_for(f"{prefix}_gait_diagram.png")),
+        phase_plot(record, summary, folder.path_for(f"{prefix}_phases.png"), feet),
+        gait_diagram(record, summary, folder.path_for(f"{prefix}_gait_diagram.png"), feet=feet),
         path_plot(record, summary, folder.path_for(f"{prefix}_path.png")),
-        forces_plot(record, folder.path_for(f"{prefix}_forces.png")),
+        forces_plot(record, folder.path_for(f"{prefix}_forces.png"), feet),
     ]
 
 
 def experiment_figure(outcome, path: Path, span: float = 8.0) -> Path:
     """Gait diagram of one experiment case around its first event (Fig. 9e2), or its end."""
-
     plt = _plt()
     t, N = outcome.times, outcome.normal_forces
     at = first_event_time(outcome.case.events)
     a, b = ((max(t[0], at - span), min(t[-1], at + 2 * span)) if at is not None
             else (max(t[0], t[-1] - span), t[-1]))
     threshold = stance_threshold(N)
-    fig, ax = plt.subplots(figsize=(9, 0.35 * len(outcome.limbs) + 1.2))
+    labels = list(outcome.limbs)
+    fig, ax = plt.subplots(figsize=(9, 0.35 * len(labels) + 1.2))
     after = outcome.result.after.gait if outcome.result.after else "?"
-    _stance_bars(ax, t, N, outcome.limbs, threshold, a, b,
-                 f"{outcome.case.name}: black, foot loaded; red line, the event; after: {after}", at)
-    return _save(fig, path)
+    _stance_bars(ax, t, N, labels, threshold, a, b, f"{outcome.case.name}: after the event, {after}", at,
+                 order=sorted(labels, key=label_order))
+    fig.tight_layout()
+    caption = (f"Black: the foot loaded (normal force above {threshold:.2g} N); white: in the air. "
+               + ("Red line: the event." if at is not None else "The last seconds of the walk."))
+    return _save(_finish(fig, f"{outcome.case.name}: gait diagram", caption), path)

@@ -115,14 +115,21 @@ def fixed_offsets(gait: str, labels: tuple[str, ...]) -> np.ndarray:
 
 def walk_document(record: WalkRecord, summary: WalkSummary | None, coefficient_label: str,
                   failure: str | None = None) -> dict:
-    """The walk's ``summary.json``: its status, and the gait and speed only when it walked;
-    when it failed, what happened and when instead."""
-    return {
+    """The walk's ``summary.json``: its status, and the gait (its name too: ``gait_name``, None
+    for no named gait) and speed only when it walked; when it failed, what happened and when
+    instead. Numbers are rounded here, at the JSON boundary (:func:`json_numbers`), and the
+    report and the table read these same values."""
+    walked = {}
+    if summary is not None and failure is None:
+        walked = summary.to_dict()
+        walked["gait_name"] = controller.gait_name(summary.groups, summary.relative_phases,
+                                                   record.settings.gait_tolerance)
+    return json_numbers({
         "format": WALK_FORMAT,
         "status": "failed" if failure else "complete",
         "design": record.design,
         "coefficients": coefficient_label,
-        **(summary.to_dict() if summary is not None and failure is None else {}),
+        **walked,
         "failure": None if failure is None else {  # the time when the simulation stopped
             "reason": failure, "time": record.failure_time if record.failure else None},
         "limbs": list(record.limbs),
@@ -133,7 +140,64 @@ def walk_document(record: WalkRecord, summary: WalkSummary | None, coefficient_l
         "simulated_time": float(record.times[-1]) if len(record.times) else 0.0,
         "wall_time": record.wall_time,
         "versions": versions(),
-    }
+    })
+
+
+MEASURED_DIGITS = 4  # significant digits of a measured time, speed, length or radius in summary.json
+INPUT_DIGITS = 6  # of K, sigma, the initial phases and the settings (as given, without float noise)
+PHASE_DECIMALS = 3  # rad: relative phases (0.06 degrees)
+DUTY_DECIMALS = 3
+
+
+def significant(x: float, digits: int) -> float:
+    """``x`` rounded to ``digits`` significant digits (0, infinities and NaN unchanged)."""
+    if x == 0.0 or not math.isfinite(x):
+        return x
+    return round(x, digits - 1 - math.floor(math.log10(abs(x))))
+
+
+def wrapped_phase(phi: float, decimals: int = PHASE_DECIMALS) -> float:
+    """A phase (rad) wrapped into [0, 2 pi) and rounded to ``decimals``; a phase that rounds to
+    2 pi is 0.0 (6.2826 is written 0.0, as the table's 0 degrees)."""
+    value = round(float(np.mod(phi, 2 * math.pi)), decimals)
+    return 0.0 if value >= round(2 * math.pi, decimals) else value + 0.0
+
+
+def _rounded(value, digits: int):
+    """Every float in ``value`` (dicts and lists inside too) to ``digits`` significant digits."""
+    if isinstance(value, bool) or value is None:
+        return value
+    if isinstance(value, float):
+        return significant(value, digits)
+    if isinstance(value, dict):
+        return {k: _rounded(v, digits) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_rounded(v, digits) for v in value]
+    return value
+
+
+def json_numbers(doc: dict) -> dict:
+    """A walk's summary document with its numbers rounded as :func:`walk_document` writes them:
+    measured times, speeds, lengths and radii to 4 significant digits, duty factors to 3
+    decimals, relative phases wrapped into [0, 2 pi) to 3 decimals, K, sigma, the initial
+    phases and the settings to 6 significant digits, the wall time to 3."""
+    out = dict(doc)
+    for key in ("convergence_time", "speed", "radius_of_curvature", "distance", "measured_from",
+                "simulated_time"):
+        if isinstance(out.get(key), float):
+            out[key] = significant(out[key], MEASURED_DIGITS)
+    if isinstance(out.get("wall_time"), float):
+        out["wall_time"] = significant(out["wall_time"], 3)
+    if isinstance(out.get("duty_factors"), dict):
+        out["duty_factors"] = {k: round(v, DUTY_DECIMALS) for k, v in out["duty_factors"].items()}
+    if isinstance(out.get("relative_phases"), dict):
+        out["relative_phases"] = {k: wrapped_phase(v) for k, v in out["relative_phases"].items()}
+    if isinstance(out.get("failure"), dict) and isinstance(out["failure"].get("time"), float):
+        out["failure"] = {**out["failure"], "time": significant(out["failure"]["time"], MEASURED_DIGITS)}
+    for key in ("k", "sigma", "initial_phases", "settings"):
+        if key in out:
+            out[key] = _rounded(out[key], INPUT_DIGITS)
+    return out
 
 
 def stopped_document(compiled: CompiledRobot, status: str, stage: str, exc: BaseException) -> dict:
@@ -145,10 +209,12 @@ def stopped_document(compiled: CompiledRobot, status: str, stage: str, exc: Base
             "versions": versions()}
 
 
-def make_video(compiled: CompiledRobot, record: WalkRecord,
-               folder: OutputFolder) -> tuple[Path | None, str]:
-    """Render ``walk.mp4`` into ``folder``: (its path, ""), or (None, why not) when no frames
-    were recorded, a file of the user's has that name or no video could be made."""
+def make_video(compiled: CompiledRobot, record: WalkRecord, folder: OutputFolder,
+               progress: bool = False) -> tuple[Path | None, str]:
+    """Render ``walk.mp4`` into ``folder`` (time, gait, phases and the feet in stance drawn on
+    it: :mod:`modkit.report.video`), with a progress bar when ``progress``: (its path, ""), or
+    (None, why not) when no frames were recorded, a file of the user's has that name or no
+    video could be made."""
     from modkit.report.video import NoVideo, render_walk
 
     if record.qpos is None or len(record.qpos) < 2:
@@ -158,12 +224,14 @@ def make_video(compiled: CompiledRobot, record: WalkRecord,
     except OutputRefused as exc:  # a file of the user's by that name: kept, no video
         return None, exc.reason
     try:
-        return render_walk(compiled, record.qpos, record.times[1] - record.times[0], target), ""
+        return render_walk(compiled, record, target, progress=progress), ""
     except NoVideo as exc:
         return None, str(exc)
 
 
 def _fmt(x, unit="", digits=1, scale=1.0):
+    """A number of the summary table: ``x * scale`` with ``digits`` decimals and ``unit``;
+    "not converged" for None, "straight (inf)" for an infinite radius."""
     if x is None:
         return "not converged"
     if isinstance(x, float) and math.isinf(x):
@@ -171,23 +239,35 @@ def _fmt(x, unit="", digits=1, scale=1.0):
     return f"{x * scale:.{digits}f}{unit}"
 
 
+def _degrees(phi: float) -> int:
+    """A phase (rad) as whole degrees in [0, 360), as the table shows it."""
+    return round(math.degrees(phi)) % 360
+
+
 def _phase_text(phases: dict) -> str:
     """Each limb's final phase minus the first limb's, in degrees: "R2 0, R1 180, ..."."""
-    return ", ".join(f"{limb} {round(math.degrees(p)) % 360}" for limb, p in phases.items())
+    return ", ".join(f"{limb} {_degrees(p)}" for limb, p in phases.items())
+
+
+def _gait_text(doc: dict) -> str:
+    """The gait's name and notation: "trot (R1L2)(R2L1)", or "(R1)(R2L1L2) (no named gait)"."""
+    name = doc.get("gait_name")
+    return f"{name} {doc['gait']}" if name else f"{doc['gait']} (no named gait)"
 
 
 def summary_rows(doc: dict) -> list[tuple[str, str]]:
-    """The (label, value) rows of a complete walk's summary table: gait, phases (deg),
-    convergence time (s), speed (cm/s), radius of curvature and distance (m), coefficients,
-    sigma, simulated and wall time."""
+    """The (label, value) rows of a complete walk's summary table: gait (named), phases (deg),
+    convergence time (s), speed (cm/s), radius of curvature and distance (m), duty factors,
+    coefficients, sigma, simulated and wall time."""
     return [
-        ("gait", doc["gait"]),
+        ("gait", _gait_text(doc)),
         ("phases (deg)", _phase_text(doc["relative_phases"])),
         ("convergence time", _fmt(doc["convergence_time"], " s")),
         ("speed (forward)", _fmt(doc["speed"], " cm/s", 2, 100)),
         ("radius of curvature", _fmt(doc["radius_of_curvature"] if doc["radius_of_curvature"]
                                      is not None else math.inf, " m")),
         ("distance walked", _fmt(doc["distance"], " m", 2)),
+        ("duty factors", ", ".join(f"{l} {100 * d:.0f} %" for l, d in doc["duty_factors"].items())),
         ("coefficients", doc["coefficients"]),
         ("sigma", f"{doc['sigma']:.3g}"),
         ("simulated / wall time", f"{doc['simulated_time']:.0f} s / {doc['wall_time']:.1f} s"),
@@ -199,55 +279,312 @@ def failure_text(doc: dict) -> str:
     return doc["failure"]["reason"]
 
 
+# What the report calls good or short (estimates, stated in the report's words where used)
+QUICK_CYCLES = 5.0  # converged within this many cycles of the drive: quickly
+SLOW_CYCLES = 15.0  # beyond this: slowly
+STRAIGHT_TURN = math.radians(10)  # heading turned less than this over the walk: straight
+CURVED_TURN = math.radians(45)  # more than this: walks in a curve
+BARELY_LIFTS = 0.95  # duty factor above which a foot hardly leaves the ground
+MOSTLY_AIRBORNE = 0.25  # duty factor below which a foot hardly carries any load
+SLOW_SPEED = 0.01  # m/s: slower than this hardly walks
+LINEAR_R = 0.9  # the two twitch directions' weights correlate at least this much: a linear response
+DIFFERENT_R = 0.5  # below this they differ
+NEAR_TIE = 1.05  # eq. (7) won by less than this factor: a near tie
+SLIP = 0.01  # m: feet that slid further than this while twitching
+
+
+def _limb_places(compiled: CompiledRobot) -> dict[str, str]:
+    """Each limb's place on the body in words, from its label or (radial designs) its foot."""
+    from modkit.report.figures import foot_layout, locations
+
+    labels = [l.label for l in compiled.limb_map.limbs]
+    return locations(labels, foot_layout(compiled))
+
+
+def _named(labels, places: dict[str, str]) -> str:
+    """A group of limbs located: "R1 (front right) with L2 (rear left)"; "A, B and C together"."""
+    named = [f"{l} ({places[l]})" if places.get(l) else l for l in labels]
+    return " with ".join(named) if len(named) == 2 else _and(named) + " together"
+
+
+def _and(items: list[str]) -> str:
+    """"a", "a and b", "a, b and c"."""
+    return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]
+
+
+def _group_lags(doc: dict) -> list[float]:
+    """The gaps (rad) between the gait's groups' mean phases, round the circle in phase order."""
+    phases = doc["relative_phases"]
+    means = sorted(float(controller.circular_mean(np.array([phases[l] for l in g]))) for g in doc["groups"])
+    return [float(np.mod(b - a, 2 * math.pi)) for a, b in zip(means, means[1:] + [means[0] + 2 * math.pi])]
+
+
+def _nearest_gait_text(doc: dict) -> str:
+    """Which named gait the phases came nearest, and what kept them from it."""
+    tolerance = doc["settings"]["gait_tolerance"]
+    match = controller.closest_named_gait(doc["relative_phases"])
+    if match is None:
+        return "This body has no named gait but a pronk or a wave to compare with."
+    notation = "".join("(" + "".join(g) + ")" for g in match.groups)
+    if match.furthest is not None and match.apart > tolerance:
+        a, b = match.furthest
+        why = (f"{a} and {b} would move together in it, but ended {math.degrees(match.apart):.0f}° "
+               f"apart (limbs within {math.degrees(tolerance):.0f}° form a group)")
+    else:
+        why = (f"its groups would be evenly spaced round the cycle, but are up to "
+               f"{math.degrees(match.spacing_error):.0f}° off")
+    return f"The closest is the {match.name}, {notation}: {why}."
+
+
+def _results(doc: dict, compiled: CompiledRobot, places: dict[str, str]) -> tuple[list[str], list[str]]:
+    """The results paragraph of a walk that walked, and what fell short of it (bullets)."""
+    s = doc["settings"]
+    cycle = 2 * math.pi / s["omega"]
+    name = doc.get("gait_name")
+    groups = [g for g in doc["groups"] if len(g) > 1]
+    alone = [g[0] for g in doc["groups"] if len(g) == 1]
+    robot = compiled.name
+    short: list[str] = []
+    if len(doc["groups"]) == 1:
+        together = "all limbs move together"
+    else:
+        parts = [_named(g, places) for g in groups]
+        if alone:
+            parts.append(_and([f"{l} ({places[l]})" if places.get(l) else l for l in alone])
+                         + (" each move alone" if len(alone) > 1 else " moves alone"))
+        together = "; ".join(parts)
+        if name:
+            lags = _group_lags(doc)
+            together += (f", the groups {_and(sorted({f'{math.degrees(x):.0f}°' for x in lags}))} "
+                         "apart in phase")
+    if name:
+        text = f"The {robot} walked a **{name}** gait, {doc['gait']}: {together}."
+    else:
+        text = f"The {robot} walked **no named gait**: {doc['gait']}, {together}."
+        short.append("**No named gait.** " + _nearest_gait_text(doc))
+    conv = doc["convergence_time"]
+    if conv is None:
+        text += (" The phases never locked: the limbs' phase differences were still changing in the "
+                 f"last {s['convergence_hold_cycles']} cycles, so this gait is a snapshot of the end.")
+        short.append(f"**No convergence.** The phase differences did not stay within "
+                     f"{s['convergence_tolerance']:g} rad of their final values for "
+                     f"{s['convergence_hold_cycles']} cycles before the end; a longer walk may settle.")
+    else:
+        n = conv / cycle
+        pace = "quickly" if n <= QUICK_CYCLES else "slowly" if n > SLOW_CYCLES else "steadily"
+        text += (f" The phases locked {pace}, after {conv:.1f} s ({n:.1f} cycles of the {cycle:.1f} s "
+                 f"drive), and held to the end of the {doc['simulated_time']:.0f} s walk.")
+        if n > SLOW_CYCLES:
+            short.append(f"**Slow convergence.** {n:.0f} cycles before the phases locked (quick is "
+                         f"within {QUICK_CYCLES:.0f}).")
+    speed = doc["speed"]
+    direction = "forward" if speed >= 0 else "backward"
+    text += (f" From then on it walked {abs(speed) * 100:.2f} cm/s {direction} "
+             f"({abs(speed) * cycle * 100:.1f} cm a cycle)")
+    radius = doc["radius_of_curvature"]
+    walked = abs(speed) * (doc["simulated_time"] - doc["measured_from"])  # m, from convergence on
+    turn = 0.0 if radius is None else walked / radius
+    if radius is None:
+        text += " in a straight line."
+    else:
+        shape = ("so it walks straight" if turn < STRAIGHT_TURN else
+                 "a gentle curve" if turn < CURVED_TURN else "it walks in a curve, not straight")
+        text += (f" on a path of radius {radius:.3g} m: over the {walked:.2f} m it walked from then "
+                 f"on, its heading turned about {math.degrees(turn):.0f}°, {shape}.")
+    if speed < 0:
+        short.append("**Backward.** It walked backward, against the design's forward axis: the swing "
+                     "servos' signs or the limbs' phase order run it the other way.")
+    elif speed < SLOW_SPEED:
+        short.append(f"**Hardly walks.** {speed * 100:.2f} cm/s forward is less than "
+                     f"{SLOW_SPEED * 100:.0f} cm/s.")
+    if radius is not None and turn >= CURVED_TURN:
+        short.append(f"**Not straight.** A radius of {radius:.3g} m: the heading turned "
+                     f"{math.degrees(turn):.0f}° over the walk (straight: under "
+                     f"{math.degrees(STRAIGHT_TURN):.0f}°); unequal limbs or an asymmetric gait steer it.")
+    duty = doc["duty_factors"]
+    low, high = min(duty.values()), max(duty.values())
+    text += (f" Each foot was on the ground {100 * low:.0f}-{100 * high:.0f} % of the time (duty "
+             "factors, in the tables)"
+             + (", more than half, so more feet carry the robot than are in the air." if low > 0.5 else "."))
+    for l, d in duty.items():
+        if d >= BARELY_LIFTS:
+            short.append(f"**{l} hardly lifts.** Its foot is loaded {100 * d:.0f} % of the time.")
+        elif d <= MOSTLY_AIRBORNE:
+            short.append(f"**{l} hardly carries load.** Its foot is loaded only {100 * d:.0f} % of the time.")
+    return [text, ""], short
+
+
+def _learning_text(learning: LearningResult, places: dict[str, str]) -> tuple[list[str], list[str]]:
+    """The report's account of the twitching: eq. (7), the two directions, slip, K; and what
+    fell short of it."""
+    n = len(learning.motors)
+    agree = sum(learning.agreement)
+    margins = learning.own_cell_margin
+    short: list[str] = []
+    lines = [f"{learning.simulated_time:.0f} s of twitching simulated in {learning.wall_time:.1f} s; "
+             f"eta = {learning.eta:.3g}.", ""]
+    wrong = [j for j, ok in enumerate(learning.agreement) if not ok]
+    found = [m for m in range(n) if learning.agreement[m]]
+    text = (f"**Limb assignment, eq. (7): {agree}/{n} motors on their own limb.** Eq. (7) puts each "
+            "motor on the limb whose load cell its twitch moves most; a motor put on its own limb "
+            "means the twitching found, from the sensors alone, which servo drives which leg.")
+    if agree == n:
+        tie = [learning.motors[j] for j in found if margins[j] < NEAR_TIE]
+        text += " All were found: the body's structure was recovered"
+        if tie:
+            text += (f", but {_and(tie)} won by less than {100 * (NEAR_TIE - 1):.0f} % over another cell, "
+                     "a near tie that another floor or friction could tip")
+            short.append(f"**Near tie in eq. (7).** {_and(tie)} found their own limb by less than "
+                         f"{100 * (NEAR_TIE - 1):.0f} %.")
+        text += "."
+    else:
+        roles: dict[str, list[str]] = {}
+        for j in wrong:
+            roles.setdefault(learning.motor_roles[j], []).append(learning.motors[j])
+        missed = "; ".join(f"{len(v)} {role} servo(s) ({', '.join(v)})" for role, v in roles.items())
+        reach = [100 * margins[j] for j in wrong if not math.isnan(margins[j])]
+        near = (f", their own cell reaching {min(reach):.0f}-{max(reach):.0f} % of the strongest other"
+                if reach else "")
+        text += (f" {n - agree} were put on another limb: {missed}{near}. A twitch that moves every "
+                 "foot's load about alike (a lift twitch rocks the whole body on its feet) leaves "
+                 "eq. (7) to small differences.")
+        short.append(f"**Eq. (7) found {agree}/{n}.** {missed} were put on another limb{near}. This "
+                     "does not change the walk: K (eq. 8) takes each limb's lift servo from the "
+                     "compiled robot, not from eq. (7).")
+    lines += [text, ""]
+    by_role = ", ".join(f"{role} servos {r:.2f}" for role, r in learning.direction_agreement_by_role.items())
+    low = {role: r for role, r in learning.direction_agreement_by_role.items() if r < DIFFERENT_R}
+    drift = 1000 * float(learning.foot_drift.max())
+    text = (f"**The two twitch directions** (+ and -) should see the same weights for a linear "
+            "response (r = 1): their load-cell weights correlate with r = "
+            f"{learning.direction_agreement:.2f} "
+            f"({by_role}); r of {LINEAR_R} or more is a linear response, below {DIFFERENT_R} the "
+            f"directions differ. The feet slid at most {drift:.1f} mm while twitching"
+            + (" (little: the twitches went into the body, not into slip)." if drift <= 1000 * SLIP
+               else ", enough that part of the twitches went into slip."))
+    lines += [text, ""]
+    for role, r in low.items():
+        short.append(f"**The {role} twitches are not linear** (r = {r:.2f}): "
+                     + ("a lifted foot leaves the ground after a few degrees one way and its load "
+                        "stops changing, while the other way presses it down."
+                        if role == "lift" else "the two directions' responses differ."))
+    if drift > 1000 * SLIP:
+        short.append(f"**Feet slid {drift:.1f} mm while twitching** (more than {1000 * SLIP:.0f} mm): "
+                     "the weights partly measure slip.")
+    K = np.asarray(learning.k)
+    diag = np.abs(np.diag(K))
+    largest = int(np.sum(diag >= np.max(np.abs(K - np.diag(np.diag(K))), axis=1)))
+    lines += ["**K, eq. (8)**, normalised to [-1, 1]: row i is limb i's lift servo, column j limb "
+              "j's load cell; k_ij < 0 when lifting limb i unloads limb j too (k_ii < 0 always), "
+              "k_ij > 0 when limb j takes up the load. The diagonal, a limb's own load, is the "
+              f"largest entry in {largest} of {len(diag)} rows. sigma = {learning.sigma:.3g} "
+              "scales the feedback against the drive (eq. 3).", "",
+              *markdown_table(["limb", *learning.limbs],
+                              ([f"{l} ({places[l]})" if places.get(l) else l, *(f"{x:+.2f}" for x in row)]
+                               for l, row in zip(learning.limbs, learning.k)))]
+    return lines, short
+
+
+def _design_picture(folder: OutputFolder, compiled: CompiledRobot) -> list[str]:
+    """The design's picture (:mod:`modkit.report.render`) written as ``design.png`` and its
+    markdown, or a note of why there is none."""
+    from modkit.report.render import NoPicture, render_design
+
+    try:
+        target = folder.path_for("design.png")
+    except OutputRefused as exc:
+        return [f"No picture of the design: {exc.reason}.", ""]
+    try:
+        picture = render_design(compiled)
+    except NoPicture as exc:
+        return [f"No picture of the design: {exc}.", ""]
+    from modkit.io.outputs import atomic_path
+
+    with atomic_path(target) as tmp:
+        tmp.write_bytes(picture.png)
+    return [f"![the design at its neutral pose: perspective, top and side views, each limb labelled "
+            f"with its name and the paper's index]({target.name})", ""]
+
+
+FIGURE_NOTES = {
+    "walk_phases": "each limb's phase relative to the first, unwrapped: flat lines are locked phases",
+    "walk_gait_diagram": "stance (foot loaded) of each limb at the start and the end, coloured by group",
+    "walk_path": "the body's path seen from above",
+    "walk_forces": "each foot's load over the last 6 s",
+    "fig2a_twitch": "one twitch: the commanded and the measured servo angle, the load and the IMU",
+    "fig2b_convergence": "each motor's weight on its own limb's load cell after each twitch cycle",
+    "fig3_jacobian": "the learned Jacobian, both twitch directions, per sensor group",
+    "fig4_limb_assignment": "eq. (7): which load cell each motor moves most",
+    "fig5_tegotae": "K of eq. (8), and what it means on the body",
+}
+
+
+def _figures(paths: list[Path]) -> list[str]:
+    return [f"![{p.stem}]({p.name})\n*{FIGURE_NOTES.get(p.stem, p.stem)}*\n" for p in paths]
+
+
 def write_report(folder: OutputFolder, compiled: CompiledRobot, learning: LearningResult | None,
                  doc: dict, walk_figs: list[Path], learn_figs: list[Path], video: Path | None,
                  no_video_reason: str) -> Path:
-    """Write ``report.md`` into ``folder`` and return its path: what emerged (or why the walk
-    failed), the video or why none, the figures, the learning (eq. (7), K of eq. (8)) when
-    there was one, and the parameters and versions."""
+    """Write ``report.md`` into ``folder`` and return its path, read like a results section:
+    the design's picture (``design.png``; a note when it cannot be rendered), where each limb
+    is, what emerged (the gait named, how quickly it locked, speed, straightness, duty factors)
+    or why the walk failed, what fell short and why, the video or why none, the figures, the
+    learning (eq. (7) and what it means, the two twitch directions, K of eq. (8)) when there
+    was one, and the parameters and versions."""
     m = compiled.limb_map
+    places = _limb_places(compiled)
     lines = [f"# modkit run: {m.robot}", "",
              f"{len(m.limbs)} limbs, {len(m.servos)} servos, {m.mass:.3f} kg. "
              f"Design: `{compiled.robot.design.file}`.", ""]
-    if doc["status"] == "failed":
+    lines += _design_picture(folder, compiled)
+    complete = doc["status"] != "failed"
+    duty = doc.get("duty_factors") or {} if complete else {}
+    phases = doc.get("relative_phases") or {} if complete else {}
+    lines += ["Limbs (labels front to back on each side; the paper's index counter-clockwise from "
+              "behind):", "",
+              *markdown_table(["limb", "where", "paper index", "lift servo", "swing servo",
+                               "phase (deg)", "duty factor"],
+                              ([l.label, places.get(l.label) or "-", l.ccw_index, l.lift or "-",
+                                l.swing or "-",
+                                _degrees(phases[l.label]) if l.label in phases else "-",
+                                f"{100 * duty[l.label]:.0f} %" if l.label in duty else "-"]
+                               for l in m.limbs)), ""]
+    short: list[str] = []
+    if not complete:
         lines += ["## The walk failed", "", failure_text(doc) + ".", "",
                   f"Coefficients: {doc['coefficients']}; sigma {doc['sigma']:.3g}; "
                   f"{doc['simulated_time']:.1f} s simulated. No gait or speed is given for a "
                   "walk that failed.", ""]
     else:
-        lines += _emerged(doc)
+        results, short = _results(doc, compiled, places)
+        lines += _emerged(doc, results)
+    learned, learn_short = _learning_text(learning, places) if learning is not None else ([], [])
+    lines += ["## What fell short", ""]
+    if not complete:
+        lines += ["- **The walk failed** (above): nothing it would have measured can be judged."]
+    lines += [f"- {item}" for item in short + learn_short] or (
+        [] if not complete else ["Nothing: every check of this report passed (a named gait, locked "
+                                 "phases, forward and straight, every foot lifting, eq. (7) all found)."])
+    lines += [""]
     if video is not None:
         lines += [f"Video: [{video.name}]({video.name})", ""]
     else:
         lines += [f"No video: {no_video_reason}", ""]
-    lines += [f"![{p.stem}]({p.name})" for p in walk_figs] + [""]
+    lines += _figures(walk_figs)
     if learning is not None:
-        agree = sum(learning.agreement)
-        lines += ["## Learning by twitching", "",
-                  f"{learning.simulated_time:.0f} s of twitching simulated in "
-                  f"{learning.wall_time:.1f} s; eta = {learning.eta:.3g}. "
-                  f"Limb assignment, eq. (7): {agree}/{len(learning.motors)} motors on their own "
-                  "limb. The two twitch directions' load-cell weights correlate with r = "
-                  f"{learning.direction_agreement:.2f} ("
-                  + ", ".join(f"{role} servos {r:.2f}"
-                              for role, r in learning.direction_agreement_by_role.items())
-                  + "; 1 is a linear response); the feet moved at most "
-                  f"{1000 * learning.foot_drift.max():.1f} mm while twitching.",
-                  "", *markdown_table(["limb", *learning.limbs],
-                                      ([l, *(f"{x:+.2f}" for x in row)]
-                                       for l, row in zip(learning.limbs, learning.k)))]
-        lines += ["", "K (eq. 8, normalised): row i is limb i, column j the feedback from limb j.",
-                  ""] + [f"![{p.stem}]({p.name})" for p in learn_figs] + [""]
+        lines += ["## Learning by twitching", "", *learned, "", *_figures(learn_figs)]
     lines += ["## Parameters and versions", "", "```json",
               json.dumps({"settings": doc["settings"], "initial_phases": doc["initial_phases"],
                           "versions": doc["versions"]}, indent=1), "```", ""]
     return folder.write_text("report.md", "\n".join(lines))
 
 
-def _emerged(doc: dict) -> list[str]:
-    """The report's "What emerged": the summary table and what its numbers mean."""
+def _emerged(doc: dict, results: list[str] | None = None) -> list[str]:
+    """The report's "What emerged": the results in words, the summary table and what its
+    numbers mean."""
     s = doc["settings"]
-    return ["## What emerged", "", *markdown_table(["", ""], summary_rows(doc)),
+    return ["## What emerged", "", *(results or []), *markdown_table(["", ""], summary_rows(doc)),
             "", "Convergence time: the earliest time after which every pairwise phase difference "
             f"stays within {s['convergence_tolerance']:g} rad of its final value (circular mean "
             f"over the last cycle) for the rest of the walk, at least "
@@ -255,4 +592,10 @@ def _emerged(doc: dict) -> list[str]:
             "circle through the body's path averaged over each stride) are measured from "
             "convergence on (or over the second half of the walk if it never converged); speed "
             "is along the body's forward axis as it turns. Phases: each limb's phase minus the "
-            "first limb's, averaged over the last cycle.", ""]
+            "first limb's, averaged over the last cycle. Duty factor: the fraction of the time a "
+            "foot is loaded, from convergence on. The gait's name follows its groups of limbs in "
+            "phase (within the gait tolerance, "
+            f"{s['gait_tolerance']:g} rad) and their even spacing: trot (diagonal pairs), pace "
+            "(same-side pairs), bound (front and rear pairs), pronk (all together), tripod (two "
+            "triples), bipod (three right-left pairs), wave (three or more groups stepping in turn from "
+            "back to front, one foot a side at a time).", ""]
