@@ -76,6 +76,10 @@ def test_the_wall_time_line_names_the_stages_and_the_rest():
     line = wall_time_line("run", 9.84, [("twitching", 2.8), ("walking", 1.04), ("video", 3.0)])
     assert line == "modkit run: 9.8 s wall time (twitching 2.8 s, walking 1.0 s, video 3.0 s, other 3.0 s)"
     assert wall_time_line("compile", 1.23, []) == "modkit compile: 1.2 s wall time"
+    # reproduce twitches and walks two robots: each stage once, summed
+    twice = wall_time_line("reproduce", 90.0, [("twitching", 2.8), ("twitching", 5.3), ("walking", 0.9),
+                                              ("walking", 1.7)])
+    assert twice == "modkit reproduce: 90.0 s wall time (twitching 8.1 s, walking 2.6 s, other 79.3 s)"
 
 
 @pytest.mark.parametrize("argv, stages", [

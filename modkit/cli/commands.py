@@ -605,8 +605,12 @@ TIMED = ("compile", "render", "learn", "walk", "run", "experiment", "reproduce")
 
 def wall_time_line(command: str, seconds: float, stages: list[tuple[str, float]]) -> str:
     """The last line of a command that works for a while: its whole wall time, and that of the
-    stages that showed progress (:func:`modkit.progress.stage_times`), with what is left over."""
-    shown = [(label, t) for label, t in stages if t >= 0.05]
+    stages that showed progress (:func:`modkit.progress.stage_times`; a stage run more than once,
+    e.g. twitching each robot of ``reproduce``, summed under its label), with what is left over."""
+    totals: dict[str, float] = {}
+    for label, t in stages:
+        totals[label] = totals.get(label, 0.0) + t
+    shown = [(label, t) for label, t in totals.items() if t >= 0.05]
     parts = [f"{label} {t:.1f} s" for label, t in shown]
     if parts:
         parts.append(f"other {max(0.0, seconds - sum(t for _, t in shown)):.1f} s")
