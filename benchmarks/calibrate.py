@@ -40,8 +40,6 @@ from modkit.sim.learning import LEARNING_FLOOR_FRICTION, learn, learning_setting
 from modkit.sim.walking import WalkSettings, summarize, walk  # noqa: E402
 
 DURATION = {"quadruped": 60.0, "hexapod": 90.0}
-PAPER_GAIT = {"quadruped": ({"R1", "L2"}, {"R2", "L1"}),
-              "hexapod": ({"R1", "L3"}, {"R2", "L2"}, {"R3", "L1"})}
 TABLE_I = {"quadruped": 0.046, "hexapod": 0.056}  # m/s, the paper's Tegotae speeds
 
 
@@ -90,14 +88,6 @@ def _variant_catalogue(parameter: str, value: float) -> Catalogue:
     return Catalogue(parts, cat.directory)
 
 
-def _gait_groups(summary) -> list[set[str]]:
-    return [set(g) for g in summary.groups]
-
-
-def _is_paper_gait(summary, design: str) -> bool:
-    return sorted(map(sorted, _gait_groups(summary))) == sorted(map(sorted, PAPER_GAIT[design]))
-
-
 def evaluate(job: tuple[str, str, object, int]) -> dict:
     """Learn and walk ``design`` with one parameter changed; the figures of the table."""
     design, parameter, value, starts = job
@@ -126,9 +116,7 @@ def evaluate(job: tuple[str, str, object, int]) -> dict:
     n = len(result.limbs)
     walking = WalkSettings(duration=DURATION[design])
     walked = summarize(walk(compiled, result.k, result.sigma, np.zeros(n), walking))
-    order = [robot.limbs.index(l) for l in result.limbs]
-    robot_k = robot.k[np.ix_(order, order)]  # in the design's limb order
-    robot_walk = summarize(walk(compiled, robot_k, result.sigma, np.zeros(n), walking))
+    robot_walk = summarize(walk(compiled, robot.k_in(result.limbs), result.sigma, np.zeros(n), walking))
     random_ok = None
     if starts:
         random_ok = 0
@@ -136,12 +124,12 @@ def evaluate(job: tuple[str, str, object, int]) -> dict:
             phases = np.random.default_rng(i).uniform(0, 2 * math.pi, n)
             s = summarize(walk(compiled, result.k, result.sigma, phases,
                                dataclasses.replace(walking, seed=i)))
-            random_ok += _is_paper_gait(s, design)
+            random_ok += robot.walks_its_gait(s.groups)
     return {"design": design, "parameter": parameter, "value": value,
             "own_limb": sum(result.agreement), "motors": len(result.motors),
             "agreement": a.to_dict(), "direction_agreement": result.direction_agreement,
-            "gait": walked.gait, "paper_gait": _is_paper_gait(walked, design), "speed": walked.speed,
-            "robot_k_gait": robot_walk.gait, "robot_k_paper_gait": _is_paper_gait(robot_walk, design),
+            "gait": walked.gait, "paper_gait": robot.walks_its_gait(walked.groups), "speed": walked.speed,
+            "robot_k_gait": robot_walk.gait, "robot_k_paper_gait": robot.walks_its_gait(robot_walk.groups),
             "robot_k_speed": robot_walk.speed, "random_paper_gait": random_ok, "starts": starts,
             "k": result.k.tolist(), "wall_time": time.perf_counter() - start}
 

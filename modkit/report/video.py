@@ -87,16 +87,13 @@ class FootMap:
 def foot_map(compiled: CompiledRobot) -> FootMap:
     """Where each foot stands at the neutral pose, seen from above with the design's forward
     axis up, scaled into the unit square (its aspect ratio kept)."""
-    m = compiled.limb_map
-    forward = np.array(m.forward[:2], dtype=float)
-    forward /= np.linalg.norm(forward)
-    right = np.array([forward[1], -forward[0]])
-    xy = np.array([l.foot_position[:2] for l in m.limbs], dtype=float)
-    xy -= xy.mean(axis=0)
-    uv = np.stack([xy @ right, xy @ forward], axis=1)
+    from modkit.report.figures import foot_layout
+
+    feet = foot_layout(compiled)  # label -> (forward, left) from the feet's centre
+    uv = np.array([(-left, forward) for forward, left in feet.values()])  # (right, forward)
     span = max(float(np.abs(uv).max()), 1e-9)
     uv = 0.5 + 0.5 * uv / span
-    return FootMap(tuple(l.label for l in m.limbs), tuple((float(u), float(v)) for u, v in uv))
+    return FootMap(tuple(feet), tuple((float(u), float(v)) for u, v in uv))
 
 
 def frame_texts(record: WalkRecord, every: int) -> list[FrameText]:
@@ -300,23 +297,13 @@ def serve_part() -> None:
     part = pickle.load(sys.stdin.buffer)
     out = sys.stdout
 
-    class Done:
-        def __init__(self):
-            self._value = 0
-
-        @property
-        def value(self) -> int:
-            return self._value
-
-        @value.setter
-        def value(self, k: int) -> None:
-            self._value = k
-            if k % 10 == 0:
-                out.write(f"frames {k}\n")
-                out.flush()
+    def report(k: int) -> None:
+        if k % 10 == 0:
+            out.write(f"frames {k}\n")
+            out.flush()
 
     try:
-        _encode(part, Done())
+        _encode(part, _Counter(report))
     except NoVideo as exc:
         out.write(f"failed {' '.join(str(exc).split())}\n")
     else:
@@ -362,7 +349,7 @@ def render_walk(compiled: CompiledRobot, record: WalkRecord, path: Path, width: 
     with atomic_path(path) as tmp:
         if n == 1:
             _encode(_Part(model, qpos, tuple(texts), feet, width, height, 1.0 / (every * dt),
-                          str(tmp)), _Counter(bar))
+                          str(tmp)), _Counter(bar.update))
             bar.update(len(qpos))
             return path
         pieces = [_temporary(path) for _ in range(n)]
@@ -379,10 +366,11 @@ def render_walk(compiled: CompiledRobot, record: WalkRecord, path: Path, width: 
 
 
 class _Counter:
-    """A frame counter for the process that renders in the foreground: it moves the bar."""
+    """The frames a process has rendered; ``on_count(k)`` hears of every new count (the
+    foreground process moves its bar, a rendering process reports to modkit)."""
 
-    def __init__(self, bar: Progress, others=()):
-        self.bar, self.others, self._value = bar, others, 0
+    def __init__(self, on_count):
+        self._on_count, self._value = on_count, 0
 
     @property
     def value(self) -> int:
@@ -392,7 +380,7 @@ class _Counter:
     @value.setter
     def value(self, k: int) -> None:
         self._value = k
-        self.bar.update(k + sum(o.frames for o in self.others))
+        self._on_count(k)
 
 
 def _temporary(path: Path) -> Path:
@@ -478,7 +466,7 @@ def _render_in_parallel(parts: list[_Part], bar: Progress) -> None:
     try:
         for p in parts[1:]:
             children.append(_Child(p))
-        _encode(parts[0], _Counter(bar, children))
+        _encode(parts[0], _Counter(lambda k: bar.update(k + sum(c.frames for c in children))))
         while any(c.process.poll() is None for c in children):
             bar.update(len(parts[0].qpos) + sum(c.frames for c in children))
             time.sleep(0.05)

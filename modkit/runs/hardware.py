@@ -17,13 +17,24 @@ import numpy as np
 
 @dataclass(frozen=True, eq=False)
 class RobotMatrix:
-    """One robot's learned K as the real robot learned it, with its limb order and sigma."""
+    """One robot's learned K as the real robot learned it, with its limb order, sigma and the
+    gait the paper reports for it."""
 
     design: str  # the shipped design that models the robot
     limbs: tuple[str, ...]  # rows and columns, ccw order
     k: np.ndarray
     sigma: float
     source: str
+    gait: tuple[tuple[str, ...], ...]  # limbs in phase, the paper's section V-A
+
+    def k_in(self, limbs: tuple[str, ...]) -> np.ndarray:
+        """K with rows and columns in ``limbs``' order."""
+        order = [self.limbs.index(l) for l in limbs]
+        return self.k[np.ix_(order, order)]
+
+    def walks_its_gait(self, groups) -> bool:
+        """Whether ``groups`` (limbs in phase, in any order) are the paper's gait for this robot."""
+        return sorted(tuple(sorted(g)) for g in groups) == sorted(tuple(sorted(g)) for g in self.gait)
 
 
 QUADRUPED = RobotMatrix(
@@ -32,7 +43,8 @@ QUADRUPED = RobotMatrix(
               [0.711, -1.000, 0.793, -0.680],
               [-0.858, 0.808, -0.892, 0.809],
               [0.565, -0.732, 0.658, -0.816]]),
-    0.1224, "paper Fig. 5b; firmware robotis/hardcoded_parameters.h (hardware-data.md)")
+    0.1224, "paper Fig. 5b; firmware robotis/hardcoded_parameters.h (hardware-data.md)",
+    (("R1", "L2"), ("R2", "L1")))
 
 HEXAPOD = RobotMatrix(
     "hexapod", ("R3", "R2", "R1", "L1", "L2", "L3"),
@@ -43,7 +55,7 @@ HEXAPOD = RobotMatrix(
               [0.036, 0.007, -0.097, 0.456, -0.786, 0.329],
               [0.214, 0.039, -0.294, 0.156, 0.209, -0.377]]),
     0.15, "paper Fig. 6b; firmware robotis/hardcoded_parameters.h (hardware-data.md); sigma 0.15 in "
-    "the firmware, 0.1206 in the analysis script")
+    "the firmware, 0.1206 in the analysis script", (("R1", "L3"), ("R2", "L2"), ("R3", "L1")))
 
 ROBOTS = {r.design: r for r in (QUADRUPED, HEXAPOD)}
 
@@ -83,7 +95,7 @@ def diagonal_largest(k: np.ndarray) -> int:
 
 def agreement(k: np.ndarray, robot: RobotMatrix, limbs: tuple[str, ...]) -> MatrixAgreement:
     """Compare a learned ``k`` (rows and columns in ``limbs`` order) with ``robot``'s."""
-    if tuple(limbs) != robot.limbs:
+    if tuple(limbs) != robot.limbs:  # the learned K in the robot's order (k_in's inverse)
         order = [limbs.index(l) for l in robot.limbs]
         k = np.asarray(k)[np.ix_(order, order)]
     k = np.asarray(k, dtype=float)

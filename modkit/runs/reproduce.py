@@ -20,7 +20,7 @@ from modkit.export.compiler import compile_design
 from modkit.io.outputs import OutputFolder
 from modkit.io.schema import name_error, quote
 from modkit.runs.experiments import Case, case_document, run_cases
-from modkit.runs.hardware import ROBOTS, RobotMatrix, agreement
+from modkit.runs.hardware import ROBOTS, agreement
 from modkit.runs.pipeline import RunError, fixed_offsets
 from modkit.shipped import shipped_designs
 from modkit.sim import events as ev
@@ -65,7 +65,7 @@ def _cases(name: str, compiled, learning, duration: float) -> list[Case]:
                    **plain) for i in range(RANDOM_STARTS)]
     robot = ROBOTS.get(name)
     if robot is not None:  # the real robot's K on the simulated robot: the walking model's check
-        rk = robot_k(robot, labels)
+        rk = robot.k_in(labels)
         walked = _Walk(design=design, k=tuple(map(tuple, rk)), duration=duration,
                        sigma=controller.sigma_from_k(rk, OMEGA, learning.weight))
         cases.append(Case(f"{name} robot K zero", initial_phases=zero, group="robot-k",
@@ -103,22 +103,6 @@ def _cases(name: str, compiled, learning, duration: float) -> list[Case]:
     return cases
 
 
-def robot_k(robot: RobotMatrix, labels: tuple[str, ...]) -> np.ndarray:
-    """The robot's K with rows and columns in ``labels``' order."""
-    order = [robot.limbs.index(l) for l in labels]
-    return robot.k[np.ix_(order, order)]
-
-
-PAPER_GAITS = {"quadruped": (("R1", "L2"), ("R2", "L1")),
-               "hexapod": (("R1", "L3"), ("R2", "L2"), ("R3", "L1"))}
-
-
-def _paper_gait(doc: dict, design: str) -> bool:
-    """Whether a walk's final gait groups are the paper's for ``design``."""
-    groups = doc.get("groups") or []
-    return sorted(tuple(sorted(g)) for g in groups) == sorted(tuple(sorted(g)) for g in PAPER_GAITS[design])
-
-
 def _figures(learned: dict, folder: OutputFolder) -> dict:
     """The paper's figures for both robots into ``folder``: the quadruped's Jacobian (Fig. 3),
     the limb assignments (Fig. 4), K (Fig. 5, 6) and the gait diagrams (Fig. 7, 8) of the walks
@@ -136,7 +120,7 @@ def _figures(learned: dict, folder: OutputFolder) -> dict:
             out[f"{name} jacobian"] = lf.jacobian(lr, at(f"{name}_fig3_jacobian.png"))
         out[f"{name} assignment"] = lf.limb_assignment(lr, at(f"{name}_fig4_limb_assignment.png"))
         out[f"{name} k"] = lf.tegotae_matrix(lr, at(f"{name}_{k_fig}_tegotae.png"))
-        out[f"{name} robot k"] = lf.matrix_comparison(lr, robot_k(ROBOTS[name], lr.limbs),
+        out[f"{name} robot k"] = lf.matrix_comparison(lr, ROBOTS[name].k_in(lr.limbs),
                                                       at(f"{name}_k_against_robot.png"),
                                                       ROBOTS[name].source.split(";")[0])
         compiled = compile_design(shipped_designs()[name])
@@ -245,6 +229,11 @@ def _matrices_md(learned: np.ndarray, robot: np.ndarray, limbs) -> str:
     return "\n".join(rows)
 
 
+def _walks_paper_gait(robot, doc: dict) -> bool:
+    """Whether a walk's result (its ``after`` summary) ended in the paper's gait for ``robot``."""
+    return robot.walks_its_gait(doc.get("groups") or [])
+
+
 def _robot_section(results, learned, figures: dict) -> str:
     """The learned K against the real robots' (issue: the simulated kit against the robots'
     data), and the robots' K walked on the simulated robots."""
@@ -259,11 +248,12 @@ def _robot_section(results, learned, figures: dict) -> str:
          "starts: learned K / robot's K |",
          "|---|---|---|---|---|---|---|---|"]
     for name, lr in learned.items():
-        a = agreement(lr.k, ROBOTS[name], lr.limbs)
+        robot = ROBOTS[name]
+        a = agreement(lr.k, robot, lr.limbs)
         zero = {who: _after(results, f"{name} {who} zero") for who in ("learned", "robot K")}
-        random = {who: sum(_paper_gait(_after(results, f"{name} {who} random {i}"), name)
+        random = {who: sum(_walks_paper_gait(robot, _after(results, f"{name} {who} random {i}"))
                            for i in range(RANDOM_STARTS)) for who in ("learned", "robot K")}
-        walked = " / ".join(f"{'yes' if _paper_gait(doc, name) else 'no'} ({doc.get('gait')})"
+        walked = " / ".join(f"{'yes' if _walks_paper_gait(robot, doc) else 'no'} ({doc.get('gait')})"
                             for doc in zero.values())
         L.append(f"| {name} | {sum(lr.agreement)}/{len(lr.motors)} | {a.entries:.2f} | "
                  f"{a.magnitudes:.2f} | {a.signs}/{a.n_entries} | {a.diagonal_largest}/{a.rows} / "
@@ -272,7 +262,7 @@ def _robot_section(results, learned, figures: dict) -> str:
     L.append("")
     for name, lr in learned.items():
         L.append(f"{name}: K learned in modkit, then the real robot's (columns: load cell j):\n")
-        L.append(_matrices_md(lr.k, robot_k(ROBOTS[name], lr.limbs), lr.limbs))
+        L.append(_matrices_md(lr.k, ROBOTS[name].k_in(lr.limbs), lr.limbs))
         L.append("")
     L.append(_images(figures, ("quadruped robot k", "hexapod robot k")))
     return "\n".join(L)
