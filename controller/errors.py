@@ -6,6 +6,7 @@ that a caller (or a person reading a log) can act on it without reading the code
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -76,6 +77,14 @@ def checked_array(quantity: str, value: object, shape: Sequence[int | None]) -> 
     array = np.asarray(value, dtype=float)
     if array.ndim != len(shape) or any(n is not None and n != m for n, m in zip(shape, array.shape)):
         raise ShapeError(quantity, array.shape, shape)
-    if not np.all(np.isfinite(array)):
+    if not finite(array):
         raise ControllerError(quantity, "contains NaN or infinite entries", expected="finite numbers")
     return array
+
+
+def finite(array: np.ndarray) -> bool:
+    """Whether every entry of a float ``array`` is finite. The sum is NaN or infinite whenever
+    an entry is, and costs one reduction (the controller checks its inputs every control
+    tick); only where it is not finite are the entries looked at one by one (a sum of finite
+    entries near the largest float can overflow)."""
+    return math.isfinite(np.add.reduce(array, axis=None)) or bool(np.all(np.isfinite(array)))

@@ -18,6 +18,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -277,7 +278,11 @@ def limb_targets(phases: Sequence[float] | np.ndarray,
     In stance, phi in (pi, 2 pi), the lift amplitude is a' (``stance_lift_amplitude``)
     instead of b, so a stance leg presses only slightly downwards (section IV).
     """
-    phi = wrap_phase(checked_array("phases", phases, (None,)))
+    return _limb_targets(wrap_phase(checked_array("phases", phases, (None,))), config)
+
+
+def _limb_targets(phi: np.ndarray, config: TegotaeConfig) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`limb_targets` of phases already checked and wrapped into [0, 2 pi)."""
     in_stance = phi > math.pi
     lift_amplitude = np.where(in_stance, config.stance_lift_amplitude, config.lift_amplitude)
     return config.swing_amplitude * np.cos(phi), lift_amplitude * np.sin(phi)
@@ -320,6 +325,15 @@ class MotorMap:
         if self.labels and len(self.labels) != len(self.limbs):
             raise ControllerError("MotorMap.labels", "needs one label per limb (or none)", value=self.labels)
 
+    @cached_property
+    def indices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(lift motors, swing motors, lift signs, swing signs) as arrays in limb order, for
+        setting every limb's targets at once."""
+        return (np.array([limb.lift_motor for limb in self.limbs], dtype=int),
+                np.array([limb.swing_motor for limb in self.limbs], dtype=int),
+                np.array([limb.lift_sign for limb in self.limbs], dtype=float),
+                np.array([limb.swing_sign for limb in self.limbs], dtype=float))
+
     @property
     def lift_motors(self) -> tuple[int, ...]:
         """The lift (hip) motor of each limb: the ``lift_motor_per_limb`` of eq. (8)."""
@@ -337,12 +351,19 @@ def motor_targets(phases: Sequence[float] | np.ndarray, config: TegotaeConfig,
 
     Servos that neither lift nor swing a limb (e.g. a spine) are held at 0, the neutral pose.
     """
-    swing, lift = limb_targets(phases, config)
-    if len(swing) != len(motor_map.limbs):
-        raise ControllerError("phases", "needs one phase per limb of the motor map", value=len(swing),
+    phi = wrap_phase(checked_array("phases", phases, (None,)))
+    if len(phi) != len(motor_map.limbs):
+        raise ControllerError("phases", "needs one phase per limb of the motor map", value=len(phi),
                               expected=f"{len(motor_map.limbs)} phases")
+    return wrapped_motor_targets(phi, config, motor_map)
+
+
+def wrapped_motor_targets(phi: np.ndarray, config: TegotaeConfig, motor_map: MotorMap) -> np.ndarray:
+    """:func:`motor_targets` of one phase per limb, already checked and wrapped into [0, 2 pi)
+    (as :meth:`TegotaeOscillators.step` returns them): eqs. (4)-(5), every limb at once."""
+    swing, lift = _limb_targets(phi, config)
+    lift_motors, swing_motors, lift_signs, swing_signs = motor_map.indices
     targets = np.zeros(motor_map.n_motors)
-    for limb, swing_angle, lift_angle in zip(motor_map.limbs, swing, lift):
-        targets[limb.lift_motor] = limb.lift_sign * lift_angle
-        targets[limb.swing_motor] = limb.swing_sign * swing_angle
+    targets[lift_motors] = lift_signs * lift
+    targets[swing_motors] = swing_signs * swing
     return targets

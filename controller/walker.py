@@ -3,8 +3,9 @@
 ``TegotaeWalker.step(frame)`` reads the ground reaction normal forces N_j from a
 :class:`~controller.frame.SensorFrame`, advances the phases by eq. (3) and
 returns every servo's target by eqs. (4)-(5). Any phase generator with a
-``step(normal_forces) -> phases`` method works: :class:`TegotaeOscillators` or
-the hard-coded :class:`FixedGait` baseline.
+``step(normal_forces) -> phases`` method that returns one phase per limb in
+[0, 2 pi) works: :class:`TegotaeOscillators` or the hard-coded :class:`FixedGait`
+baseline.
 """
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from .frame import SensorFrame
-from .tegotae import MotorMap, TegotaeConfig, motor_targets
+from .tegotae import MotorMap, TegotaeConfig, wrapped_motor_targets
 
 
 class TegotaeWalker:
@@ -27,5 +28,5 @@ class TegotaeWalker:
 
     def step(self, frame: SensorFrame) -> np.ndarray:
         """The servo targets (rad, in motor order) for the sensor frame of this tick."""
-        self.phases = self.oscillators.step(frame.normal_forces)
-        return motor_targets(self.phases, self.config, self.motor_map)
+        self.phases = self.oscillators.step(frame.normal_forces)  # checked, in [0, 2 pi)
+        return wrapped_motor_targets(self.phases, self.config, self.motor_map)

@@ -43,6 +43,18 @@ def _overlaps(a, b) -> bool:
     return a.x0 < b.x1 and b.x0 < a.x1 and a.y0 < b.y1 and b.y0 < a.y1
 
 
+def _labels_on(ax):
+    return next(c for c in ax.collections if c.get_gid() == "cell labels")
+
+
+def _all_drawn(learned, walked):
+    record, summary = walked
+    return (F._draw_twitch_signals(learned), F._draw_weight_convergence(learned), F._draw_jacobian(learned),
+            F._draw_limb_assignment(learned), F._draw_tegotae_matrix(learned),
+            WF._draw_phase_plot(record, summary), WF._draw_gait_diagram(record, summary),
+            WF._draw_path_plot(record, summary), WF._draw_forces_plot(record))
+
+
 def test_text_colour_follows_the_background_luminance():
     assert F.readable_text_colour((0.02, 0.19, 0.38, 1.0)) == "white"  # navy, RdBu's darkest blue
     assert F.readable_text_colour((0.4, 0.0, 0.12)) == "white"  # dark red
@@ -93,13 +105,16 @@ def test_fig3_has_a_colour_bar_and_defines_the_groups_and_the_speed_rows(learned
     assert [n.split(":")[0] for n in notes] == ["load cells", "body speed", "gyro"]
     assert notes[0].endswith(" N/rad") and notes[1].endswith(" (m/s)/(rad/s)")
     assert "integrated from the accelerometer" in drawn.caption and "group of rows" in drawn.caption
-    # every entry's text reads on its cell: white on the dark ends of the scale
+    # every entry's value is written on its cell, in a colour that reads on it: white on the
+    # dark ends of the scale
     image = ax.get_images()[0]
-    for text in ax.texts:
-        x, y = text.get_position()
+    labels = _labels_on(ax)
+    assert len(labels.cell_texts) == image.get_array().size
+    for (x, y), text, colour in zip(labels.get_offsets(), labels.cell_texts, labels.cell_colours):
         value = image.get_array()[int(round(y)), int(round(x))]
-        assert text.get_color() == F.readable_text_colour(image.cmap(image.norm(value)))
-    assert any(t.get_color() == "white" for t in ax.texts)
+        assert text == f"{value:.0f}"
+        assert colour == F.readable_text_colour(image.cmap(image.norm(value)))
+    assert "white" in labels.cell_colours and "black" in labels.cell_colours
 
 
 def test_fig4_says_what_boxes_and_numbers_mean(learned):
@@ -129,7 +144,8 @@ def test_fig5_panels_do_not_repeat_each_other(learned):
     scale = float(np.max(np.abs(learned.k_raw)))
     assert f"{scale:.3g} N/rad" in _colorbars(drawn.figure)[0].get_ylabel()
     assert "unloads" in drawn.caption and "takes up the load" in drawn.caption
-    texts = {t.get_text(): t.get_color() for t in heat.texts}
+    labels = _labels_on(heat)
+    texts = dict(zip(labels.cell_texts, labels.cell_colours))
     strongest = f"{K.flat[np.argmax(np.abs(K))]:+.2f}"
     assert texts[strongest] == "white"  # no black on navy
 
@@ -144,11 +160,16 @@ def test_the_limb_map_places_limbs_from_the_labels_or_the_feet():
     radial = F.limb_layout(["P1", "P2", "P3", "P4", "P5"])
     assert radial["P1"] == pytest.approx((1.0, 0.0)) and radial["P2"][1] > 0  # ccw from forward
     assert F.locations(["R2", "R1", "L1", "L2"])["R2"] == "rear right"
-    plt = F._plt()
-    fig, ax = plt.subplots()
+    ax = F._figure(3, 3).add_subplot()
     F.limb_map(ax, ["R2", "R1", "L1", "L2"], highlight=("R1",))
-    assert sorted(t.get_text() for t in ax.texts) == ["L1", "L2", "R1", "R2", "front"]
-    plt.close(fig)
+    assert [t.get_text() for t in ax.texts] == ["front"]
+    labels = _labels_on(ax)  # each foot labelled where it is drawn, white on the grey discs
+    assert labels.cell_texts == ("R2", "R1", "L1", "L2") and set(labels.cell_colours) == {"white"}
+    feet = ax.collections[1]  # after the legs
+    assert np.allclose(labels.get_offsets(), feet.get_offsets())
+    assert np.allclose([layout[l] for l in labels.cell_texts], feet.get_offsets())
+    ringed = [l for l, width in zip(labels.cell_texts, feet.get_edgecolors()[:, 3]) if width > 0]
+    assert ringed == ["R1"]
 
 
 def test_phases_are_unwrapped_without_jumps_and_end_where_the_summary_says(walked):
@@ -197,14 +218,103 @@ def test_the_caption_is_written_into_the_png(tmp_path, learned, walked):
 
 
 def test_nothing_drawn_falls_outside_the_saved_page(learned, walked):
-    record, summary = walked
-    for drawn in (F._draw_twitch_signals(learned), F._draw_weight_convergence(learned),
-                  F._draw_jacobian(learned), F._draw_limb_assignment(learned),
-                  F._draw_tegotae_matrix(learned), WF._draw_phase_plot(record, summary),
-                  WF._draw_gait_diagram(record, summary), WF._draw_path_plot(record, summary),
-                  WF._draw_forces_plot(record)):
+    for drawn in _all_drawn(learned, walked):
         box = drawn.figure.get_tightbbox(_renderer(drawn.figure))  # inches
         x0, y0, x1, y1 = drawn.extent
         assert x0 - 0.02 <= box.x0 and box.x1 <= x1 + 0.02, drawn.title
         assert y0 - 0.02 <= box.y0 and box.y1 <= y1 + 0.02, drawn.title
-        F._plt().close(drawn.figure)
+        # the figure stays clear of the strips above and below it that hold the title and caption
+        assert 0.0 <= box.y0 and box.y1 <= drawn.figure.get_size_inches()[1], drawn.title
+
+
+def test_the_panels_their_labels_and_legends_do_not_overlap(learned, walked):
+    """Laid out without tight_layout: no panel (with its ticks, labels and title) reaches into
+    another, no axis label into its tick labels, no figure legend into a panel."""
+    for drawn in _all_drawn(learned, walked):
+        fig = drawn.figure
+        renderer = _renderer(fig)
+        boxes = [ax.get_tightbbox(renderer) for ax in fig.axes]
+        for i, a in enumerate(boxes):
+            for b in boxes[i + 1:]:
+                inner = a.padded(-1.0)  # a pixel's grace for anti-aliased edges
+                assert not _overlaps(inner, b), drawn.title
+        for legend in fig.legends:
+            box = legend.get_window_extent(renderer)
+            assert not any(_overlaps(box, ax.get_window_extent()) for ax in fig.axes), drawn.title
+        for ax in fig.axes:
+            for axis in (ax.xaxis, ax.yaxis):
+                if not axis.label.get_text():
+                    continue
+                label = axis.label.get_window_extent(renderer)
+                for tick in axis.get_ticklabels():
+                    if tick.get_visible() and tick.get_text():
+                        assert not _overlaps(label, tick.get_window_extent(renderer)), drawn.title
+
+
+def test_the_measured_text_is_as_wide_and_tall_as_drawn():
+    """The layout's sizes of text, measured alone, agree with what Agg lays out as it saves (unhinted)."""
+    import matplotlib
+
+    fig = F._figure(4, 2)
+    texts = [(fig.text(0.1, 0.5, text, fontsize=size), size)
+             for text, size in (("LC R2 (rear right)", 7), ("−0.75", 10), ("hip_fl\nL1 swing\n×1.19", 7))]
+    with matplotlib.rc_context({"text.hinting": F.HINTING}):
+        renderer = _renderer(fig)
+        for text, size in texts:
+            drawn = text.get_window_extent(renderer)
+            width, height = F._text_size([text.get_text()], size)
+            assert width == pytest.approx(drawn.width / fig.dpi, abs=0.01)
+            assert height == pytest.approx(drawn.height / fig.dpi, abs=0.02)
+
+
+def _plotted(fixed: bool):
+    fig = F._figure(4, 3)
+    ax = fig.add_axes((0.2, 0.2, 0.7, 0.7))
+    ax.plot([0.013, 0.77], [-3.2, 41.0])
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("load (N)")
+    if fixed:
+        F._freeze_ticks(fig)
+        F._place_axis_labels(fig)
+    return ax, _renderer(fig)
+
+
+def _shown(axis) -> list:
+    """The ticks drawn, within the limits: (where, label)."""
+    low, high = sorted(axis.get_view_interval())
+    return [(t.get_loc(), t.label1.get_text()) for t in axis.majorTicks
+            if low - 1e-9 <= t.get_loc() <= high + 1e-9]
+
+
+def test_fixed_ticks_and_axis_labels_are_where_matplotlib_puts_them():
+    auto, auto_renderer = _plotted(fixed=False)
+    fixed, fixed_renderer = _plotted(fixed=True)
+    for chosen, kept in ((auto.xaxis, fixed.xaxis), (auto.yaxis, fixed.yaxis)):
+        assert _shown(kept) == _shown(chosen) and len(_shown(kept)) >= 4
+        assert len(kept.majorTicks) == len(_shown(kept))  # none made beyond the limits
+        assert F._tick_labels(kept) == [label for _, label in _shown(kept)]
+        before = chosen.label.get_window_extent(auto_renderer)
+        after = kept.label.get_window_extent(fixed_renderer)
+        assert after.x0 == pytest.approx(before.x0, abs=1.5) and after.y0 == pytest.approx(before.y0, abs=1.5)
+
+
+def test_the_page_holds_the_figure_its_title_and_its_caption(tmp_path, learned):
+    """The title and the caption are set onto the saved page, in its strips above and below the
+    figure, each line within the page."""
+    from PIL import Image
+
+    drawn = F._draw_limb_assignment(learned)
+    path = F._save(drawn, tmp_path / "fig4.png")
+    page = np.asarray(Image.open(path).convert("L"), dtype=float)
+    x0, y0, x1, y1 = drawn.extent
+    assert page.shape == (int((y1 - y0) * F.DPI), int((x1 - x0) * F.DPI))
+    height = drawn.figure.get_size_inches()[1]
+    title = page[:int((y1 - height) * F.DPI)]
+    caption = page[int((y1 + F.PAD) * F.DPI):]
+    assert (title < 100).sum() > 20 * len(drawn.title)  # inked: dark glyphs, about as many as letters
+    assert (caption < 100).sum() > 10 * len(drawn.caption)
+    assert " ".join(drawn.lines) == " ".join(drawn.caption.split())  # all of it, wrapped
+    font = F._page_font(F.CAPTION_SIZE)
+    left = (0.01 * drawn.figure.get_size_inches()[0] - x0) * F.DPI
+    assert max(left + font.getlength(line) for line in drawn.lines) <= page.shape[1] - 1
+    assert (page[:, -2:] > 250).all() and (page[-2:] > 250).all()  # nothing cut off at the edges

@@ -153,7 +153,8 @@ def test_load_cells_read_the_mean_force_of_the_control_period(control_dt):
 
 def test_sensor_noise_is_one_draw_a_tick_from_the_seed():
     sim = Simulation(compiled("quadruped"), RuntimeSettings(seed=3))
-    drawn = np.array([sim._noise().copy() for _ in range(600)])  # crosses the blocks of 250
+    rows = (sim._noise() for _ in range(600))  # crosses the blocks of 250
+    drawn = np.array([sim._noise_block[row].copy() for row in rows])
     rng = np.random.default_rng(3)
     per_tick = np.array([rng.standard_normal(drawn.shape[1]) for _ in range(601)]) * sim._noise_scale
     expected = per_tick[1:]  # the frame reset() returned took the first

@@ -10,15 +10,23 @@ from __future__ import annotations
 from dataclasses import dataclass
 from enum import Enum
 from functools import cache
+from typing import TYPE_CHECKING
 
 import numpy as np
-import trimesh
 
-_AXIS_ROTATIONS = {
-    "x": trimesh.transformations.rotation_matrix(np.pi / 2, [0, 1, 0]),
-    "y": trimesh.transformations.rotation_matrix(-np.pi / 2, [1, 0, 0]),
-    "z": np.eye(4),
-}
+if TYPE_CHECKING:  # imported where a mesh is made: reading a catalogue needs none of it (0.5 s)
+    import trimesh
+
+
+@cache
+def _axis_transform(axis: str) -> np.ndarray:
+    """The 4x4 transform that turns a shape's own z axis onto ``axis``."""
+    if axis == "z":
+        return np.eye(4)
+    import trimesh
+
+    return trimesh.transformations.rotation_matrix(*{"x": (np.pi / 2, [0, 1, 0]),
+                                                     "y": (-np.pi / 2, [1, 0, 0])}[axis])
 
 
 class ShapeKind(str, Enum):
@@ -45,16 +53,18 @@ class Shape:
 
     def axis_rotation(self) -> np.ndarray:
         """The 3x3 rotation that turns the shape's own z axis onto ``axis`` (identity for ``z``)."""
-        return _AXIS_ROTATIONS[self.axis][:3, :3]
+        return _axis_transform(self.axis)[:3, :3]
 
     def mesh(self) -> trimesh.Trimesh:
         """The shape as a trimesh mesh in its part's frame (metres): a cylinder of 32 sections, a
         sphere or hemisphere from an icosphere."""
+        import trimesh
+
         if self.kind is ShapeKind.BOX:
             m = trimesh.creation.box(extents=self.size)
         elif self.kind is ShapeKind.CYLINDER:
             m = trimesh.creation.cylinder(radius=self.size[0], height=self.size[1], sections=32)
-            m.apply_transform(_AXIS_ROTATIONS[self.axis])
+            m.apply_transform(_axis_transform(self.axis))
         else:
             m = trimesh.creation.icosphere(subdivisions=3, radius=self.size[0])
             if self.kind is ShapeKind.HEMISPHERE:
@@ -103,6 +113,8 @@ class MassProperties:
 def union_mesh(shapes: tuple[Shape, ...]) -> trimesh.Trimesh:
     """The meshes of ``shapes`` concatenated into one trimesh mesh (not merged: a part body's
     primitives are meant not to overlap)."""
+    import trimesh
+
     mesh = trimesh.util.concatenate([s.mesh() for s in shapes])
     # trimesh annotates the result as any Geometry; from meshes (or none) it is a Trimesh
     assert isinstance(mesh, trimesh.Trimesh)

@@ -9,6 +9,7 @@ interrupted by SIGINT (Ctrl-C) and SIGTERM; 70 an internal error (a bug: -v show
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import math
 import signal
@@ -353,10 +354,11 @@ def cmd_learn(args, out: Console) -> int:
 
 
 def _walk_and_report(args, out: Console, compiled, coefficients, phases, learning, learn_figs,
-                     folder: OutputFolder) -> int:
+                     folder: OutputFolder, drawing, picture) -> int:
     """Walk, then write the figures, the video, ``summary.json`` and last ``report.md``;
-    exit 1 (the summary and report say what happened, and when) if the walk failed."""
-    from modkit.report.walk_figures import walk_figures
+    exit 1 (the summary and report say what happened, and when) if the walk failed.
+    ``drawing`` (:class:`modkit.report.background.Drawing`) draws the figures; ``learn_figs``
+    and ``picture`` are its jobs for the learning's figures (or None) and the design's picture."""
     from modkit.runs import pipeline
     from modkit.sim.walking import WalkSettings, summarize, walk, walk_failure
 
@@ -375,13 +377,18 @@ def _walk_and_report(args, out: Console, compiled, coefficients, phases, learnin
     doc = pipeline.walk_document(record, summary, label, failure)
     from modkit.report.figures import foot_layout
 
-    figs = walk_figures(record, summary, folder, feet=foot_layout(compiled)) if failure is None else []
+    walk_figs = (drawing.submit("walk figures", record, summary, foot_layout(compiled))
+                 if failure is None else None)
     video, why = (None, "--no-video was given") if args.no_video else pipeline.make_video(
         compiled, record, folder, progress=not args.quiet)
     doc["video"] = video.name if video else None
     doc["no_video_reason"] = why or None
+    figs = drawing.result(walk_figs) if walk_figs else []
+    learning_figs = drawing.result(learn_figs) if learn_figs else []
+    picture_lines = drawing.result(picture)
     folder.write_text("summary.json", json.dumps(doc, indent=1) + "\n")
-    report = pipeline.write_report(folder, compiled, learning, doc, figs, learn_figs, video, why)
+    report = pipeline.write_report(folder, compiled, learning, doc, figs, learning_figs, video, why,
+                                   picture_lines)
     folder.finish(Status.FAILED if failure else Status.COMPLETE)
     if args.json:
         print(json.dumps(doc, indent=1))
@@ -396,14 +403,15 @@ def _walk_and_report(args, out: Console, compiled, coefficients, phases, learnin
     return 0
 
 
-def _learning_for(args, compiled, folder: OutputFolder, out: Console):
-    from modkit.report.figures import write_learning
+def _learning_for(args, compiled, folder: OutputFolder, out: Console, drawing):
+    """Learn by twitching, write ``learning.json`` and have ``drawing`` draw the learning's
+    figures: (the learning, the drawing's job)."""
+    from modkit.report.figures import foot_layout, write_learning
     from modkit.sim.learning import learn
 
     learning = learn(compiled, seed=args.seed, progress=not args.quiet)
-    from modkit.report.figures import foot_layout
-
-    figs = write_learning(learning, folder, figures=True, feet=foot_layout(compiled))[1:]
+    write_learning(learning, folder, figures=False)
+    figs = drawing.submit("learning figures", learning, foot_layout(compiled))
     out.detail(f"learned: {sum(learning.agreement)}/{len(learning.motors)} motors on their own limb")
     return learning, figs
 
@@ -429,17 +437,22 @@ def _run(args, out: Console, kind: str, with_model: bool) -> int:
 
     compiled = _compiled(args)
     coefficients, phases = _walk_inputs(args, compiled)
-    with OutputFolder.claim(_run_folder(args, compiled), kind, force=args.force) as folder:
+    from modkit.report.background import Drawing
+
+    with OutputFolder.claim(_run_folder(args, compiled), kind, force=args.force) as folder, \
+            Drawing(folder) as drawing:
         stage = "writing the model"
         try:
+            picture = drawing.submit("design picture", dataclasses.replace(compiled, spec=None))
             if with_model:
                 compiled.write_into(folder, "model")
-            learning, figs = None, []
+            learning, figs = None, None
             if coefficients is None and not args.fixed:
                 stage = "learning by twitching"
-                learning, figs = _learning_for(args, compiled, folder, out)
+                learning, figs = _learning_for(args, compiled, folder, out, drawing)
             stage = "walking"
-            return _walk_and_report(args, out, compiled, coefficients, phases, learning, figs, folder)
+            return _walk_and_report(args, out, compiled, coefficients, phases, learning, figs, folder,
+                                    drawing, picture)
         except BaseException as exc:
             if folder.status is not Status.RUNNING:  # it had finished: its summary stands
                 raise

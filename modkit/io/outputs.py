@@ -304,6 +304,19 @@ class OutputFolder:
         NaN or infinite number."""
         return self.write_text(rel, json.dumps(doc, indent=1, allow_nan=False) + "\n")
 
+    def place(self, rel: str, written: Path) -> Path:
+        """Put ``written``, a file another process wrote for output ``rel`` under a temporary
+        name in the same folder as ``rel``'s (:mod:`modkit.report.background`), in place: noted
+        in the manifest, then renamed; return its path. Raise OutputRefused as
+        :meth:`path_for` does, ValueError for a file that is not such a temporary one."""
+        target = self.path_for(rel)
+        _PENDING.pop(target, None)
+        if (written.parent != target.parent or not written.name.startswith(TMP_PREFIX)
+                or written.is_symlink() or not written.is_file()):
+            raise ValueError(f"{written} is not a temporary file of modkit's beside {target}")
+        self._place(rel, written, target)
+        return target
+
     def _place(self, rel: str, tmp: Path, target: Path) -> None:
         """Note a written file, then put it in place (a transaction: when it finishes)."""
         self._entries[rel] = Entry(rel, tmp.stat().st_size, _sha256(tmp))

@@ -1,7 +1,8 @@
 """Figures of a walk: phases relative to one limb (unwrapped, and on a clock), the gait diagram
 (paper Fig. 7/8), the body's path and the feet's loads, each with a caption that says how to
 read it and, where it is about limbs, a top view of which limb is where
-(:func:`modkit.report.figures.limb_map`)."""
+(:func:`modkit.report.figures.limb_map`); laid out in inches and drawn once, as it is saved,
+as :mod:`modkit.report.figures` lays out and draws its figures."""
 
 from __future__ import annotations
 
@@ -12,7 +13,25 @@ import numpy as np
 
 from modkit import controller
 from modkit.controller.gait import label_order
-from modkit.report.figures import Drawn, _finish, _plt, _save, limb_map, locations
+from modkit.report.figures import (
+    EDGE,
+    LABEL_PAD,
+    TICKS,
+    Drawn,
+    _figure,
+    _finish,
+    _legend_height,
+    _rect,
+    _save,
+    _text_size,
+    _title_space,
+    _xlabel_space,
+    _xtick_overhang,
+    _ylabel_space,
+    _ytick_width,
+    limb_map,
+    locations,
+)
 from modkit.sim.events import first_event_time
 from modkit.sim.walking import stance_threshold
 
@@ -54,16 +73,14 @@ def phase_plot(record, summary, path: Path, feet=None) -> Path:
 
 
 def _draw_phase_plot(record, summary, feet=None) -> Drawn:
-    plt = _plt()
     from matplotlib.ticker import MultipleLocator
 
     labels, ref = record.limbs, record.limbs[0]
     colours = _limb_colours(labels)
     rel = np.degrees(relative_phases_unwrapped(record))
-    fig = plt.figure(figsize=(11, 4.4))
-    grid = fig.add_gridspec(2, 2, width_ratios=[3.2, 1.1], height_ratios=[1.15, 1])
-    ax = fig.add_subplot(grid[:, 0])
-    clock = fig.add_subplot(grid[0, 1], projection="polar")
+    fig = _figure(11, 4.4)
+    ax = fig.add_axes((0.1, 0.2, 0.6, 0.7))
+    clock = fig.add_axes((0.8, 0.6, 0.15, 0.3), projection="polar")
     ax.plot(record.times, rel[:, 0], color="0.5", lw=0.8, label=f"{ref} (the reference)")
     for k, i in enumerate(range(1, len(labels))):
         style, width = LINE_STYLES[k % len(LINE_STYLES)]
@@ -91,8 +108,6 @@ def _draw_phase_plot(record, summary, feet=None) -> Drawn:
     ax.set_xlabel("time (s)")
     ax.set_ylabel(f"phase relative to {ref} (deg, unwrapped)")
     ax.set_xlim(record.times[0], record.times[-1])
-    ax.legend(fontsize=7, ncol=min(4, len(labels) + 1), loc="upper center", bbox_to_anchor=(0.5, -0.13),
-              frameon=False)
     clock.set_theta_zero_location("N")
     clock.set_theta_direction(1)
     final = np.radians(ends)
@@ -106,8 +121,26 @@ def _draw_phase_plot(record, summary, feet=None) -> Drawn:
     clock.set_ylim(0, 1.3 + 0.15 * len(labels))
     clock.set_xticks(np.radians([0, 90, 180, 270]), ["0°", "90°", "180°", "270°"], fontsize=7)
     clock.set_title(f"last cycle, relative to {ref}", fontsize=7.5)
-    limb_map(fig.add_subplot(grid[1, 1]), labels, feet, colours=colours, highlight=(ref,))
-    fig.tight_layout()
+    body = fig.add_axes((0.8, 0.1, 0.15, 0.3))
+    limb_map(body, labels, feet, colours=colours, highlight=(ref,))
+    # the phases at the left, the legend under them; the clock over the body at the right
+    width, height = fig.get_size_inches()
+    ncol = min(4, len(labels) + 1)
+    legend_rows = math.ceil(len(ax.get_legend_handles_labels()[1]) / ncol)
+    below = _xlabel_space() + 0.05
+    bottom = EDGE + _legend_height(legend_rows, 7) + below
+    column = 2.0  # in: the clock and the body
+    theta = _text_size(["0°"], 7)[1] + 0.05  # a label round the clock and its gap
+    clock_top = height - EDGE - _title_space(7.5) - theta
+    side = 1.25  # in: the clock's box
+    right = width - EDGE - column - 0.25 - 4 / 72 - _text_size([", ".join(n) for _, n in placed], 7)[0]
+    left = EDGE + _ylabel_space(ax)
+    ax.set_position(_rect(fig, left, bottom, right - left, clock_top - bottom))
+    ax.legend(fontsize=7, ncol=ncol, loc="upper center", frameon=False,
+              bbox_to_anchor=(0.5, -below / (clock_top - bottom)))
+    clock.set_position(_rect(fig, width - EDGE - column, clock_top - side, column, side))
+    body_top = clock_top - side - theta - _title_space(7) - 0.15
+    body.set_position(_rect(fig, width - EDGE - column, bottom, column, body_top - bottom))
     gait = summary.gait if summary is not None else "?"
     name = (controller.gait_name(summary.groups, summary.relative_phases, record.settings.gait_tolerance)
             if summary is not None else None)
@@ -145,7 +178,7 @@ def _stance_bars(ax, t, N, labels, threshold, a, b, title, event=None, colours=N
     ax.set_ylim(-0.6, len(rows) - 0.4)
     ax.set_xlabel("time (s)")
     ax.set_yticks(range(len(rows)), rows)
-    ax.set_title(title, fontsize=9)
+    ax.set_title(title, fontsize=9, y=1.0)
 
 
 def gait_diagram(record, summary, path: Path, span: float = 8.0, feet=None) -> Path:
@@ -155,7 +188,6 @@ def gait_diagram(record, summary, path: Path, span: float = 8.0, feet=None) -> P
 
 
 def _draw_gait_diagram(record, summary, span: float = 8.0, feet=None) -> Drawn:
-    plt = _plt()
     t, N = record.times, record.normal_forces
     threshold = stance_threshold(N)
     labels = list(record.limbs)
@@ -165,18 +197,28 @@ def _draw_gait_diagram(record, summary, span: float = 8.0, feet=None) -> Drawn:
     name = controller.gait_name(summary.groups, summary.relative_phases, record.settings.gait_tolerance)
     windows = [((t[0], min(t[-1], t[0] + span)), "start of the walk"),
                ((max(t[0], t[-1] - span), t[-1]), f"end: {name + ' ' if name else ''}{summary.gait}")]
-    fig, axes = plt.subplots(1, 3, figsize=(11.5, 0.38 * len(labels) + 1.6),
-                             gridspec_kw={"width_ratios": [1, 1, 0.42]})
+    fig = _figure(11.5, 0.38 * len(labels) + 1.6)
+    axes = [fig.add_axes((k / 3, 0.1, 0.3, 0.8)) for k in range(3)]
     for ax, ((a, b), title) in zip(axes[:2], windows):
         _stance_bars(ax, t, N, labels, threshold, a, b, title, colours=colours, order=order)
-    axes[0].set_yticks(range(len(order)), [f"{l} {where[l]}".strip() for l in order[::-1]], fontsize=7.5)
-    axes[1].set_yticks(range(len(order)), [f"{100 * summary.duty_factors.get(l, math.nan):.0f} %"
-                                           for l in order[::-1]], fontsize=7.5)
+    names = [f"{l} {where[l]}".strip() for l in order[::-1]]
+    axes[0].set_yticks(range(len(order)), names, fontsize=7.5)
+    duty = [f"{100 * summary.duty_factors.get(l, math.nan):.0f} %" for l in order[::-1]]
+    axes[1].set_yticks(range(len(order)), duty, fontsize=7.5)
     axes[1].yaxis.tick_right()
     axes[1].set_ylabel("duty factor", fontsize=7.5)
     axes[1].yaxis.set_label_position("right")
     limb_map(axes[2], labels, feet, colours=colours, title="groups on the body")
-    fig.tight_layout()
+    # start and end 1 : 1, the body 0.42, the duty factors between end and body
+    width, height = fig.get_size_inches()
+    left, bottom, top = EDGE + TICKS + _text_size(names, 7.5)[0], EDGE + _xlabel_space(), height - EDGE
+    duty_space = TICKS + _text_size(duty, 7.5)[0] + LABEL_PAD + _text_size(["duty factor"], 7.5)[1]
+    gap, map_gap = 0.4, 0.3
+    panel = (width - EDGE - left - gap - duty_space - map_gap) / 2.42
+    for k, ax in enumerate(axes[:2]):
+        ax.set_position(_rect(fig, left + k * (panel + gap), bottom, panel, top - _title_space(9) - bottom))
+    axes[2].set_position(_rect(fig, width - EDGE - 0.42 * panel, bottom, 0.42 * panel,
+                               top - _title_space(7) - bottom))
     title = f"{record.design}: gait diagram, {record.mode} K"
     caption = (f"Each row is a limb; a bar where its foot is loaded (stance: its load cell's normal "
                f"force above {threshold:.2g} N, 5 % of an equal share of the weight), a gap where it "
@@ -195,8 +237,8 @@ def path_plot(record, summary, path: Path) -> Path:
 
 
 def _draw_path_plot(record, summary) -> Drawn:
-    plt = _plt()
-    fig, ax = plt.subplots(figsize=(5.5, 5))
+    fig = _figure(5.5, 5)
+    ax = fig.add_axes((0.15, 0.2, 0.8, 0.75))
     xy = record.body[:, :2]
     ax.plot(xy[:, 0], xy[:, 1], lw=1.2, color="C0", label="body centre")
     measured = record.times >= summary.measured_from
@@ -208,8 +250,17 @@ def _draw_path_plot(record, summary) -> Drawn:
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.grid(color="0.92", lw=0.6)
-    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=2, frameon=False)
-    fig.tight_layout()
+    # the path over the legend; its y ticks as they are once the limits hold the aspect
+    width, height = fig.get_size_inches()
+    below = _xlabel_space() + 0.05
+    bottom = EDGE + _legend_height(2, 7) + below
+    top = height - EDGE - 0.5 * _text_size(["0"], 10)[1]  # the top tick label reaches above the axes
+    ax.set_position(_rect(fig, 0.8, bottom, width - 0.8 - EDGE, top - bottom))  # a first guess
+    ax.apply_aspect()
+    left = EDGE + _ylabel_space(ax)
+    ax.set_position(_rect(fig, left, bottom, width - EDGE - _xtick_overhang(ax) - left, top - bottom))
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -below / (top - bottom)), ncol=2,
+              frameon=False)
     r = summary.radius_of_curvature
     radius = "a straight line" if math.isinf(r) else f"a radius of curvature of {r:.3g} m"
     title = (f"{record.design}: body path, {summary.speed * 100:.1f} cm/s forward, "
@@ -228,7 +279,6 @@ def forces_plot(record, path: Path, feet=None) -> Path:
 
 
 def _draw_forces_plot(record, feet=None) -> Drawn:
-    plt = _plt()
     labels = list(record.limbs)
     order = sorted(labels, key=label_order)
     where = locations(labels, feet)
@@ -236,8 +286,8 @@ def _draw_forces_plot(record, feet=None) -> Drawn:
     threshold = stance_threshold(record.normal_forces)
     w = record.times >= record.times[-1] - 6.0
     top = float(np.max(record.normal_forces[w])) if w.any() else 1.0
-    fig, axes = plt.subplots(len(order), 1, figsize=(8, 0.75 * len(order) + 1.2), sharex=True,
-                             squeeze=False)
+    fig = _figure(8, 0.75 * len(order) + 1.2)
+    axes = fig.subplots(len(order), 1, sharex=True, squeeze=False)
     for ax, label in zip(axes[:, 0], order):
         i = labels.index(label)
         ax.plot(record.times[w], record.normal_forces[w, i], lw=1, color=colours[label])
@@ -246,7 +296,17 @@ def _draw_forces_plot(record, feet=None) -> Drawn:
         ax.set_ylabel(f"{label}\n{where[label]}".strip(), fontsize=7, rotation=0, ha="right", va="center")
         ax.tick_params(labelsize=7)
     axes[-1, 0].set_xlabel("time (s)")
-    fig.tight_layout()
+    # one row a limb, 0.2 in apart; the limbs' names, unturned, left of their tick labels
+    width, height = fig.get_size_inches()
+    low, high, gap = EDGE + _xlabel_space(7), height - EDGE, 0.2  # in
+    row = (high - low - gap * (len(order) - 1)) / len(order)
+    for k, ax in enumerate(axes[:, 0]):  # the rows' heights set their y ticks
+        ax.set_position(_rect(fig, 1.0, high - row - k * (row + gap), width - 1.0 - EDGE, row))
+    left = EDGE + max(TICKS + _ytick_width(ax, 7) + LABEL_PAD + _text_size([ax.get_ylabel()], 7)[0]
+                      for ax in axes[:, 0])
+    right = width - EDGE - _xtick_overhang(axes[-1, 0], 7)
+    for k, ax in enumerate(axes[:, 0]):
+        ax.set_position(_rect(fig, left, high - row - k * (row + gap), right - left, row))
     title = f"{record.design}: each foot's load (normal force, N), the last 6 s"
     caption = (f"One row per limb, all on the same scale (0 to {1.1 * top:.2g} N). The normal force "
                "N is the force along the load cell's up axis (tared in the air at the neutral pose): "
@@ -269,18 +329,21 @@ def walk_figures(record, summary, folder, prefix: str = "walk", feet=None) -> li
 
 def experiment_figure(outcome, path: Path, span: float = 8.0) -> Path:
     """Gait diagram of one experiment case around its first event (Fig. 9e2), or its end."""
-    plt = _plt()
     t, N = outcome.times, outcome.normal_forces
     at = first_event_time(outcome.case.events)
     a, b = ((max(t[0], at - span), min(t[-1], at + 2 * span)) if at is not None
             else (max(t[0], t[-1] - span), t[-1]))
     threshold = stance_threshold(N)
     labels = list(outcome.limbs)
-    fig, ax = plt.subplots(figsize=(9, 0.35 * len(labels) + 1.2))
+    fig = _figure(9, 0.35 * len(labels) + 1.2)
+    ax = fig.add_subplot()
     after = outcome.result.after.gait if outcome.result.after else "?"
     _stance_bars(ax, t, N, labels, threshold, a, b, f"{outcome.case.name}: after the event, {after}", at,
                  order=sorted(labels, key=label_order))
-    fig.tight_layout()
+    width, height = fig.get_size_inches()
+    left, bottom = EDGE + TICKS + _ytick_width(ax), EDGE + _xlabel_space()
+    top, right = height - EDGE - _title_space(9), width - EDGE - _xtick_overhang(ax)
+    ax.set_position(_rect(fig, left, bottom, right - left, top - bottom))
     caption = (f"Black: the foot loaded (normal force above {threshold:.2g} N); white: in the air. "
                + ("Red line: the event." if at is not None else "The last seconds of the walk."))
     return _save(_finish(fig, f"{outcome.case.name}: gait diagram", caption), path)

@@ -485,27 +485,6 @@ def _learning_text(learning: LearningResult, places: dict[str, str]) -> tuple[li
     return lines, short
 
 
-def _design_picture(folder: OutputFolder, compiled: CompiledRobot) -> list[str]:
-    """The design's picture (:mod:`modkit.report.render`) written as ``design.png`` and its
-    markdown, or a note of why there is none."""
-    from modkit.report.render import NoPicture, render_design
-
-    try:
-        target = folder.path_for("design.png")
-    except OutputRefused as exc:
-        return [f"No picture of the design: {exc.reason}.", ""]
-    try:
-        picture = render_design(compiled)
-    except NoPicture as exc:
-        return [f"No picture of the design: {exc}.", ""]
-    from modkit.io.outputs import atomic_path
-
-    with atomic_path(target) as tmp:
-        tmp.write_bytes(picture.png)
-    return [f"![the design at its neutral pose: perspective, top and side views, each limb labelled "
-            f"with its name and the paper's index]({target.name})", ""]
-
-
 FIGURE_NOTES = {
     "walk_phases": "each limb's phase relative to the first, unwrapped: flat lines are locked phases",
     "walk_gait_diagram": "stance (foot loaded) of each limb at the start and the end, coloured by group",
@@ -525,7 +504,7 @@ def _figures(paths: list[Path]) -> list[str]:
 
 def write_report(folder: OutputFolder, compiled: CompiledRobot, learning: LearningResult | None,
                  doc: dict, walk_figs: list[Path], learn_figs: list[Path], video: Path | None,
-                 no_video_reason: str) -> Path:
+                 no_video_reason: str, picture: list[str] | None = None) -> Path:
     """Write ``report.md`` into ``folder`` and return its path, read like a results section:
     the design's picture (``design.png``; a note when it cannot be rendered), where each limb
     is, what emerged (the gait named, how quickly it locked, speed, straightness, duty factors)
@@ -537,7 +516,12 @@ def write_report(folder: OutputFolder, compiled: CompiledRobot, learning: Learni
     lines = [f"# modkit run: {m.robot}", "",
              f"{len(m.limbs)} limbs, {len(m.servos)} servos, {m.mass:.3f} kg. "
              f"Design: `{compiled.robot.design.file}`.", ""]
-    lines += _design_picture(folder, compiled)
+    if picture is None:
+        from modkit.report.background import Drawing
+
+        with Drawing(folder, background=False) as drawing:
+            picture = drawing.result(drawing.submit("design picture", compiled))
+    lines += picture
     complete = doc["status"] != "failed"
     duty = doc.get("duty_factors") or {} if complete else {}
     phases = doc.get("relative_phases") or {} if complete else {}

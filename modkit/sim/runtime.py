@@ -46,7 +46,10 @@ joint's ``damping``.
 
 from __future__ import annotations
 
+import copy
 import math
+import threading
+import weakref
 from dataclasses import dataclass
 
 import mujoco
@@ -60,6 +63,7 @@ from modkit.export.compiler import CompiledRobot
 from modkit.export.mjcf import servo_actuator
 
 NOISE_BLOCK = 250  # control ticks of sensor noise drawn at once (5 s at 50 Hz)
+_sum = np.add.reduce  # without ndarray.sum's Python wrapper: the state is checked every tick
 
 
 @dataclass(frozen=True)
@@ -91,6 +95,21 @@ class SimulationError(ModkitError):
 
     def __str__(self) -> str:
         return f"simulation stopped at t = {self.time:.2f} s: {self.reason}"
+
+
+_RUNTIME_MODELS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()  # compiled -> {substeps: model}
+_RUNTIME_LOCK = threading.Lock()
+
+
+def runtime_model(compiled: CompiledRobot, substeps: int) -> mujoco.MjModel:
+    """A new copy of the runtime's model of ``compiled`` (:func:`_runtime_model`), compiled once
+    per robot and ``substeps`` and copied for each simulation, which changes its copy (gains,
+    friction, timestep); thread-safe."""
+    with _RUNTIME_LOCK:
+        models = _RUNTIME_MODELS.setdefault(compiled, {})
+        if substeps not in models:
+            models[substeps] = _runtime_model(compiled, substeps)
+        return copy.copy(models[substeps])
 
 
 def _runtime_model(compiled: CompiledRobot, substeps: int) -> mujoco.MjModel:
@@ -137,7 +156,7 @@ class Simulation:
         self.settings = settings
         # whole physics steps to a control period, none longer than the compiled timestep
         self.substeps = max(1, math.ceil(settings.control_dt / compiled.model.opt.timestep - 1e-9))
-        self.model = _runtime_model(compiled, self.substeps)
+        self.model = runtime_model(compiled, self.substeps)
         m = self.model
         m.opt.timestep = settings.control_dt / self.substeps
         index = compiled.index
@@ -205,6 +224,10 @@ class Simulation:
         self._history, self._sensordata = d.history, d.sensordata
         self._ctrl = d.ctrl
         self._pull_index, self._push_index = _as_slice(self._pull), _as_slice(self._push)
+        self._goal = np.empty(len(lm.servos))
+        # the servos' controls as views where the actuators are consecutive (written in place)
+        self._pull_ctrl = d.ctrl[self._pull_index] if isinstance(self._pull_index, slice) else None
+        self._push_ctrl = d.ctrl[self._push_index] if isinstance(self._push_index, slice) else None
         self._qpos_all, self._qvel_all = d.qpos, d.qvel
         self._normal_index = 3 * self._cell_rows + self._up_axis
         self._imu_index = np.r_[self._gyro:self._gyro + 3, self._acc:self._acc + 3]
@@ -221,6 +244,11 @@ class Simulation:
     def servo_angle(self, motor: int) -> float:
         """The true (unquantised) angle of servo ``motor``, rad."""
         return float(self.data.qpos[self._qpos[motor]])
+
+    @property
+    def root_body(self) -> int:
+        """The MuJoCo id of the robot's body (the root of its tree)."""
+        return self._root
 
     @property
     def body_position(self) -> np.ndarray:
@@ -297,9 +325,13 @@ class Simulation:
 
     def _set_targets(self, targets: np.ndarray, compliance=None) -> None:
         self._set_compliance(self._default_compliance if compliance is None else compliance)
-        goal = np.minimum(np.maximum(targets, self._lower), self._upper)
-        self._ctrl[self._pull_index] = goal + self._band
-        self._ctrl[self._push_index] = goal - self._band
+        goal = np.minimum(np.maximum(targets, self._lower, out=self._goal), self._upper, out=self._goal)
+        if self._pull_ctrl is not None and self._push_ctrl is not None:
+            np.add(goal, self._band, out=self._pull_ctrl)
+            np.subtract(goal, self._band, out=self._push_ctrl)
+        else:
+            self._ctrl[self._pull_index] = goal + self._band
+            self._ctrl[self._push_index] = goal - self._band
 
     def step(self, targets, compliance: tuple[ComplianceSetting, ...] | None = None) -> SensorFrame:
         """Apply ``targets`` (rad, per servo) for one control period and read the sensors.
@@ -310,16 +342,22 @@ class Simulation:
         targets = np.asarray(targets, dtype=float)
         if targets.shape != (self.n_motors,):
             raise ValueError(f"expected {self.n_motors} motor targets, got shape {targets.shape}")
-        self._set_targets(targets, compliance)
-        if self._load_dependent:  # eq. M3 of arXiv 2410.08650, from the last period's torque
-            torque = np.abs(self.data.actuator_force[self._pull] + self.data.actuator_force[self._push])
-            self.model.dof_frictionloss[self._dofs] = self._friction + self._load_friction * torque
         started = self.data.time
-        mujoco.mj_step(self.model, self.data, nstep=self.substeps)
+        self.actuate(targets, compliance)
         self._check(started)
         # the mean of the samples taken at each physics step of this period
         forces = np.add.reduce(self._history[self._history_idx], axis=1) / self.substeps
         return self._frame(forces.reshape(-1, 3))
+
+    def actuate(self, targets: np.ndarray, compliance: tuple[ComplianceSetting, ...] | None = None) -> None:
+        """The physics of one control period: the servos driven to ``targets`` (an array of one
+        per servo, rad) with ``compliance``, the gearbox friction updated, MuJoCo stepped;
+        nothing is sensed or checked (:meth:`step` does both; a benchmark replays this alone)."""
+        self._set_targets(targets, compliance)
+        if self._load_dependent:  # eq. M3 of arXiv 2410.08650, from the last period's torque
+            torque = np.abs(self.data.actuator_force[self._pull] + self.data.actuator_force[self._push])
+            self.model.dof_frictionloss[self._dofs] = self._friction + self._load_friction * torque
+        mujoco.mj_step(self.model, self.data, nstep=self.substeps)
 
     def _check(self, started: float) -> None:
         """Stop on an unusable state after the tick that began at time ``started``."""
@@ -329,30 +367,34 @@ class Simulation:
             if w.number > 0:
                 raise SimulationError(started + self.settings.control_dt, "MuJoCo found the state "
                                       "unstable (a bad acceleration, position or velocity) and reset it")
-        if not math.isfinite(self._qpos_all.sum() + self._qvel_all.sum()):
+        if not math.isfinite(_sum(self._qpos_all) + _sum(self._qvel_all)):
             raise SimulationError(self.time, "the state is not finite (NaN or infinity)")
         if self._root_zz[0] < self._min_upright:
             raise SimulationError(self.time, "the robot fell over (its body tilted by more than "
                                   f"{math.degrees(self.settings.fall_tilt):.0f} degrees)")
 
-    def _noise(self) -> np.ndarray:
-        """This tick's sensor noise: the generator's next values, drawn NOISE_BLOCK ticks at a
-        time (the same stream as one draw a tick, at less cost)."""
+    def _noise(self) -> int:
+        """This tick's row of sensor noise (in ``_noise_loads`` and ``_noise_imu``): the
+        generator's next values, drawn NOISE_BLOCK ticks at a time (the same stream as one draw a
+        tick, at less cost)."""
         if self._noise_next == len(self._noise_block):
             self._noise_block = self._rng.standard_normal((NOISE_BLOCK, self._noise_scale.size))
             self._noise_block *= self._noise_scale
+            cells = len(self.cells)
+            self._noise_loads = self._noise_block[:, :3 * cells].reshape(NOISE_BLOCK, cells, 3)
+            self._noise_imu = self._noise_block[:, 3 * cells:]
             self._noise_next = 0
         self._noise_next += 1
-        return self._noise_block[self._noise_next - 1]
+        return self._noise_next - 1
 
     def _frame(self, reading: np.ndarray) -> SensorFrame:
-        noise = self._noise()
+        tick = self._noise()
         load = self._tare - reading
-        load += noise[:reading.size].reshape(reading.shape)
+        load += self._noise_loads[tick]
         normal = load.ravel()[self._normal_index] * self._up_sign
         positions = np.rint(self._qpos_all[self._qpos] / self._resolution) * self._resolution
         sd = self._sensordata
-        imu = sd[self._imu_index] + noise[-6:]
+        imu = sd[self._imu_index] + self._noise_imu[tick]
         return SensorFrame(
             time=float(self.data.time),
             servo_positions=positions,

@@ -139,36 +139,58 @@ def walk(compiled: CompiledRobot, k: np.ndarray | None, sigma: float, initial_ph
                              compiled.limb_map)
     schedule.validate()
     ticks = round(settings.duration / config.dt)
-    times, phases, forces, body, heading, tilt, qpos = [], [], [], [], [], [], []
+    log = _WalkLog(ticks, n, sim.model.nq if keep_qpos else 0)
     frame = sim.reset()
     bar = Progress(ticks, "walking", progress)
     failure = failure_time = None
+    done = 0
     try:
-        for tick in range(ticks):
+        for done in range(ticks):
             targets = schedule.act(walker.step(schedule.sense(frame)), frame.time)
             frame = sim.step(targets)
-            times.append(frame.time)
-            phases.append(walker.phases)
-            forces.append(frame.normal_forces)
-            body.append(sim.body_position)
-            R = sim.body_rotation
-            heading.append(math.atan2(R[1, 0], R[0, 0]))
-            tilt.append(math.acos(max(-1.0, min(1.0, R[2, 2]))))
-            if keep_qpos:
-                qpos.append(sim.data.qpos.copy())
-            if tick % 50 == 0:
-                bar.update(tick)
+            log.record(done, frame, walker.phases, sim)
+            if done % 50 == 0:
+                bar.update(done)
+        done = ticks
         bar.update(ticks)
     except SimulationError as exc:
         failure, failure_time = str(exc), exc.time
-    return WalkRecord(compiled.name, mode, tuple(l.label for l in compiled.limb_map.limbs),
-                      None if k is None else np.asarray(k), sigma,
-                      np.asarray(initial_phases if fixed_offsets is None else fixed_offsets, dtype=float),
-                      np.array(times), np.array(phases).reshape(-1, n), np.array(forces).reshape(-1, n),
-                      np.array(body).reshape(-1, 3), np.array(heading),
-                      np.array(compiled.limb_map.forward), settings, failure,
-                      time.perf_counter() - start, np.array(qpos) if keep_qpos else None,
-                      tuple(events), np.array(tilt), failure_time)
+    return WalkRecord(
+        compiled.name, mode, tuple(l.label for l in compiled.limb_map.limbs),
+        None if k is None else np.asarray(k), sigma,
+        np.asarray(initial_phases if fixed_offsets is None else fixed_offsets, dtype=float),
+        times=log.times[:done], phases=log.phases[:done], normal_forces=log.forces[:done],
+        body=log.body[:done], heading=log.heading[:done], forward=np.array(compiled.limb_map.forward),
+        settings=settings, failure=failure, wall_time=time.perf_counter() - start,
+        qpos=log.qpos[:done] if keep_qpos else None, events=tuple(events), tilt=log.tilt[:done],
+        failure_time=failure_time)
+
+
+class _WalkLog:
+    """What a walk records each tick, in arrays allocated once for every tick of the walk."""
+
+    def __init__(self, ticks: int, n_limbs: int, nq: int) -> None:
+        self.times = np.empty(ticks)
+        self.phases = np.empty((ticks, n_limbs))
+        self.forces = np.empty((ticks, n_limbs))
+        self.body = np.empty((ticks, 3))
+        self.heading = np.empty(ticks)
+        self.tilt = np.empty(ticks)
+        self.qpos = np.empty((ticks, nq))
+        self._keep_qpos = nq > 0
+
+    def record(self, tick: int, frame, phases: np.ndarray, sim: Simulation) -> None:
+        """Row ``tick``: the frame's time and normal forces, the phases, and ground truth."""
+        self.times[tick] = frame.time
+        self.phases[tick] = phases
+        self.forces[tick] = frame.normal_forces
+        self.body[tick] = sim.data.xpos[sim.root_body]
+        R = sim.data.xmat[sim.root_body]  # row-major 3x3
+        self.heading[tick] = math.atan2(R[3], R[0])
+        self.tilt[tick] = math.acos(max(-1.0, min(1.0, R[8])))
+        if self._keep_qpos:
+            self.qpos[tick] = sim.data.qpos
+
 
 
 def summarize(record: WalkRecord, start: float | None = None, end: float | None = None,

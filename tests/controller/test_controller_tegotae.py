@@ -27,6 +27,7 @@ from modkit.controller import (
     wrap_difference,
     wrap_phase,
 )
+from modkit.controller.errors import finite
 
 # Load-cell rows of the paper's Fig. 3 (quadruped), columns M1-, M1+, ..., M8-, M8+.
 FIG3_LOAD_ROWS = np.array([
@@ -206,3 +207,25 @@ def test_fixed_gaits():
     np.testing.assert_allclose(bipod.lags, [2 * math.pi / 3] * 2)
     with pytest.raises(ControllerError, match="exactly once"):
         trot_offsets(["R1", "R2", "L1"])
+
+
+def test_the_per_tick_finite_check_finds_nan_and_infinity_and_accepts_huge_finite_forces():
+    config = TegotaeConfig(K=-np.eye(2), sigma=0.1)
+    oscillators = config.make_instance()
+    oscillators.step([1e300, 1e300])
+    with np.errstate(over="ignore"):  # their sum overflows; the entries are finite
+        assert finite(np.array([1.5e308, 1.5e308])) and not finite(np.array([1.5e308, np.inf]))
+    for bad in ([np.nan, 0.0], [0.0, np.inf], [-np.inf, 1.0]):
+        with pytest.raises(ControllerError, match="NaN or infinite"):
+            oscillators.step(bad)
+
+
+def test_motor_targets_set_every_limb_at_once_as_one_at_a_time():
+    config = TegotaeConfig(K=-np.eye(3), sigma=0.1)
+    motor_map = MotorMap((LimbDrive(0, 5, 1, -1), LimbDrive(3, 1, -1, 1), LimbDrive(2, 4, -1, -1)), 7)
+    phases = np.array([0.3, 2.0, 4.5])
+    swing, lift = limb_targets(phases, config)
+    expected = np.zeros(7)
+    for limb, s, l in zip(motor_map.limbs, swing, lift):
+        expected[limb.lift_motor], expected[limb.swing_motor] = limb.lift_sign * l, limb.swing_sign * s
+    assert np.array_equal(motor_targets(phases, config, motor_map), expected)

@@ -1,0 +1,110 @@
+"""Many runs in one process: imports, catalogues and compiled models kept warm.
+
+A :class:`Worker` compiles each design once, keyed by the digest of the resolved design and
+its catalogue (:mod:`modkit.digest`), and then learns and walks as often as asked, without
+writing files: what a sweep of many designs or seeds needs. :meth:`Worker.run_many` runs its
+requests on several threads: each run steps MuJoCo models and data of its own, and MuJoCo
+lets other threads go on while it steps, so on a machine of two cores two runs go at once.
+A run's result is the same bit for bit on any thread, and the same as ``modkit run``'s.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from collections.abc import Sequence
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from modkit.catalogue.parts import Catalogue, load_catalogue
+from modkit.design.dsl import load_design
+from modkit.design.graph import Design
+from modkit.digest import digest
+from modkit.export.compiler import CompiledRobot, compile_design
+from modkit.sim.learning import learn
+from modkit.sim.walking import WalkSettings, summarize, walk, walk_failure
+
+
+@dataclass(frozen=True)
+class RunRequest:
+    """One run: a design (a file, or a design built in memory), the seed, the walk's length (s)
+    and, optionally, a catalogue folder other than the shipped one."""
+
+    design: str | Path | Design
+    seed: int = 0
+    duration: float = 60.0  # s of walking
+    catalogue: str | None = None
+
+
+@dataclass(frozen=True, eq=False)
+class RunResult:
+    """What a run learned and how it walked: K and sigma (eq. (8) and section IV), the walk's
+    summary as a dict (or None when it failed) and why it failed; the digest of the compiled
+    design, the simulated and wall seconds of each stage."""
+
+    design: str
+    digest: str
+    seed: int
+    k: np.ndarray
+    sigma: float
+    summary: dict | None
+    failure: str | None
+    simulated: dict = field(default_factory=dict)  # stage -> simulated s
+    wall: dict = field(default_factory=dict)  # stage -> wall s
+
+
+class Worker:
+    """Runs :class:`RunRequest` s, compiling each distinct design once (kept for the worker's
+    life, at most ``max_models`` of them, the oldest forgotten first)."""
+
+    def __init__(self, max_models: int = 64):
+        self.max_models = max_models
+        self._models: dict[str, CompiledRobot] = {}
+        self._lock = threading.Lock()
+        self.compiles = 0  # how many designs this worker compiled
+
+    def compiled(self, design: str | Path | Design,
+                 catalogue: str | None = None) -> tuple[str, CompiledRobot]:
+        """(digest, compiled robot) of ``design`` with ``catalogue``, compiled the first time."""
+        resolved = design if isinstance(design, Design) else load_design(design)
+        parts: Catalogue = load_catalogue(catalogue)
+        key = digest(resolved, resolved.file, parts)
+        with self._lock:
+            hit = self._models.get(key)
+            if hit is None:
+                hit = compile_design(resolved, parts)
+                self.compiles += 1
+                self._models[key] = hit
+                while len(self._models) > self.max_models:
+                    self._models.pop(next(iter(self._models)))
+        return key, hit
+
+    def run(self, request: RunRequest) -> RunResult:
+        """Compile (once), learn by twitching and walk from phases 0, as ``modkit run`` does."""
+        start = time.perf_counter()
+        key, compiled = self.compiled(request.design, request.catalogue)
+        compiled_at = time.perf_counter()
+        learning = learn(compiled, seed=request.seed, record_history=False)
+        learned_at = time.perf_counter()
+        record = walk(compiled, learning.k, learning.sigma, np.zeros(len(learning.limbs)),
+                      WalkSettings(duration=request.duration, seed=request.seed))
+        summary = summarize(record) if record.failure is None else None
+        failure = record.failure if summary is None else walk_failure(record, summary)
+        return RunResult(compiled.name, key, request.seed, learning.k, float(learning.sigma),
+                         None if summary is None else summary.to_dict(), failure,
+                         {"learning": learning.simulated_time,
+                          "walking": float(record.times[-1]) if len(record.times) else 0.0},
+                         {"compile": compiled_at - start, "learning": learned_at - compiled_at,
+                          "walking": time.perf_counter() - learned_at})
+
+    def run_many(self, requests: Sequence[RunRequest], threads: int = 1) -> list[RunResult]:
+        """Every request, in the order given, on ``threads`` threads."""
+        if threads <= 1 or len(requests) <= 1:
+            return [self.run(r) for r in requests]
+        for r in requests:  # compiled here first: one thread each would compile it again
+            self.compiled(r.design, r.catalogue)
+        with ThreadPoolExecutor(max_workers=threads) as pool:
+            return list(pool.map(self.run, requests))
