@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 
 import numpy as np
 import pytest
@@ -94,6 +95,9 @@ def test_run_writes_a_report_with_summary_figures_and_video(tmp_path, capsys):
     report = (out / "report.md").read_text()
     for name in ("walk_phases.png", "walk_gait_diagram.png", "fig4_limb_assignment.png"):
         assert name in report and (out / name).stat().st_size > 10_000
+    linked = re.findall(r"\]\(([^)]+)\)", report)  # every picture and file the report links to
+    assert "design.png" in linked or "No picture of the design" in report
+    assert linked and all((out / name).is_file() and not name.startswith(".") for name in linked)
     assert (out / "model" / "quadruped.xml").exists()
     if doc["video"]:
         assert (out / "walk.mp4").stat().st_size > 50_000

@@ -50,8 +50,9 @@ def _design_picture(folder, compiled) -> list[str]:
     from modkit.io.outputs import OutputRefused, atomic_path
     from modkit.report.render import NoPicture, render_design
 
+    name = "design.png"
     try:
-        target = folder.path_for("design.png")
+        target = folder.path_for(name)  # in the drawing process, a temporary file to become it
     except OutputRefused as exc:
         return [f"No picture of the design: {exc.reason}.", ""]
     try:
@@ -61,7 +62,7 @@ def _design_picture(folder, compiled) -> list[str]:
     with atomic_path(target) as tmp:
         tmp.write_bytes(picture.png)
     return [f"![the design at its neutral pose: perspective, top and side views, each limb labelled "
-            f"with its name and the paper's index]({target.name})", ""]
+            f"with its name and the paper's index]({name})", ""]
 
 
 JOBS: dict[str, Callable[..., Any]] = {
