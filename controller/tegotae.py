@@ -358,12 +358,15 @@ def motor_targets(phases: Sequence[float] | np.ndarray, config: TegotaeConfig,
     return wrapped_motor_targets(phi, config, motor_map)
 
 
-def wrapped_motor_targets(phi: np.ndarray, config: TegotaeConfig, motor_map: MotorMap) -> np.ndarray:
+def wrapped_motor_targets(phi: np.ndarray, config: TegotaeConfig, motor_map: MotorMap,
+                          swing_scale: np.ndarray | None = None) -> np.ndarray:
     """:func:`motor_targets` of one phase per limb, already checked and wrapped into [0, 2 pi)
-    (as :meth:`TegotaeOscillators.step` returns them): eqs. (4)-(5), every limb at once."""
+    (as :meth:`TegotaeOscillators.step` returns them): eqs. (4)-(5), every limb at once.
+    ``swing_scale`` (one per limb, in [-1, 1]) replaces the swing servos' signs with a signed
+    share of the amplitude (:mod:`controller.steering`)."""
     swing, lift = _limb_targets(phi, config)
     lift_motors, swing_motors, lift_signs, swing_signs = motor_map.indices
     targets = np.zeros(motor_map.n_motors)
     targets[lift_motors] = lift_signs * lift
-    targets[swing_motors] = swing_signs * swing
+    targets[swing_motors] = (swing_signs if swing_scale is None else swing_scale) * swing
     return targets

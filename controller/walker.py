@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .errors import checked_array
 from .frame import SensorFrame
 from .tegotae import MotorMap, TegotaeConfig, wrapped_motor_targets
 
@@ -20,13 +21,23 @@ class TegotaeWalker:
     """The walking controller: each control tick, the oscillators (eq. 3) or a fixed gait advance
     with the load cells' normal forces, and eq. (4)/(5) turn the phases into servo targets."""
 
-    def __init__(self, config: TegotaeConfig, motor_map: MotorMap, phases_source):
+    def __init__(self, config: TegotaeConfig, motor_map: MotorMap, phases_source,
+                 swing_scale: np.ndarray | None = None):
         self.config = config
         self.motor_map = motor_map
         self.oscillators = phases_source
         self.phases = np.asarray(phases_source.phases, dtype=float)
+        self.swing_scale: np.ndarray | None = None  # a direction's signed swing shares, or the map's signs
+        self.steer(swing_scale)
+
+    def steer(self, swing_scale: np.ndarray | None) -> None:
+        """Swing with ``swing_scale`` (:mod:`controller.steering`; None: the map's signs) from the
+        next tick on; the phases go on as they are."""
+        if swing_scale is not None:
+            swing_scale = checked_array("swing_scale", swing_scale, (len(self.motor_map.limbs),))
+        self.swing_scale = swing_scale
 
     def step(self, frame: SensorFrame) -> np.ndarray:
         """The servo targets (rad, in motor order) for the sensor frame of this tick."""
         self.phases = self.oscillators.step(frame.normal_forces)  # checked, in [0, 2 pi)
-        return wrapped_motor_targets(self.phases, self.config, self.motor_map)
+        return wrapped_motor_targets(self.phases, self.config, self.motor_map, self.swing_scale)

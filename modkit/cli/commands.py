@@ -363,6 +363,7 @@ def _walk_and_report(args, out: Console, compiled, coefficients, phases, learnin
     from modkit.sim.walking import WalkSettings, summarize, walk, walk_failure
 
     settings = WalkSettings(duration=args.duration, seed=args.seed)
+    command = pipeline.Command(args.heading, args.turn)
     if args.fixed:
         record = walk(compiled, None, 0.0, phases, settings, mode="fixed", fixed_offsets=phases,
                       progress=not args.quiet, keep_qpos=not args.no_video)
@@ -371,10 +372,11 @@ def _walk_and_report(args, out: Console, compiled, coefficients, phases, learnin
         K, sigma, label = coefficients if coefficients else pipeline.coefficients(
             "learned", compiled, learning)
         record = walk(compiled, K, sigma, phases, settings, mode=label, progress=not args.quiet,
-                      keep_qpos=not args.no_video)
+                      keep_qpos=not args.no_video,
+                      swing_drive=command.drive(compiled, learning) if command.given else None)
     summary = summarize(record) if record.failure is None else None
     failure = record.failure if summary is None else walk_failure(record, summary)
-    doc = pipeline.walk_document(record, summary, label, failure)
+    doc = pipeline.walk_document(record, summary, label, failure, command)
     from modkit.report.figures import foot_layout
 
     walk_figs = (drawing.submit("walk figures", record, summary, foot_layout(compiled))
@@ -422,6 +424,10 @@ def _walk_inputs(args, compiled):
     from modkit.runs import pipeline
 
     labels = tuple(l.label for l in compiled.limb_map.limbs)
+    if (args.heading is not None or args.turn) and (args.fixed or args.coefficients != "learned"):
+        raise pipeline.RunError(f"--{'heading' if args.heading is not None else 'turn'} needs "
+                                "coefficients learned by this run: the direction comes from the "
+                                "twitches' Jacobian (leave out --coefficients and --fixed)")
     if args.fixed:
         return None, pipeline.fixed_offsets(args.fixed, labels)
     coefficients = None if args.coefficients == "learned" else pipeline.coefficients(
@@ -565,6 +571,12 @@ def parser() -> argparse.ArgumentParser:
                            help="fixes every random choice (default 0)")
     walk_opts.add_argument("-o", "--output", metavar="DIR", help="run folder (default runs/<name>)")
     walk_opts.add_argument("--no-video", action="store_true", help="skip the MP4")
+    direction = walk_opts.add_mutually_exclusive_group()
+    direction.add_argument("--heading", type=number(float, opt.HEADING), metavar="DEG",
+                           help="walk this way: degrees from the design's forward axis, "
+                           "counter-clockwise seen from above (90: to the left); learned coefficients only")
+    direction.add_argument("--turn", choices=("left", "right"),
+                           help="turn in place; learned coefficients only")
     s = sub.add_parser("walk", parents=[common, writes, walk_opts], help="walk a design with the Tegotae "
                        "controller and report the gait", description="Walk DESIGN with the "
                        "generalized Tegotae controller (eq. 3-5) or a hard-coded gait, and write "

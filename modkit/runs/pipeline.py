@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 import math
-from dataclasses import asdict
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
@@ -113,8 +113,54 @@ def fixed_offsets(gait: str, labels: tuple[str, ...]) -> np.ndarray:
     return initial_phases(gait, labels, 0, "--fixed")
 
 
+@dataclass(frozen=True)
+class Command:
+    """Where a walk is sent: a ``heading`` (degrees from the design's forward axis,
+    counter-clockwise seen from above) or a ``turn`` in place (``left`` or ``right``); neither:
+    along the forward axis with the limb map's swing signs."""
+
+    heading: float | None = None
+    turn: str | None = None
+
+    @property
+    def given(self) -> bool:
+        """Whether a direction was commanded."""
+        return self.heading is not None or self.turn is not None
+
+    def drive(self, compiled: CompiledRobot, learning: LearningResult) -> np.ndarray:
+        """The swing servos' signed shares for this command (:mod:`modkit.sim.steering`)."""
+        from modkit.sim.steering import drive
+
+        return drive(compiled, learning.jacobian, self.heading, self.turn)
+
+    def measures(self, record: WalkRecord, summary: WalkSummary) -> dict:
+        """How the walk followed the command, from ``summary.measured_from`` on: the direction
+        of travel (degrees in the walk's starting frame, from the forward axis), the heading
+        error (travel minus command, in (-180, 180]), the speed along the commanded heading and
+        across it (m/s; drift: positive to its left), and the yaw rate (degrees/s)."""
+        keep = record.times >= summary.measured_from
+        t, xy, yaw = record.times[keep], record.body[keep, :2], np.unwrap(record.heading)[keep]
+        if len(t) < 2:
+            return {}
+        span = t[-1] - t[0]
+        v = (xy[-1] - xy[0]) / span
+        start = record.heading[0] + math.atan2(record.forward[1], record.forward[0])
+        travel = math.degrees(math.atan2(v[1], v[0]) - start)
+        out = {"command": {"heading": self.heading, "turn": self.turn},
+               "travel_direction": math.degrees(controller.wrap_difference(math.radians(travel)).item()),
+               "yaw_rate": math.degrees(yaw[-1] - yaw[0]) / span}
+        if self.heading is not None:
+            aim = start + math.radians(self.heading)
+            d = np.array([math.cos(aim), math.sin(aim)])
+            out["heading_error"] = math.degrees(controller.wrap_difference(
+                math.radians(travel - self.heading)).item())
+            out["speed_along_command"] = float(v @ d)
+            out["drift"] = float(v @ np.array([-d[1], d[0]]))
+        return out
+
+
 def walk_document(record: WalkRecord, summary: WalkSummary | None, coefficient_label: str,
-                  failure: str | None = None) -> dict:
+                  failure: str | None = None, command: Command = Command()) -> dict:
     """The walk's ``summary.json``: its status, and the gait (its name too: ``gait_name``, None
     for no named gait) and speed only when it walked; when it failed, what happened and when
     instead. Numbers are rounded here, at the JSON boundary (:func:`json_numbers`), and the
@@ -124,6 +170,8 @@ def walk_document(record: WalkRecord, summary: WalkSummary | None, coefficient_l
         walked = summary.to_dict()
         walked["gait_name"] = controller.gait_name(summary.groups, summary.relative_phases,
                                                    record.settings.gait_tolerance)
+        if command.given:
+            walked.update(command.measures(record, summary))
     return json_numbers({
         "format": WALK_FORMAT,
         "status": "failed" if failure else "complete",
@@ -267,11 +315,28 @@ def summary_rows(doc: dict) -> list[tuple[str, str]]:
         ("radius of curvature", _fmt(doc["radius_of_curvature"] if doc["radius_of_curvature"]
                                      is not None else math.inf, " m")),
         ("distance walked", _fmt(doc["distance"], " m", 2)),
+        *_command_rows(doc),
         ("duty factors", ", ".join(f"{l} {100 * d:.0f} %" for l, d in doc["duty_factors"].items())),
         ("coefficients", doc["coefficients"]),
         ("sigma", f"{doc['sigma']:.3g}"),
         ("simulated / wall time", f"{doc['simulated_time']:.0f} s / {doc['wall_time']:.1f} s"),
     ]
+
+
+def _command_rows(doc: dict) -> list[tuple[str, str]]:
+    """The summary rows of a commanded direction (:meth:`Command.measures`), if there was one."""
+    command = doc.get("command")
+    if not command:
+        return []
+    rows = [("command", f"heading {command['heading']:g} deg" if command["heading"] is not None
+             else f"turn {command['turn']} in place"),
+            ("direction of travel", _fmt(doc["travel_direction"], " deg", 1)),
+            ("yaw rate", _fmt(doc["yaw_rate"], " deg/s", 1))]
+    if "heading_error" in doc:
+        rows += [("heading error", _fmt(doc["heading_error"], " deg", 1)),
+                 ("speed along the command", _fmt(doc["speed_along_command"], " cm/s", 2, 100)),
+                 ("drift across it", _fmt(doc["drift"], " cm/s", 2, 100))]
+    return rows
 
 
 def failure_text(doc: dict) -> str:

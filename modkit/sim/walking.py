@@ -118,9 +118,11 @@ def motor_map(compiled: CompiledRobot) -> MotorMap:
 def walk(compiled: CompiledRobot, k: np.ndarray | None, sigma: float, initial_phases,
          settings: WalkSettings = WalkSettings(), mode: str = "learned",
          fixed_offsets=None, progress: bool = False, keep_qpos: bool = False,
-         runtime: RuntimeSettings | None = None, events=()) -> WalkRecord:
+         runtime: RuntimeSettings | None = None, events=(),
+         swing_drive: np.ndarray | None = None) -> WalkRecord:
     """Walk for ``settings.duration``; with ``fixed_offsets`` the hard-coded baseline;
-    ``events`` (:mod:`modkit.sim.events`) perturb the walk."""
+    ``events`` (:mod:`modkit.sim.events`) perturb the walk; ``swing_drive`` (one signed share
+    per limb, :mod:`modkit.sim.steering`) sends it in a commanded direction."""
     start = time.perf_counter()
     sim = Simulation(compiled, runtime or RuntimeSettings(seed=settings.seed))
     n = len(compiled.limb_map.limbs)
@@ -134,7 +136,7 @@ def walk(compiled: CompiledRobot, k: np.ndarray | None, sigma: float, initial_ph
         source = FixedGait(fixed_offsets, settings.omega, config.dt)
     else:
         source = config.make_instance(initial_phases)
-    walker = TegotaeWalker(config, motor_map(compiled), source)
+    walker = TegotaeWalker(config, motor_map(compiled), source, swing_drive)
     schedule = EventSchedule(events, sim, [s.name for s in compiled.limb_map.servos],
                              compiled.limb_map)
     schedule.validate()
