@@ -77,3 +77,21 @@ def test_a_direction_without_learned_coefficients_is_one_message(capsys):
                  "-q", "--duration", "1"]) == 1
     err = capsys.readouterr().err
     assert "--heading needs coefficients learned by this run" in err and "Traceback" not in err
+
+
+def test_the_quadruped_walks_a_square_of_waypoints_and_comes_back_to_its_start(quadruped):
+    robot, learning = quadruped
+    command = Command(waypoints=((0.5, 0.0), (0.5, 0.5), (0.0, 0.5), (0.0, 0.0)))
+    navigator = command.navigator(robot, learning)
+    record = walk(robot, learning.k, learning.sigma, np.zeros(4), WalkSettings(duration=150.0),
+                  navigator=navigator)
+    path = command.path_measures(record, navigator)
+    assert navigator.done and record.times[-1] < 150.0  # the walk ended at the last waypoint
+    assert all(w["distance"] < 0.08 for w in path["waypoints"]) and path["end_from_start"] < 0.15
+
+
+def test_bad_waypoints_are_one_message(capsys):
+    for bad in ("1,0;1", "1,0;x,2", "500,0", ""):
+        assert main(["run", "quadruped", "--waypoints", bad, "--no-video", "-q"]) != 0
+    err = capsys.readouterr().err
+    assert "--waypoints" in err and "metres forward and to the left" in err and "Traceback" not in err

@@ -363,7 +363,9 @@ def _walk_and_report(args, out: Console, compiled, coefficients, phases, learnin
     from modkit.sim.walking import WalkSettings, summarize, walk, walk_failure
 
     settings = WalkSettings(duration=args.duration, seed=args.seed)
-    command = pipeline.Command(args.heading, args.turn)
+    command = pipeline.Command(args.heading, args.turn,
+                               None if args.waypoints is None else pipeline.waypoints(args.waypoints))
+    navigator = command.navigator(compiled, learning) if command.waypoints else None
     if args.fixed:
         record = walk(compiled, None, 0.0, phases, settings, mode="fixed", fixed_offsets=phases,
                       progress=not args.quiet, keep_qpos=not args.no_video)
@@ -373,10 +375,11 @@ def _walk_and_report(args, out: Console, compiled, coefficients, phases, learnin
             "learned", compiled, learning)
         record = walk(compiled, K, sigma, phases, settings, mode=label, progress=not args.quiet,
                       keep_qpos=not args.no_video,
-                      swing_drive=command.drive(compiled, learning) if command.given else None)
+                      swing_drive=command.drive(compiled, learning)
+                      if command.given and navigator is None else None, navigator=navigator)
     summary = summarize(record) if record.failure is None else None
     failure = record.failure if summary is None else walk_failure(record, summary)
-    doc = pipeline.walk_document(record, summary, label, failure, command)
+    doc = pipeline.walk_document(record, summary, label, failure, command, navigator)
     from modkit.report.figures import foot_layout
 
     walk_figs = (drawing.submit("walk figures", record, summary, foot_layout(compiled))
@@ -424,8 +427,11 @@ def _walk_inputs(args, compiled):
     from modkit.runs import pipeline
 
     labels = tuple(l.label for l in compiled.limb_map.limbs)
-    if (args.heading is not None or args.turn) and (args.fixed or args.coefficients != "learned"):
-        raise pipeline.RunError(f"--{'heading' if args.heading is not None else 'turn'} needs "
+    if args.waypoints is not None:
+        pipeline.waypoints(args.waypoints)  # checked before anything is written
+    given = [o for o in ("heading", "turn", "waypoints") if getattr(args, o) is not None]
+    if given and (args.fixed or args.coefficients != "learned"):
+        raise pipeline.RunError(f"--{given[0]} needs "
                                 "coefficients learned by this run: the direction comes from the "
                                 "twitches' Jacobian (leave out --coefficients and --fixed)")
     if args.fixed:
@@ -577,6 +583,9 @@ def parser() -> argparse.ArgumentParser:
                            "counter-clockwise seen from above (90: to the left); learned coefficients only")
     direction.add_argument("--turn", choices=("left", "right"),
                            help="turn in place; learned coefficients only")
+    direction.add_argument("--waypoints", metavar="X,Y;X,Y;...",
+                           help="walk through these points, metres forward and to the left of the "
+                           "start, and end at the last (e.g. '1,0;1,1;0,1;0,0'); learned coefficients only")
     s = sub.add_parser("walk", parents=[common, writes, walk_opts], help="walk a design with the Tegotae "
                        "controller and report the gait", description="Walk DESIGN with the "
                        "generalized Tegotae controller (eq. 3-5) or a hard-coded gait, and write "

@@ -26,6 +26,8 @@ OMEGA = Range(0.0, 100.0, "rad/s", closed_low=False)
 SIGMA_SCALE = Range(0.0, 1000.0, closed_low=False)
 PHASE = Range(-2 * math.pi, 2 * math.pi, "rad")
 HEADING = Range(-360.0, 360.0, "degrees")  # from the design's forward axis, counter-clockwise
+WAYPOINT = Range(-100.0, 100.0, "m")  # from where a walk starts
+MAX_WAYPOINTS = 100
 
 
 def _range_text(valid: Range, kind) -> str:

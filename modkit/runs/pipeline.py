@@ -12,7 +12,7 @@ import numpy as np
 from modkit import controller
 from modkit.errors import ModkitError
 from modkit.export.compiler import CompiledRobot
-from modkit.io.options import PHASE, numbers
+from modkit.io.options import MAX_WAYPOINTS, PHASE, WAYPOINT, numbers
 from modkit.io.outputs import OutputFolder, OutputRefused
 from modkit.io.schema import Range, excerpt, quote
 from modkit.io.userfiles import read_json
@@ -121,17 +121,38 @@ class Command:
 
     heading: float | None = None
     turn: str | None = None
+    waypoints: tuple[tuple[float, float], ...] | None = None  # (forward, left) m from the start
 
     @property
     def given(self) -> bool:
-        """Whether a direction was commanded."""
-        return self.heading is not None or self.turn is not None
+        """Whether a direction (or a path) was commanded."""
+        return self.heading is not None or self.turn is not None or self.waypoints is not None
+
+    def navigator(self, compiled: CompiledRobot, learning: LearningResult):
+        """The :class:`modkit.sim.steering.Navigator` of the waypoints (None without them)."""
+        from modkit.sim.steering import Navigator, pushes
+
+        if self.waypoints is None:
+            return None
+        return Navigator(pushes(compiled, learning.jacobian), np.asarray(compiled.limb_map.forward),
+                         self.waypoints)
 
     def drive(self, compiled: CompiledRobot, learning: LearningResult) -> np.ndarray:
         """The swing servos' signed shares for this command (:mod:`modkit.sim.steering`)."""
         from modkit.sim.steering import drive
 
         return drive(compiled, learning.jacobian, self.heading, self.turn)
+
+    def path_measures(self, record: WalkRecord, navigator) -> dict:
+        """How a walk through waypoints went: each waypoint, when it was reached and how near
+        (m), and how far the body ended from where it started (m)."""
+        reached = navigator.reached
+        return {"command": {"waypoints": [list(p) for p in self.waypoints or ()]},
+                "waypoints": [{"at": list(p),
+                               "reached_at": round(reached[i][0], 2) if i < len(reached) else None,
+                               "distance": round(reached[i][1], 4) if i < len(reached) else None}
+                              for i, p in enumerate(self.waypoints or ())],
+                "end_from_start": float(np.hypot(*(record.body[-1, :2] - record.body[0, :2])))}
 
     def measures(self, record: WalkRecord, summary: WalkSummary) -> dict:
         """How the walk followed the command, from ``summary.measured_from`` on: the direction
@@ -159,8 +180,23 @@ class Command:
         return out
 
 
+def waypoints(text: str) -> tuple[tuple[float, float], ...]:
+    """``--waypoints``: ``x,y;x,y;...``, metres forward and to the left of where the walk starts
+    (in the frame the robot starts in); RunError for anything else."""
+    points = text.split(";")
+    try:
+        if not 1 <= len(points) <= MAX_WAYPOINTS:
+            raise ValueError
+        pairs = tuple(tuple(numbers(p, WAYPOINT, "--waypoints", 2)) for p in points)
+    except ValueError:
+        raise RunError(f"--waypoints {quote(text)}: expected 1 to {MAX_WAYPOINTS} points x,y "
+                       f"separated by ';', metres forward and to the left of the start, each "
+                       f"number within {WAYPOINT} (e.g. '1,0;1,1;0,1;0,0', a 1 m square)") from None
+    return tuple((x, y) for x, y in pairs)
+
+
 def walk_document(record: WalkRecord, summary: WalkSummary | None, coefficient_label: str,
-                  failure: str | None = None, command: Command = Command()) -> dict:
+                  failure: str | None = None, command: Command = Command(), navigator=None) -> dict:
     """The walk's ``summary.json``: its status, and the gait (its name too: ``gait_name``, None
     for no named gait) and speed only when it walked; when it failed, what happened and when
     instead. Numbers are rounded here, at the JSON boundary (:func:`json_numbers`), and the
@@ -170,7 +206,9 @@ def walk_document(record: WalkRecord, summary: WalkSummary | None, coefficient_l
         walked = summary.to_dict()
         walked["gait_name"] = controller.gait_name(summary.groups, summary.relative_phases,
                                                    record.settings.gait_tolerance)
-        if command.given:
+        if navigator is not None:
+            walked.update(command.path_measures(record, navigator))
+        elif command.given:
             walked.update(command.measures(record, summary))
     return json_numbers({
         "format": WALK_FORMAT,
@@ -328,6 +366,11 @@ def _command_rows(doc: dict) -> list[tuple[str, str]]:
     command = doc.get("command")
     if not command:
         return []
+    if "waypoints" in command:
+        done = [w for w in doc["waypoints"] if w["reached_at"] is not None]
+        return [("waypoints reached", f"{len(done)} of {len(doc['waypoints'])}"
+                 + (f", the last at {done[-1]['reached_at']:.0f} s" if done else "")),
+                ("end, from the start", _fmt(doc["end_from_start"], " m", 2))]
     rows = [("command", f"heading {command['heading']:g} deg" if command["heading"] is not None
              else f"turn {command['turn']} in place"),
             ("direction of travel", _fmt(doc["travel_direction"], " deg", 1)),

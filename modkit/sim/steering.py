@@ -46,3 +46,54 @@ def drive(compiled: CompiledRobot, jacobian: np.ndarray, heading: float | None =
     if turn is not None:
         return p.turning_drive(TURNS[turn])
     return p.heading_drive(math.radians(heading or 0.0))
+
+
+def _yaw(quaternion: np.ndarray) -> float:
+    """The yaw (rad) of a world-frame orientation quaternion (w, x, y, z), as the IMU reports it."""
+    w, x, y, z = quaternion
+    return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+
+
+class Navigator:
+    """Follows ``waypoints`` ((forward, left) metres from where the walk starts, in the frame the
+    robot starts in) with a heading controller on the IMU's yaw and the body's position: every
+    ``every`` ticks it aims the walk at the next waypoint, walking straight at it (in the body's
+    frame, any heading) where the limbs push that way at least ``min_share`` as strongly as they
+    push in their best direction, and turning towards it in place otherwise. A waypoint closer
+    than ``tolerance`` (m) is reached; :attr:`reached` keeps when, and how near."""
+
+    def __init__(self, pushes: LimbPushes, forward: np.ndarray, waypoints, tolerance: float = 0.08,
+                 every: int = 10, min_share: float = 0.6):
+        self.pushes, self.tolerance, self.every, self.min_share = pushes, tolerance, every, min_share
+        self.waypoints = np.asarray(waypoints, dtype=float).reshape(-1, 2)
+        self._forward = math.atan2(forward[1], forward[0])  # the forward axis in the body's frame
+        self._best = max(self._strength(t) for t in np.linspace(0.0, 2 * math.pi, 72, endpoint=False))
+        self._targets: np.ndarray | None = None  # the waypoints in the world, once the walk starts
+        self._tick = 0
+        self.reached: list[tuple[float, float]] = []  # (time s, distance m) per waypoint reached
+
+    def _strength(self, heading: float) -> float:
+        return float(np.sum(np.abs(self.pushes.force @ np.array([math.cos(heading), math.sin(heading)]))))
+
+    @property
+    def done(self) -> bool:
+        """Whether every waypoint has been reached."""
+        return len(self.reached) == len(self.waypoints)
+
+    def update(self, time: float, orientation: np.ndarray, position: np.ndarray) -> np.ndarray | None:
+        """New swing shares for this tick, or None to keep the present ones."""
+        tick, self._tick = self._tick, self._tick + 1
+        heading = _yaw(orientation) + self._forward  # the forward axis in the world
+        if self._targets is None:
+            c, s = math.cos(heading), math.sin(heading)
+            self._targets = position[:2] + self.waypoints @ np.array([[c, s], [-s, c]])
+        if self.done or tick % self.every:
+            return None
+        offset = self._targets[len(self.reached)] - position[:2]
+        if float(np.hypot(*offset)) < self.tolerance:
+            self.reached.append((time, float(np.hypot(*offset))))
+            return None
+        bearing = math.remainder(math.atan2(offset[1], offset[0]) - heading, 2 * math.pi)
+        if self._strength(bearing) >= self.min_share * self._best:
+            return self.pushes.heading_drive(bearing)
+        return self.pushes.turning_drive(1 if bearing > 0 else -1)

@@ -119,10 +119,12 @@ def walk(compiled: CompiledRobot, k: np.ndarray | None, sigma: float, initial_ph
          settings: WalkSettings = WalkSettings(), mode: str = "learned",
          fixed_offsets=None, progress: bool = False, keep_qpos: bool = False,
          runtime: RuntimeSettings | None = None, events=(),
-         swing_drive: np.ndarray | None = None) -> WalkRecord:
+         swing_drive: np.ndarray | None = None, navigator=None) -> WalkRecord:
     """Walk for ``settings.duration``; with ``fixed_offsets`` the hard-coded baseline;
     ``events`` (:mod:`modkit.sim.events`) perturb the walk; ``swing_drive`` (one signed share
-    per limb, :mod:`modkit.sim.steering`) sends it in a commanded direction."""
+    per limb, :mod:`modkit.sim.steering`) sends it in a commanded direction; a ``navigator``
+    (:class:`modkit.sim.steering.Navigator`) steers it through waypoints, and the walk ends
+    when the last is reached."""
     start = time.perf_counter()
     sim = Simulation(compiled, runtime or RuntimeSettings(seed=settings.seed))
     n = len(compiled.limb_map.limbs)
@@ -145,15 +147,21 @@ def walk(compiled: CompiledRobot, k: np.ndarray | None, sigma: float, initial_ph
     frame = sim.reset()
     bar = Progress(ticks, "walking", progress)
     failure = failure_time = None
-    done = 0
+    done = 0  # ticks recorded
     try:
-        for done in range(ticks):
+        for tick in range(ticks):
             targets = schedule.act(walker.step(schedule.sense(frame)), frame.time)
             frame = sim.step(targets)
-            log.record(done, frame, walker.phases, sim)
-            if done % 50 == 0:
-                bar.update(done)
-        done = ticks
+            log.record(tick, frame, walker.phases, sim)
+            done = tick + 1
+            if tick % 50 == 0:
+                bar.update(tick)
+            if navigator is not None:
+                shares = navigator.update(frame.time, frame.orientation, sim.data.xpos[sim.root_body])
+                if shares is not None:
+                    walker.steer(shares)
+                if navigator.done:
+                    break
         bar.update(ticks)
     except SimulationError as exc:
         failure, failure_time = str(exc), exc.time
