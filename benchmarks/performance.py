@@ -121,16 +121,22 @@ def measure_stage(name, compiled, settings, run, repeat: int) -> dict:
             "bare": statistics.median(replays), "standing": statistics.median(stands)}
 
 
-def whole_process(design: str, repeat: int) -> float:
-    """Median seconds of ``modkit run DESIGN --no-video`` as a new process."""
+def process_seconds(argv: list[str], repeat: int) -> float:
+    """Median seconds of ``python -m modkit ARGV --no-video --quiet -o TMP`` as a new process,
+    into a new temporary folder each time."""
     times = []
     for _ in range(repeat):
         with tempfile.TemporaryDirectory() as tmp:
             start = time.perf_counter()
-            subprocess.run([sys.executable, "-m", "modkit", "run", design, "--no-video", "--quiet",
-                            "-o", str(Path(tmp) / "run")], check=True, stdout=subprocess.DEVNULL)
+            subprocess.run([sys.executable, "-m", "modkit", *argv, "--no-video", "--quiet",
+                            "-o", str(Path(tmp) / "out")], check=True, stdout=subprocess.DEVNULL)
             times.append(time.perf_counter() - start)
     return statistics.median(times)
+
+
+def whole_process(design: str, repeat: int) -> float:
+    """Median seconds of ``modkit run DESIGN --no-video`` as a new process."""
+    return process_seconds(["run", design], repeat)
 
 
 def worker_runs(design: str, runs: int, threads: int) -> float:
@@ -156,15 +162,7 @@ def revolve2(python: str, repeat: int) -> dict:
 
 def modkit_walk_process(design: str, coefficients: Path, repeat: int) -> float:
     """Median seconds of ``modkit walk DESIGN --coefficients FILE --no-video`` (60 s)."""
-    times = []
-    for _ in range(repeat):
-        with tempfile.TemporaryDirectory() as tmp:
-            start = time.perf_counter()
-            subprocess.run([sys.executable, "-m", "modkit", "walk", design, "--coefficients",
-                            str(coefficients), "--no-video", "--quiet", "-o", str(Path(tmp) / "w")],
-                           check=True, stdout=subprocess.DEVNULL)
-            times.append(time.perf_counter() - start)
-    return statistics.median(times)
+    return process_seconds(["walk", design, "--coefficients", str(coefficients)], repeat)
 
 
 def rows_of(args) -> list[list[str]]:

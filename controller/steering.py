@@ -39,10 +39,13 @@ class LimbPushes:
     force: np.ndarray
     moment: np.ndarray
 
+    def along(self, heading: float) -> np.ndarray:
+        """Each limb's push along ``heading`` (rad from the forward axis), N per radian."""
+        return self.force @ np.array([math.cos(heading), math.sin(heading)])
+
     def heading_drive(self, heading: float) -> np.ndarray:
         """Each limb's signed share of the swing amplitude for walking at ``heading`` (rad)."""
-        return _normalised(self.force @ np.array([math.cos(heading), math.sin(heading)]), "heading",
-                           float(np.max(np.abs(self.force))))
+        return _normalised(self.along(heading), "heading", float(np.max(np.abs(self.force))))
 
     def turning_drive(self, direction: int) -> np.ndarray:
         """Each limb's signed share for turning in place: ``direction`` +1 left, -1 right."""

@@ -360,7 +360,7 @@ def _walk_and_report(args, out: Console, compiled, coefficients, phases, learnin
     ``drawing`` (:class:`modkit.report.background.Drawing`) draws the figures; ``learn_figs``
     and ``picture`` are its jobs for the learning's figures (or None) and the design's picture."""
     from modkit.runs import pipeline
-    from modkit.sim.walking import WalkSettings, summarize, walk, walk_failure
+    from modkit.sim.walking import WalkSettings, judged, walk
 
     settings = WalkSettings(duration=args.duration, seed=args.seed)
     command = pipeline.Command(args.heading, args.turn,
@@ -377,8 +377,7 @@ def _walk_and_report(args, out: Console, compiled, coefficients, phases, learnin
                       keep_qpos=not args.no_video,
                       swing_drive=command.drive(compiled, learning)
                       if command.given and navigator is None else None, navigator=navigator)
-    summary = summarize(record) if record.failure is None else None
-    failure = record.failure if summary is None else walk_failure(record, summary)
+    summary, failure = judged(record)
     doc = pipeline.walk_document(record, summary, label, failure, command, navigator)
     from modkit.report.figures import foot_layout
 

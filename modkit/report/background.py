@@ -291,7 +291,7 @@ class Drawing:
         placed = {rel: self.folder.place(rel, Path(name)) for rel, name in staged.items()}
         pending.answer = ("placed", value, {})
         if isinstance(value, list):
-            return [placed.get(v, v) if isinstance(v, str) and v in placed else v for v in value]
+            return [placed.get(v, v) if isinstance(v, str) else v for v in value]
         return value
 
     def close(self) -> None:

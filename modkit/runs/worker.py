@@ -25,7 +25,7 @@ from modkit.design.graph import Design
 from modkit.digest import digest
 from modkit.export.compiler import CompiledRobot, compile_design
 from modkit.sim.learning import learn
-from modkit.sim.walking import WalkSettings, summarize, walk, walk_failure
+from modkit.sim.walking import WalkSettings, judged, walk
 
 
 @dataclass(frozen=True)
@@ -91,8 +91,7 @@ class Worker:
         learned_at = time.perf_counter()
         record = walk(compiled, learning.k, learning.sigma, np.zeros(len(learning.limbs)),
                       WalkSettings(duration=request.duration, seed=request.seed))
-        summary = summarize(record) if record.failure is None else None
-        failure = record.failure if summary is None else walk_failure(record, summary)
+        summary, failure = judged(record)
         return RunResult(compiled.name, key, request.seed, learning.k, float(learning.sigma),
                          None if summary is None else summary.to_dict(), failure,
                          {"learning": learning.simulated_time,

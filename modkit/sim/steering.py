@@ -73,7 +73,8 @@ class Navigator:
         self.reached: list[tuple[float, float]] = []  # (time s, distance m) per waypoint reached
 
     def _strength(self, heading: float) -> float:
-        return float(np.sum(np.abs(self.pushes.force @ np.array([math.cos(heading), math.sin(heading)]))))
+        """How strongly the limbs together push the body along ``heading``."""
+        return float(np.sum(np.abs(self.pushes.along(heading))))
 
     @property
     def done(self) -> bool:

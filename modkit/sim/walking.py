@@ -278,6 +278,13 @@ def walk_failure(record: WalkRecord, summary: WalkSummary) -> str | None:
     return None
 
 
+def judged(record: WalkRecord) -> tuple[WalkSummary | None, str | None]:
+    """A whole walk's summary (None if the simulation stopped early) and why it did not walk
+    (the simulation's failure, or :func:`walk_failure`; None if it walked)."""
+    summary = summarize(record) if record.failure is None else None
+    return summary, record.failure if summary is None else walk_failure(record, summary)
+
+
 def _stride_samples(t: np.ndarray, phi: np.ndarray) -> int:
     """Samples in one stride: the mean period of the limbs' phases over ``t`` (Tegotae's
     feedback makes it longer than 2 pi / omega)."""
