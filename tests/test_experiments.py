@@ -141,8 +141,12 @@ def test_reproduce_covers_every_result_of_the_paper(tmp_path, monkeypatch):
     for heading in ("## Learning", "## Gait convergence (section V-A)", "## Table I",
                     "## Robustness (section V-B)", "### Table II", "### Amputation",
                     "## Gait transitions (section V-C)", "## Parameters and versions",
-                    "### The learned K against the real robots' K"):
+                    "### The learned K against the real robots' K", "## Directions (beyond the paper)"):
         assert heading in text
+    directions = text[text.index("## Directions"):text.index("## Parameters")]
+    for command in ("quadruped heading 90", "quadruped turn left", "hexapod turn right"):
+        row = next(line for line in directions.splitlines() if line.startswith(f"| {command} |"))
+        assert "cm/s" in row or "deg/s" in row
     for paper_value in ("about 10 s", "4.9 cm/s", "4.6 cm/s", "6.2 cm/s", "5.6 cm/s", "37 m",
                         "(R1L3)(R2R3L1), L2 not sync", "bipod, about 50 s"):
         assert paper_value in text

@@ -25,6 +25,20 @@ def test_hexapod_map_matches_the_paper():
     check_two_servo_limbs(m, 6)
 
 
+def test_labels_follow_the_feet_symmetry():
+    from modkit.build.limbs import _symmetry
+
+    offset = np.array([[0.276, -0.046], [0.046, 0.276], [-0.276, 0.046], [-0.046, -0.276]])
+    assert _symmetry(offset) == "radial"  # a quarter turn maps it onto itself, not a mirror
+    rectangle = np.array([[0.116, 0.186], [0.116, -0.186], [-0.116, 0.186], [-0.116, -0.186]])
+    assert _symmetry(rectangle) == "sides"
+    assert _symmetry(np.array([[0.116, 0.186], [0.116, -0.186], [-0.116, 0.226], [-0.116, -0.186]])) is None
+    assert _symmetry(np.array([[0.2, 0.0], [0.0, 0.2], [-0.2, 0.0], [0.0, -0.2]])) == "radial"
+    m = compiled("starfish4").limb_map  # two feet each side of the forward axis, but a starfish
+    assert m.labelling == "radial" and [l.label for l in m.limbs] == ["P4", "P1", "P2", "P3"]
+    assert compiled("quadruped_unequal").limb_map.labelling == "sides"  # no symmetry: by its sides
+
+
 def check_two_servo_limbs(m, n):
     assert len(m.limbs) == n and len(m.servos) == 2 * n
     cells = [l.load_cell.part for l in m.limbs]
@@ -42,7 +56,7 @@ def check_two_servo_limbs(m, n):
 
 def test_every_shipped_design_has_one_lift_and_one_swing_per_limb(design_name):
     m = compiled(design_name).limb_map
-    assert len(m.limbs) >= 4
+    assert len(m.limbs) >= 3
     for limb in m.limbs:
         assert limb.lift and limb.swing and limb.load_cell, limb.label
     labels = [l.label for l in m.limbs]

@@ -256,10 +256,14 @@ def test_reproduce_refuses_a_folder_of_the_users_before_any_work(tmp_path, capsy
     assert [p.name for p in tmp_path.iterdir()] == ["paper.tex"]
 
 
-def test_a_run_whose_robot_falls_while_twitching_says_so(tmp_path, capsys):
-    """Two legs side by side: the robot tips over as soon as a servo twitches."""
+def test_a_run_whose_robot_falls_while_twitching_says_so(tmp_path, capsys, monkeypatch):
+    """Two legs side by side: the robot tips over as soon as a servo twitches (the static
+    analysis, which refuses it before it twitches, is let pass to see the fall)."""
     from test_malformed import with_second_leg
 
+    import modkit.build.stability
+
+    monkeypatch.setattr(modkit.build.stability, "stability_problem", lambda *a, **k: None)
     design = tmp_path / "biped.yaml"
     design.write_text(with_second_leg().replace("name: probe", "name: biped"))
     out = tmp_path / "run"

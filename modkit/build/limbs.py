@@ -22,11 +22,17 @@ A derived lift or swing servo whose own part (vertical, forward) is less than
 its foot mostly sideways pushes the robot sideways as much as it walks it. A
 servo override that sets the role confirms it, and silences the warning.
 
-Labels: with the forward axis f and up z, left is z x f. When every foot lies
-clearly on one side (|lateral| > 1 cm) and both sides have as many feet,
-limbs are R1..Rk and L1..Lk, front to back. Otherwise (radially symmetric
-designs) they are P1..Pn counter-clockwise seen from above, P1 the first foot at
-or counter-clockwise of the forward axis. ``ccw_index`` is the paper's
+Labels follow the feet's symmetry, seen from above (with the forward axis f and up z, left is
+z x f; feet match where they lie within ``SYMMETRY_TOLERANCE`` of each other):
+
+- **radial**, P1..Pn counter-clockwise, P1 the foot nearest the forward axis (the one
+  counter-clockwise of it where two are as near), when a turn by 360/n degrees about the
+  body's centre maps the n >= 3 feet onto each other (a starfish, however far its feet sit off
+  their radial lines);
+- **sides**, R1..Rk and L1..Lk front to back, when the mirror image about the forward axis maps
+  them onto each other, none within ``SIDE_TOLERANCE`` of the axis;
+- for a design with neither symmetry (a shorter leg, a missing one), sides when every foot lies
+  clearly on one side and both sides have as many, radial otherwise. ``ccw_index`` is the paper's
 numbering: counter-clockwise from above, starting just after straight behind,
 so a quadruped gets 1 = R2, 2 = R1, 3 = L1, 4 = L2.
 """
@@ -43,6 +49,7 @@ from modkit.design.graph import Role
 from modkit.errors import Problem, Severity, raise_if_errors
 
 SIDE_TOLERANCE = 0.01  # m: a foot closer than this to the forward axis is on neither side
+SYMMETRY_TOLERANCE = 0.015  # m: feet this near match, for the labels (estimate: 1/3 of a 46 mm offset)
 SWING_MIN_SHARE = 0.25  # fraction of a servo's foot motion that must be forward to swing
 AMBIGUOUS_RATIO = 1.2  # a lift (swing) servo's vertical (forward) part must beat each other part by this
 UP = np.array([0.0, 0.0, 1.0])
@@ -176,6 +183,27 @@ class LimbMap:
                    d["weight"], addresses)
 
 
+def _maps_onto(points: np.ndarray, image: np.ndarray) -> bool:
+    """Whether ``image`` (n, 2) is ``points`` (n, 2) again, in some order, foot by foot."""
+    distance = np.linalg.norm(image[:, None, :] - points[None, :, :], axis=2)
+    nearest = np.argmin(distance, axis=1)
+    return (len(set(nearest.tolist())) == len(points)
+            and bool(np.all(distance[np.arange(len(points)), nearest] < SYMMETRY_TOLERANCE)))
+
+
+def _symmetry(plan: np.ndarray) -> str | None:
+    """"radial" or "sides" for feet at ``plan`` (n, 2: forward, left from the body's centre)
+    with the symmetry of the module's docstring, None for neither."""
+    n = len(plan)
+    if n >= 3:
+        c, s = math.cos(2 * math.pi / n), math.sin(2 * math.pi / n)
+        if _maps_onto(plan, plan @ np.array([[c, s], [-s, c]])):
+            return "radial"
+    if n and np.all(np.abs(plan[:, 1]) > SIDE_TOLERANCE) and _maps_onto(plan, plan * [1.0, -1.0]):
+        return "sides"
+    return None
+
+
 def _labels(robot: Robot, feet: list[str]) -> tuple[str, dict, dict]:
     f = robot.forward()
     left = np.cross(UP, f)
@@ -188,13 +216,16 @@ def _labels(robot: Robot, feet: list[str]) -> tuple[str, dict, dict]:
     ccw = {k: i + 1 for i, k in enumerate(sorted(feet, key=lambda k: (ccw_key[k], k)))}
     lefts = [k for k in feet if lat[k] > SIDE_TOLERANCE]
     rights = [k for k in feet if lat[k] < -SIDE_TOLERANCE]
-    if len(lefts) + len(rights) == len(feet) and len(lefts) == len(rights) and feet:
+    symmetry = _symmetry(np.array([[fwd[k], lat[k]] for k in feet]).reshape(-1, 2))
+    if symmetry == "sides" or (symmetry is None and feet and len(lefts) == len(rights)
+                               and len(lefts) + len(rights) == len(feet)):
         labels = {}
         for side, group in (("L", lefts), ("R", rights)):
             for i, k in enumerate(sorted(group, key=lambda k: (-fwd[k], k))):
                 labels[k] = f"{side}{i + 1}"
         return "sides", labels, ccw
-    order = sorted(feet, key=lambda k: (angle[k] % (2 * math.pi), k))
+    first = min(feet, key=lambda k: (abs(angle[k]), -angle[k], k))  # nearest the forward axis
+    order = sorted(feet, key=lambda k: ((angle[k] - angle[first]) % (2 * math.pi), k))
     return "radial", {k: f"P{i + 1}" for i, k in enumerate(order)}, ccw
 
 

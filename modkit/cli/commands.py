@@ -119,18 +119,22 @@ def cmd_designs(args, out: Console) -> int:
 
 def cmd_validate(args, out: Console) -> int:
     """Report every problem of the designs, exit 1 if any has an error; writes no files."""
+    from modkit.build.stability import analyse, stability_problems
     from modkit.catalogue.parts import load_catalogue
-    from modkit.export.compiler import validate
+    from modkit.export.compiler import compile_design
 
     status = 0
     report = {}
     for arg in args.designs:
+        path = Path(arg)
         try:
             path = resolve_design(arg)
-        except DesignError as exc:  # no such file nor shipped design: reported, the others checked
-            path, problems = Path(arg), list(exc.problems)
-        else:
-            problems = validate(path, load_catalogue(args.catalogue))
+            compiled = compile_design(path, load_catalogue(args.catalogue))
+        except DesignError as exc:  # reported (no such file, or its errors), the others checked
+            problems = deduplicated(exc.problems)
+        else:  # its warnings, and whether it can stand and step (modkit.build.stability)
+            problems = list(compiled.warnings) + stability_problems(
+                analyse(compiled.robot, compiled.limb_map), compiled.robot.design.location)
         report[str(path)] = [{"code": p.code, "severity": p.severity.value, "message": p.message,
                               "location": str(p.location) if p.location else None,
                               "subject": p.subject, "valid": list(p.valid)} for p in problems]
@@ -172,8 +176,11 @@ def limb_rows(limb_map) -> list[list[str]]:
 def cmd_show(args, out: Console) -> int:
     """Print a design's derived limb map (limbs, servos, load cells, IMU); with ``--picture PATH``
     also render its picture there (:mod:`modkit.report.render`), else write no files."""
+    from modkit.build.stability import analyse, stability_lines, stability_problems
+
     compiled = _compiled(args)
     m = compiled.limb_map
+    stability = analyse(compiled.robot, m)
     picture = None
     if args.picture:
         from modkit.report.render import check_picture_path, render_design, write_picture
@@ -181,14 +188,16 @@ def cmd_show(args, out: Console) -> int:
         target = check_picture_path(_picture_path(args.picture, compiled.name))  # before rendering
         picture = write_picture(render_design(compiled), target)
     if args.json:
-        print(json.dumps(compiled.maps_document(), indent=2))
+        print(json.dumps({**compiled.maps_document(), "stability": stability.to_dict()}, indent=2))
         return 0
-    for w in deduplicated(compiled.warnings):
+    for w in deduplicated(compiled.warnings) + stability_problems(stability, compiled.robot.design.location):
         out.error(str(w))
     out.info(f"{m.robot}: {len(m.limbs)} limbs, {len(m.servos)} servos, mass {m.mass:.3f} kg "
              f"(weight {m.weight:.2f} N), forward {m.forward}, labels by {m.labelling}")
     out.info(text_table(limb_rows(m), ["limb", "ccw", "servo", "role", "sign", "override",
                                        "foot mm/rad (up, fwd, lat)", "load cell", "sensor adr"]))
+    for line in stability_lines(stability):
+        out.info(line)
     imu = [f"{name} @ {m.addresses.sensors[name][0]}" for name in m.addresses.imu.values()]
     out.info("IMU: " + ", ".join(imu))
     if picture is not None:
@@ -327,6 +336,11 @@ def cmd_learn(args, out: Console) -> int:
         from modkit.report.figures import foot_layout
 
         paths = write_learning(result, folder, figures=not args.no_figures, feet=foot_layout(compiled))
+        if not args.no_figures:
+            from modkit.report.direction_figures import directions_figure
+            from modkit.runs.pipeline import directions
+
+            paths.append(directions_figure(directions(compiled, result), folder.path_for("directions.png")))
     if args.json:
         print(json.dumps(result.to_dict(), indent=1))
         return 0
@@ -381,13 +395,17 @@ def _walk_and_report(args, out: Console, compiled, coefficients, phases, learnin
     doc = pipeline.walk_document(record, summary, label, failure, command, navigator)
     from modkit.report.figures import foot_layout
 
-    walk_figs = (drawing.submit("walk figures", record, summary, foot_layout(compiled))
+    walk_figs = (drawing.submit("walk figures", record, summary, foot_layout(compiled),
+                                pipeline.course(command, record, doc, navigator))
                  if failure is None else None)
+    direction_figs = (drawing.submit("directions figure", pipeline.directions(compiled, learning, command))
+                      if command.given and learning is not None else None)
     video, why = (None, "--no-video was given") if args.no_video else pipeline.make_video(
-        compiled, record, folder, progress=not args.quiet)
+        compiled, record, folder, progress=not args.quiet, navigator=navigator)
     doc["video"] = video.name if video else None
     doc["no_video_reason"] = why or None
-    figs = drawing.result(walk_figs) if walk_figs else []
+    figs = (drawing.result(walk_figs) if walk_figs else []) + (
+        drawing.result(direction_figs) if direction_figs else [])
     learning_figs = drawing.result(learn_figs) if learn_figs else []
     picture_lines = drawing.result(picture)
     folder.write_text("summary.json", json.dumps(doc, indent=1) + "\n")
@@ -422,9 +440,17 @@ def _learning_for(args, compiled, folder: OutputFolder, out: Console, drawing):
 
 def _walk_inputs(args, compiled):
     """Coefficients read from a file and the initial phases, checked before anything is written:
-    (coefficients or None when they are learned, phases)."""
+    (coefficients or None when they are learned, phases). A design that cannot step (lifting any
+    one foot tips it: :mod:`modkit.build.stability`) is refused first, unless ``--fixed`` asks for
+    a hard-coded gait, which needs no learning and is judged by its walk."""
+    from modkit.build.stability import analyse, stability_problem
+    from modkit.errors import Severity
     from modkit.runs import pipeline
 
+    refusal = stability_problem(analyse(compiled.robot, compiled.limb_map),
+                                compiled.robot.design.location, Severity.ERROR)
+    if refusal is not None and not args.fixed:
+        raise DesignError((refusal,))
     labels = tuple(l.label for l in compiled.limb_map.limbs)
     if args.waypoints is not None:
         pipeline.waypoints(args.waypoints)  # checked before anything is written
@@ -447,7 +473,13 @@ def _run(args, out: Console, kind: str, with_model: bool) -> int:
     from modkit.runs import pipeline
 
     compiled = _compiled(args)
-    coefficients, phases = _walk_inputs(args, compiled)
+    coefficients, phases = _walk_inputs(args, compiled)  # refuses a design that cannot step
+    if args.fixed:
+        from modkit.build.stability import analyse, stability_problems
+
+        for w in stability_problems(analyse(compiled.robot, compiled.limb_map),
+                                    compiled.robot.design.location):
+            out.error(str(w))
     from modkit.report.background import Drawing
 
     with OutputFolder.claim(_run_folder(args, compiled), kind, force=args.force) as folder, \

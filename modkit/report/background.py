@@ -39,10 +39,16 @@ def _learning_figures(folder, result, feet):
     return learning_figures(result, folder, feet)
 
 
-def _walk_figures(folder, record, summary, feet):
+def _walk_figures(folder, record, summary, feet, course=None):
     from modkit.report.walk_figures import walk_figures
 
-    return walk_figures(record, summary, folder, feet=feet)
+    return walk_figures(record, summary, folder, feet=feet, course=course)
+
+
+def _directions_figure(folder, directions) -> list:
+    from modkit.report.direction_figures import directions_figure
+
+    return [directions_figure(directions, folder.path_for("directions.png"))]
 
 
 def _design_picture(folder, compiled) -> list[str]:
@@ -67,7 +73,8 @@ def _design_picture(folder, compiled) -> list[str]:
 
 JOBS: dict[str, Callable[..., Any]] = {
     "learning figures": _learning_figures,  # (LearningResult, feet) -> [fig2a ... fig5]
-    "walk figures": _walk_figures,  # (WalkRecord, WalkSummary, feet) -> [walk_*.png]
+    "walk figures": _walk_figures,  # (WalkRecord, WalkSummary, feet, Course or None) -> [walk_*.png]
+    "directions figure": _directions_figure,  # (Directions) -> [directions.png]
     "design picture": _design_picture,  # (CompiledRobot without its spec) -> markdown lines
 }
 

@@ -132,7 +132,35 @@ def frame_texts(record: WalkRecord, every: int) -> list[FrameText]:
     return out
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
+class Marks:
+    """Waypoints on the floor: ``points`` (n, 2) world x, y (m), each drawn as a disc of radius
+    ``radius`` (m, the distance at which it counts as reached), orange until the frame
+    ``reached[i]`` of the video, green from then on (a frame past the end: never reached)."""
+
+    points: np.ndarray
+    reached: tuple[int, ...]
+    radius: float = 0.08
+
+
+WAITING, REACHED = (0.95, 0.55, 0.1, 0.55), (0.2, 0.7, 0.3, 0.55)  # rgba of a mark
+
+
+def _add_marks(scene: mujoco.MjvScene, marks: Marks, frame: int) -> None:
+    """The waypoints' discs, numbered, added to ``scene`` after its update (flat cylinders 1 mm
+    above the floor), as far as the scene has room."""
+    for i, (x, y) in enumerate(marks.points):
+        if scene.ngeom >= scene.maxgeom:
+            return
+        g = scene.geoms[scene.ngeom]
+        mujoco.mjv_initGeom(g, mujoco.mjtGeom.mjGEOM_CYLINDER, np.array([marks.radius, 0.001, 0.0]),
+                            np.array([x, y, 0.001]), np.eye(3).ravel(),
+                            np.array(REACHED if frame >= marks.reached[i] else WAITING, dtype=np.float32))
+        g.label = str(i + 1)
+        scene.ngeom += 1
+
+
+@dataclass(frozen=True, eq=False)
 class _Part:
     """A consecutive part of the video for one process to render and encode into ``path``."""
 
@@ -144,6 +172,8 @@ class _Part:
     height: int
     fps: float
     path: str
+    marks: Marks | None = None
+    first: int = 0  # the video's frame index of this part's first frame
 
 
 class _FrameRenderer:
@@ -191,12 +221,16 @@ class _FrameRenderer:
         except (error.Error, AttributeError, TypeError, ValueError):  # an optimisation only
             pass
 
-    def frame(self, qpos: np.ndarray, text: FrameText | None, feet: FootMap | None) -> np.ndarray:
-        """The picture at ``qpos``, top row first, with ``text`` and the foot marks drawn."""
+    def frame(self, qpos: np.ndarray, text: FrameText | None, feet: FootMap | None,
+              marks: Marks | None = None, index: int = 0) -> np.ndarray:
+        """The picture at ``qpos``, top row first, with ``text``, the foot marks and the
+        waypoints' ``marks`` as they are at the video's frame ``index``."""
         self.data.qpos[:] = qpos
         mujoco.mj_forward(self.model, self.data)
         mujoco.mjv_updateScene(self.model, self.data, self.option, self.perturb, self.camera,
                                mujoco.mjtCatBit.mjCAT_ALL, self.scene)
+        if marks is not None:
+            _add_marks(self.scene, marks, index)
         for flag in (mujoco.mjtRndFlag.mjRND_SHADOW, mujoco.mjtRndFlag.mjRND_REFLECTION,
                      mujoco.mjtRndFlag.mjRND_SKYBOX):
             self.scene.flags[flag] = 0
@@ -278,7 +312,8 @@ def _encode(part: _Part, done=None) -> None:
                                 macro_block_size=8, ffmpeg_log_level="error") as writer:
             for k, (q, text) in enumerate(zip(part.qpos, part.texts)):
                 # imageio's stub types Writer.__enter__ as returning the base class; it returns self
-                writer.append_data(renderer.frame(q, text, part.feet))  # type: ignore[attr-defined]
+                writer.append_data(renderer.frame(  # type: ignore[attr-defined]
+                    q, text, part.feet, part.marks, part.first + k))
                 if done is not None:
                     done.value = k + 1
     except (OSError, RuntimeError, ValueError) as exc:  # the encoder failed
@@ -323,11 +358,13 @@ def processes_for(frames: int) -> int:
 
 def render_walk(compiled: CompiledRobot, record: WalkRecord, path: Path, width: int = WIDTH,
                 height: int = HEIGHT, fps: float = FPS, progress: bool = False,
-                processes: int | None = None, overlay: bool = True) -> Path:
+                processes: int | None = None, overlay: bool = True,
+                waypoints: tuple[np.ndarray, tuple[float | None, ...]] | None = None) -> Path:
     """An MP4 at ``path`` of ``record`` (its ``qpos``, one row per control tick), seen from the
     ``track`` camera at about ``fps`` frames a second of real time, with the overlay of
-    :func:`frame_texts` unless ``overlay`` is False; rendered by ``processes`` processes
-    (default :func:`processes_for`), with a progress bar when ``progress``.
+    :func:`frame_texts` unless ``overlay`` is False and the ``waypoints`` on the floor ((n, 2)
+    world x, y, with the time (s) each was reached or None); rendered by ``processes``
+    processes (default :func:`processes_for`), with a progress bar when ``progress``.
 
     Raises NoVideo when imageio, offscreen OpenGL or the encoder fails; then no file is left."""
     if record.qpos is None or len(record.qpos) < 2:
@@ -341,6 +378,8 @@ def render_walk(compiled: CompiledRobot, record: WalkRecord, path: Path, width: 
     model.vis.global_.offwidth = max(model.vis.global_.offwidth, width)
     model.vis.global_.offheight = max(model.vis.global_.offheight, height)
     feet = foot_map(compiled) if overlay else None
+    marks = None if waypoints is None else Marks(np.asarray(waypoints[0], dtype=float).reshape(-1, 2), tuple(
+        len(qpos) if t is None else int(np.searchsorted(record.times[::every], t)) for t in waypoints[1]))
     n = processes or processes_for(len(qpos))
     head = min(HEAD_START, len(qpos) // (2 * n)) if n > 1 else 0  # this process starts at once
     bounds = np.linspace(head, len(qpos), n + 1).round().astype(int)
@@ -349,13 +388,14 @@ def render_walk(compiled: CompiledRobot, record: WalkRecord, path: Path, width: 
     with atomic_path(path) as tmp:
         if n == 1:
             _encode(_Part(model, qpos, tuple(texts), feet, width, height, 1.0 / (every * dt),
-                          str(tmp)), _Counter(bar.update))
+                          str(tmp), marks), _Counter(bar.update))
             bar.update(len(qpos))
             return path
         pieces = [_temporary(path) for _ in range(n)]
         try:
             parts = [_Part(model, qpos[a:b], tuple(texts[a:b]), feet, width, height,
-                           1.0 / (every * dt), str(p)) for (a, b), p in zip(zip(bounds, bounds[1:]), pieces)]
+                           1.0 / (every * dt), str(p), marks, int(a))
+                     for (a, b), p in zip(zip(bounds, bounds[1:]), pieces)]
             _render_in_parallel(parts, bar)
             _join(pieces, tmp)
         finally:

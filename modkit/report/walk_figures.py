@@ -1,12 +1,13 @@
 """Figures of a walk: phases relative to one limb (unwrapped, and on a clock), the gait diagram
-(paper Fig. 7/8), the body's path and the feet's loads, each with a caption that says how to
-read it and, where it is about limbs, a top view of which limb is where
-(:func:`modkit.report.figures.limb_map`); laid out in inches and drawn once, as it is saved,
-as :mod:`modkit.report.figures` lays out and draws its figures."""
+(paper Fig. 7/8), the body's path (with what it was commanded to follow, :class:`Course`) and
+the feet's loads, each with a caption that says how to read it and, where it is about limbs, a
+top view of which limb is where (:func:`modkit.report.figures.limb_map`); laid out in inches
+and drawn once, as it is saved, as :mod:`modkit.report.figures` lays out and draws its figures."""
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -17,7 +18,9 @@ from modkit.report.figures import (
     EDGE,
     LABEL_PAD,
     TICKS,
+    TITLE_SIZE,
     Drawn,
+    _cell_labels,
     _figure,
     _finish,
     _legend_height,
@@ -230,13 +233,82 @@ def _draw_gait_diagram(record, summary, span: float = 8.0, feet=None) -> Drawn:
     return _finish(fig, title, caption)
 
 
-def path_plot(record, summary, path: Path) -> Path:
+@dataclass(frozen=True, eq=False)
+class Course:
+    """What a walk was commanded to do, in the world (x, y as the body's path has them):
+    ``label`` says it ("heading 90 deg", "turn left", "4 waypoints"); ``waypoints`` ((n, 2) m,
+    in the order walked to) for a path, ``heading`` (rad, counter-clockwise from world +x) for a
+    direction of travel, neither for a turn in place; ``along`` the speed along the commanded
+    heading (m/s) when it was measured."""
+
+    label: str
+    waypoints: np.ndarray | None = None
+    heading: float | None = None
+    along: float | None = None
+
+    def __post_init__(self) -> None:
+        if self.waypoints is not None:
+            points = np.asarray(self.waypoints, dtype=float)
+            if points.ndim != 2 or points.shape[1] != 2 or len(points) == 0:
+                raise ValueError(f"course '{self.label}': waypoints must be (n, 2) world x, y in m, "
+                                 f"n >= 1, not of shape {points.shape}")
+            object.__setattr__(self, "waypoints", points)
+        if self.waypoints is not None and self.heading is not None:
+            raise ValueError(f"course '{self.label}': give waypoints or a heading, not both")
+
+
+WAYPOINT_TOLERANCE = 0.08  # m: a waypoint counts as reached this near (modkit.sim.steering.Navigator)
+MIN_RAY = 0.2  # m: the shortest commanded heading drawn
+
+
+def commanded_line(course: Course, start, xy: np.ndarray) -> np.ndarray | None:
+    """The commanded path as a polyline ((k, 2) world x, y, m) from ``start``: through the
+    waypoints in order, or along the heading as far as the walked path ``xy`` ((T, 2)) reaches
+    from the start (at least :data:`MIN_RAY`); None for a turn in place."""
+    origin = np.asarray(start, dtype=float)[:2]
+    if course.waypoints is not None:
+        return np.vstack([origin, course.waypoints])
+    if course.heading is None:
+        return None
+    reach = max(MIN_RAY, float(np.max(np.hypot(*(np.asarray(xy)[:, :2] - origin).T), initial=0.0)))
+    aim = np.array([math.cos(course.heading), math.sin(course.heading)])
+    return np.vstack([origin, origin + reach * aim])
+
+
+def path_plot(record, summary, path: Path, course: Course | None = None) -> Path:
     """The body's path on the ground (x, y in m, ground truth), titled with its forward speed and
-    radius of curvature."""
-    return _save(_draw_path_plot(record, summary), path)
+    radius of curvature; with a ``course``, the commanded path over it (the waypoints or the
+    heading) and the speed along the command."""
+    return _save(_draw_path_plot(record, summary, course), path)
 
 
-def _draw_path_plot(record, summary) -> Drawn:
+def _draw_commanded(ax, course: Course, xy: np.ndarray) -> None:
+    """The commanded path of ``course`` into ``ax``: a dashed grey line from the start, and the
+    numbered waypoints, each ringed by the distance at which it counts as reached."""
+    from matplotlib.collections import PatchCollection
+    from matplotlib.patches import Circle
+
+    line = commanded_line(course, xy[0], xy)
+    if line is None:
+        return
+    if course.waypoints is None:
+        ax.plot(line[:, 0], line[:, 1], ls="--", lw=1.3, color="0.45", zorder=1.5,
+                label=f"commanded heading, {math.degrees(course.heading or 0.0) % 360:.0f}° from x")
+        return
+    ax.plot(line[:, 0], line[:, 1], ls="--", lw=1.3, color="0.45", zorder=1.5, label="commanded path")
+    points = course.waypoints
+    ax.add_collection(PatchCollection([Circle(tuple(p), WAYPOINT_TOLERANCE) for p in points],
+                                      facecolors="0.5", edgecolors="0.35", alpha=0.12, linewidths=0.8,
+                                      zorder=1.4, gid="waypoint tolerance"), autolim=False)
+    for p in points:  # the rings' extents into the data limits (a collection of patches adds none)
+        ax.update_datalim([p - WAYPOINT_TOLERANCE, p + WAYPOINT_TOLERANCE])
+    ax.scatter(points[:, 0], points[:, 1], s=110, c="white", edgecolors="0.35", linewidths=1.0, zorder=3.5,
+               label=f"waypoint, reached within its {100 * WAYPOINT_TOLERANCE:.0f} cm ring")
+    _cell_labels(ax, [str(k + 1) for k in range(len(points))], points, ["0.15"] * len(points), 6.5,
+                 weight="bold", zorder=3.6)
+
+
+def _draw_path_plot(record, summary, course: Course | None = None) -> Drawn:
     fig = _figure(5.5, 5)
     ax = fig.add_axes((0.15, 0.2, 0.8, 0.75))
     xy = record.body[:, :2]
@@ -246,6 +318,8 @@ def _draw_path_plot(record, summary) -> Drawn:
             label=f"measured, from {summary.measured_from:.1f} s")
     ax.plot(*xy[0], "o", color="#1a9641", label="start")
     ax.plot(*xy[-1], "s", color="#d7191c", label="end")
+    if course is not None:
+        _draw_commanded(ax, course, xy)
     ax.set_aspect("equal", "datalim")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
@@ -253,7 +327,8 @@ def _draw_path_plot(record, summary) -> Drawn:
     # the path over the legend; its y ticks as they are once the limits hold the aspect
     width, height = fig.get_size_inches()
     below = _xlabel_space() + 0.05
-    bottom = EDGE + _legend_height(2, 7) + below
+    entries = len(ax.get_legend_handles_labels()[1])
+    bottom = EDGE + _legend_height(math.ceil(entries / 2), 7) + below
     top = height - EDGE - 0.5 * _text_size(["0"], 10)[1]  # the top tick label reaches above the axes
     ax.set_position(_rect(fig, 0.8, bottom, width - 0.8 - EDGE, top - bottom))  # a first guess
     ax.apply_aspect()
@@ -263,14 +338,58 @@ def _draw_path_plot(record, summary) -> Drawn:
               frameon=False)
     r = summary.radius_of_curvature
     radius = "a straight line" if math.isinf(r) else f"a radius of curvature of {r:.3g} m"
-    title = (f"{record.design}: body path, {summary.speed * 100:.1f} cm/s forward, "
-             f"{'straight' if math.isinf(r) else f'radius {r:.3g} m'}")
-    caption = (f"The body's centre seen from above (ground truth the controller never sees), the robot "
-               f"starting at the green dot. Speed is measured along the body's forward axis as it "
-               f"turns, over the thick part (from convergence on); the path there, averaged over each "
-               f"stride, fits {radius} (a straight walk gives hundreds of metres, a tight circle a "
-               "few).")
-    return _finish(fig, title, caption)
+    curvature = "straight" if math.isinf(r) else f"radius {r:.3g} m"
+    if course is None:
+        title = f"{record.design}: body path, {summary.speed * 100:.1f} cm/s forward, {curvature}"
+        caption = (f"The body's centre seen from above (ground truth the controller never sees), the "
+                   f"robot starting at the green dot. Speed is measured along the body's forward axis as "
+                   f"it turns, over the thick part (from convergence on); the path there, averaged over "
+                   f"each stride, fits {radius} (a straight walk gives hundreds of metres, a tight circle "
+                   "a few).")
+        return _finish(fig, title, caption)
+    titles, caption = _commanded_text(record, summary, course, radius, curvature)
+    fits = [t for t in titles if _text_size([t], TITLE_SIZE)[0] <= 0.98 * width]
+    return _finish(fig, fits[0] if fits else titles[-1], caption)
+
+
+def _commanded_text(record, summary, course: Course, radius: str, curvature: str
+                    ) -> tuple[list[str], str]:
+    """The titles (the longest first, to choose one that fits) and the caption of the path of a
+    walk commanded by ``course``."""
+    v = course.along if course.along is not None else summary.speed
+    speeds = ([f"{v * 100:.1f} cm/s along the command", f"{v * 100:.1f} cm/s along it"]
+              if course.along is not None else [f"{v * 100:.1f} cm/s forward"])
+    seen = ("The body's centre seen from above (ground truth the controller never sees), the robot "
+            "starting at the green dot. ")
+    how = ("Speed along the command: the body's mean velocity over the thick part (from convergence "
+           "on) projected on the commanded direction. " if course.along is not None else
+           "Speed is measured along the body's forward axis as it turns, over the thick part (from "
+           "convergence on). ")
+    if course.waypoints is not None:
+        n = len(course.waypoints)
+        points = f"{n} waypoint{'s' if n != 1 else ''}"
+        titles = [f"{record.design}: body path, {points}, {speed}" for speed in speeds]
+        told = (f"Commanded: {course.label}. Dashed grey: the commanded path, from the start through "
+                "the waypoints in the order given (numbered); the shaded ring round each, "
+                f"{100 * WAYPOINT_TOLERANCE:.0f} cm, is how near the body's centre must come for the "
+                "waypoint to count as reached, when the walk heads for the next, ending at the last. "
+                "Between waypoints the controller walks straight at the next where the limbs push "
+                "that way, and turns towards it in place where they do not. ")
+        return titles, seen + told + how
+    titles = [f"{record.design}: body path, {course.label}, {speed}{tail}" for tail in (f", {curvature}", "")
+              for speed in speeds]
+    if course.heading is not None:
+        told = (f"Commanded: {course.label}. Dashed grey: the commanded direction of travel, "
+                f"{math.degrees(course.heading) % 360:.0f}° counter-clockwise from the world's x axis (the "
+                "heading given from the design's forward axis, turned by where the robot faced at "
+                "the start), drawn from the start as far as the path reaches; a walk that follows "
+                "it stays on the line. ")
+    else:
+        told = (f"Commanded: {course.label}, in place: no path is commanded, so none is drawn; a good "
+                "turn stays near the start and circles tightly. ")
+    fit = (f"The path over the thick part, averaged over each stride, fits {radius} (a straight walk "
+           "gives hundreds of metres, a tight circle a few).")
+    return titles, seen + told + how + fit
 
 
 def forces_plot(record, path: Path, feet=None) -> Path:
@@ -316,13 +435,15 @@ def _draw_forces_plot(record, feet=None) -> Drawn:
     return _finish(fig, title, caption)
 
 
-def walk_figures(record, summary, folder, prefix: str = "walk", feet=None) -> list[Path]:
+def walk_figures(record, summary, folder, prefix: str = "walk", feet=None,
+                 course: Course | None = None) -> list[Path]:
     """The walk's figures into ``folder`` (a :class:`modkit.io.outputs.OutputFolder`);
-    ``feet`` (:func:`modkit.report.figures.foot_layout`) places the limbs in the top views."""
+    ``feet`` (:func:`modkit.report.figures.foot_layout`) places the limbs in the top views; a
+    ``course`` (:class:`Course`) is drawn on the path as what the walk was commanded to do."""
     return [
         phase_plot(record, summary, folder.path_for(f"{prefix}_phases.png"), feet),
         gait_diagram(record, summary, folder.path_for(f"{prefix}_gait_diagram.png"), feet=feet),
-        path_plot(record, summary, folder.path_for(f"{prefix}_path.png")),
+        path_plot(record, summary, folder.path_for(f"{prefix}_path.png"), course),
         forces_plot(record, folder.path_for(f"{prefix}_forces.png"), feet),
     ]
 

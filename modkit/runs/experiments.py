@@ -26,6 +26,7 @@ from modkit.io.outputs import OutputFolder
 from modkit.report.tables import markdown_row, markdown_table
 from modkit.sim import events as ev
 from modkit.sim.learning import OMEGA, versions
+from modkit.sim.steering import followed
 from modkit.sim.walking import WalkSettings, WalkSummary, summarize, walk, walk_failure
 
 
@@ -33,7 +34,9 @@ from modkit.sim.walking import WalkSettings, WalkSummary, summarize, walk, walk_
 class Case:
     """One walk of an experiment: the design file, K (None: a hard-coded gait with
     ``initial_phases`` as its offsets), sigma, the initial phases (rad, limb order), the
-    duration (s), seed, events, omega (rad/s), the coefficients' label and a report group."""
+    duration (s), seed, events, omega (rad/s), the coefficients' label, a report group, and
+    where it is sent: a ``heading`` (degrees) or a ``turn`` ("left", "right"), walked with the
+    swing servos' signed shares ``swing_drive`` (limb order, :mod:`modkit.sim.steering`)."""
 
     name: str
     design: str  # a design file
@@ -46,6 +49,9 @@ class Case:
     omega: float = OMEGA
     coefficients: str = "learned"
     group: str = ""
+    heading: float | None = None
+    turn: str | None = None
+    swing_drive: tuple[float, ...] | None = None
 
 
 @dataclass(frozen=True)
@@ -61,6 +67,7 @@ class CaseResult:
     before: WalkSummary | None = None
     after: WalkSummary | None = None
     reconvergence_time: float | None = None
+    command: dict | None = None  # how a walk sent at a heading followed it (modkit.sim.steering.followed)
 
     @property
     def convergence(self) -> float | None:
@@ -79,6 +86,8 @@ class CaseResult:
             doc["after"] = self.after.to_dict()
         if self.reconvergence_time is not None:
             doc["reconvergence_time"] = self.reconvergence_time
+        if self.command is not None:
+            doc["command"] = self.command
         return doc
 
 
@@ -109,12 +118,13 @@ def run_case(case: Case) -> Outcome:
     record = walk(compiled, None if case.k is None else np.array(case.k), case.sigma,
                   np.array(case.initial_phases), settings,
                   mode="fixed" if fixed is not None else case.coefficients,
-                  fixed_offsets=fixed, events=case.events)
+                  fixed_offsets=fixed, events=case.events,
+                  swing_drive=None if case.swing_drive is None else np.array(case.swing_drive))
     lost = {l for e in case.events if isinstance(e, ev.Amputation) for l in e.limbs}
     remaining = tuple(l for l in record.limbs if l not in lost)
     t_event = ev.first_event_time(case.events)
     failure = record.failure
-    before = after = reconvergence = None
+    before = after = reconvergence = command = None
     if t_event is not None and len(record.times) and t_event >= record.times[-1] - record.cycle:
         failure = failure or (
             f"the event at {t_event:g} s leaves less than a cycle of the {case.duration:g} s walk")
@@ -125,7 +135,10 @@ def run_case(case: Case) -> Outcome:
         failure = failure or walk_failure(record, after)
         if t_event is not None and after.convergence_time is not None:
             reconvergence = after.convergence_time - t_event
-    result = CaseResult(case.name, case.group, failure, record.wall_time, before, after, reconvergence)
+        if case.heading is not None:
+            command = followed(after, case.heading)
+    result = CaseResult(case.name, case.group, failure, record.wall_time, before, after, reconvergence,
+                        command)
     return Outcome(case, result, record.times, record.phases, record.normal_forces, record.body,
                    record.limbs)
 
@@ -173,13 +186,14 @@ def write_experiment(folder: OutputFolder, kind: str, design: str, outcomes: lis
     figure = experiment_figure(outcomes[0], folder.path_for("event_gait_diagram.png"))
     lines = [f"# modkit experiment {kind}: {Path(design).stem}", "",
              *markdown_table(["case", "gait before", "gait after", "(re)convergence s",
-                              "speed cm/s", "radius m"], [])]
+                              "speed cm/s", "crab angle deg", "yaw rate deg/s", "radius m"], [])]
     for o in outcomes:
         r, a = o.result, o.result.after
         radius = None if a is None else a.radius_of_curvature
         lines.append(markdown_row([r.name, r.before.gait if r.before else "-", a.gait if a else "-",
                                    "-" if r.convergence is None else f"{r.convergence:.1f}",
                                    f"{(a.speed if a else 0) * 100:.2f}",
+                                   f"{a.crab_angle:+.1f}" if a else "-", f"{a.yaw_rate:+.1f}" if a else "-",
                                    "inf" if radius is None or math.isinf(radius) else f"{radius:.1f}"])
                      + (f" stopped: {r.failure}" if r.failure else ""))
     lines += ["", f"![gait diagram]({figure.name})", "", *notes]

@@ -113,6 +113,14 @@ def fixed_offsets(gait: str, labels: tuple[str, ...]) -> np.ndarray:
     return initial_phases(gait, labels, 0, "--fixed")
 
 
+def path_length(record: WalkRecord) -> float:
+    """The length of the body's path (m), sampled once a gait cycle: the body's sway within a
+    stride, to and fro, is not walking."""
+    every = max(1, round(record.cycle / float(record.times[1] - record.times[0])))
+    points = np.vstack([record.body[::every, :2], record.body[-1:, :2]])
+    return float(np.sum(np.hypot(*np.diff(points, axis=0).T)))
+
+
 @dataclass(frozen=True)
 class Command:
     """Where a walk is sent: a ``heading`` (degrees from the design's forward axis,
@@ -145,39 +153,67 @@ class Command:
 
     def path_measures(self, record: WalkRecord, navigator) -> dict:
         """How a walk through waypoints went: each waypoint, when it was reached and how near
-        (m), and how far the body ended from where it started (m)."""
+        (m), how far the body ended from where it started (m) and the length of its path (m,
+        :func:`path_length`)."""
         reached = navigator.reached
         return {"command": {"waypoints": [list(p) for p in self.waypoints or ()]},
                 "waypoints": [{"at": list(p),
                                "reached_at": round(reached[i][0], 2) if i < len(reached) else None,
                                "distance": round(reached[i][1], 4) if i < len(reached) else None}
                               for i, p in enumerate(self.waypoints or ())],
-                "end_from_start": float(np.hypot(*(record.body[-1, :2] - record.body[0, :2])))}
+                "end_from_start": float(np.hypot(*(record.body[-1, :2] - record.body[0, :2]))),
+                "path_length": path_length(record)}
 
     def measures(self, record: WalkRecord, summary: WalkSummary) -> dict:
-        """How the walk followed the command, from ``summary.measured_from`` on: the direction
-        of travel (degrees in the walk's starting frame, from the forward axis), the heading
-        error (travel minus command, in (-180, 180]), the speed along the commanded heading and
-        across it (m/s; drift: positive to its left), and the yaw rate (degrees/s)."""
-        keep = record.times >= summary.measured_from
-        t, xy, yaw = record.times[keep], record.body[keep, :2], np.unwrap(record.heading)[keep]
-        if len(t) < 2:
-            return {}
-        span = t[-1] - t[0]
-        v = (xy[-1] - xy[0]) / span
-        start = record.heading[0] + math.atan2(record.forward[1], record.forward[0])
-        travel = math.degrees(math.atan2(v[1], v[0]) - start)
-        out = {"command": {"heading": self.heading, "turn": self.turn},
-               "travel_direction": math.degrees(controller.wrap_difference(math.radians(travel)).item()),
-               "yaw_rate": math.degrees(yaw[-1] - yaw[0]) / span}
-        if self.heading is not None:
-            aim = start + math.radians(self.heading)
-            d = np.array([math.cos(aim), math.sin(aim)])
-            out["heading_error"] = math.degrees(controller.wrap_difference(
-                math.radians(travel - self.heading)).item())
-            out["speed_along_command"] = float(v @ d)
-            out["drift"] = float(v @ np.array([-d[1], d[0]]))
-        return out
+        """How the walk followed the command (:func:`modkit.sim.steering.followed`)."""
+        from modkit.sim.steering import followed
+
+        return {"command": {"heading": self.heading, "turn": self.turn},
+                **(followed(summary, self.heading) if self.heading is not None else {})}
+
+
+def course(command: Command, record: WalkRecord, doc: dict, navigator=None):
+    """The :class:`modkit.report.walk_figures.Course` of a commanded walk for its path plot (in
+    the world, as the body's path is), from its summary ``doc``; None without a command."""
+    from modkit.report.walk_figures import Course
+    from modkit.sim.steering import axis_direction
+
+    if not command.given:
+        return None
+    if command.waypoints is not None:
+        targets = navigator.targets if navigator is not None else None
+        n = len(command.waypoints)
+        return Course(f"{n} waypoint{'s' if n != 1 else ''}", waypoints=targets)
+    if command.turn is not None:
+        return Course(f"turn {command.turn}")
+    return Course(f"heading {command.heading:g} deg",
+                  heading=axis_direction(record, doc.get("measured_from", 0.0))
+                  + math.radians(command.heading or 0.0),
+                  along=doc.get("speed_along_command"))
+
+
+def directions(compiled: CompiledRobot, learning: LearningResult, command: Command = Command()):
+    """The :class:`modkit.report.direction_figures.Directions` of a learned robot: the headings
+    0, 90, 180 and 270 degrees, the commanded one if it is another, and both turns; the
+    commanded direction's panel highlighted."""
+    from modkit.report.direction_figures import Directions, direction_panels
+    from modkit.report.figures import foot_layout
+    from modkit.sim.steering import pushes
+
+    p = pushes(compiled, learning.jacobian)
+    headings = [0.0, 90.0, 180.0, 270.0]
+    if command.heading is not None and command.heading % 360 not in headings:
+        headings.append(command.heading)
+    panels = direction_panels(p, headings)
+    commanded = (f"heading {command.heading:g} deg" if command.heading is not None
+                 else f"turn {command.turn}" if command.turn is not None else None)
+    if command.heading is not None and command.heading % 360 in headings:
+        commanded = f"heading {command.heading % 360:g} deg"
+    titles = {panel.title for panel in panels}
+    limbs = compiled.limb_map.limbs
+    return Directions(compiled.name, tuple(l.label for l in limbs), foot_layout(compiled), p.force,
+                      tuple(l.swing or "-" for l in limbs), tuple(l.lift or "-" for l in limbs),
+                      learning.k, learning.sigma, panels, commanded if commanded in titles else None)
 
 
 def waypoints(text: str) -> tuple[tuple[float, float], ...]:
@@ -269,7 +305,7 @@ def json_numbers(doc: dict) -> dict:
     phases and the settings to 6 significant digits, the wall time to 3."""
     out = dict(doc)
     for key in ("convergence_time", "speed", "radius_of_curvature", "distance", "measured_from",
-                "simulated_time"):
+                "simulated_time", "sideways_speed", "crab_angle", "yaw_rate"):
         if isinstance(out.get(key), float):
             out[key] = significant(out[key], MEASURED_DIGITS)
     if isinstance(out.get("wall_time"), float):
@@ -296,11 +332,11 @@ def stopped_document(compiled: CompiledRobot, status: str, stage: str, exc: Base
 
 
 def make_video(compiled: CompiledRobot, record: WalkRecord, folder: OutputFolder,
-               progress: bool = False) -> tuple[Path | None, str]:
+               progress: bool = False, navigator=None) -> tuple[Path | None, str]:
     """Render ``walk.mp4`` into ``folder`` (time, gait, phases and the feet in stance drawn on
-    it: :mod:`modkit.report.video`), with a progress bar when ``progress``: (its path, ""), or
-    (None, why not) when no frames were recorded, a file of the user's has that name or no
-    video could be made."""
+    it, and the ``navigator``'s waypoints on the floor: :mod:`modkit.report.video`), with a
+    progress bar when ``progress``: (its path, ""), or (None, why not) when no frames were
+    recorded, a file of the user's has that name or no video could be made."""
     from modkit.report.video import NoVideo, render_walk
 
     if record.qpos is None or len(record.qpos) < 2:
@@ -310,7 +346,12 @@ def make_video(compiled: CompiledRobot, record: WalkRecord, folder: OutputFolder
     except OutputRefused as exc:  # a file of the user's by that name: kept, no video
         return None, exc.reason
     try:
-        return render_walk(compiled, record, target, progress=progress), ""
+        marks = None
+        if navigator is not None and navigator.targets is not None:
+            times = [t for t, _ in navigator.reached]
+            marks = (navigator.targets, tuple(times[i] if i < len(times) else None
+                                              for i in range(len(navigator.targets))))
+        return render_walk(compiled, record, target, progress=progress, waypoints=marks), ""
     except NoVideo as exc:
         return None, str(exc)
 
@@ -350,15 +391,25 @@ def summary_rows(doc: dict) -> list[tuple[str, str]]:
         ("phases (deg)", _phase_text(doc["relative_phases"])),
         ("convergence time", _fmt(doc["convergence_time"], " s")),
         ("speed (forward)", _fmt(doc["speed"], " cm/s", 2, 100)),
+        ("speed (sideways)", _fmt(doc.get("sideways_speed", 0.0), " cm/s", 2, 100)),
+        ("crab angle", _crab_text(doc.get("crab_angle", 0.0))),
+        ("yaw rate", _fmt(doc.get("yaw_rate", 0.0), " deg/s", 1)),
         ("radius of curvature", _fmt(doc["radius_of_curvature"] if doc["radius_of_curvature"]
                                      is not None else math.inf, " m")),
-        ("distance walked", _fmt(doc["distance"], " m", 2)),
+        ("start to end", _fmt(doc["distance"], " m", 2)),
         *_command_rows(doc),
         ("duty factors", ", ".join(f"{l} {100 * d:.0f} %" for l, d in doc["duty_factors"].items())),
         ("coefficients", doc["coefficients"]),
         ("sigma", f"{doc['sigma']:.3g}"),
         ("simulated / wall time", f"{doc['simulated_time']:.0f} s / {doc['wall_time']:.1f} s"),
     ]
+
+
+def _crab_text(angle: float) -> str:
+    """A crab angle (degrees) as the summary table says it: which side of the forward axis."""
+    if abs(angle) < 0.05:
+        return "0.0 deg (along the forward axis)"
+    return f"{angle:+.1f} deg (to the {'left' if angle > 0 else 'right'} of the forward axis)"
 
 
 def _command_rows(doc: dict) -> list[tuple[str, str]]:
@@ -370,11 +421,10 @@ def _command_rows(doc: dict) -> list[tuple[str, str]]:
         done = [w for w in doc["waypoints"] if w["reached_at"] is not None]
         return [("waypoints reached", f"{len(done)} of {len(doc['waypoints'])}"
                  + (f", the last at {done[-1]['reached_at']:.0f} s" if done else "")),
+                ("path length", _fmt(doc["path_length"], " m", 2)),
                 ("end, from the start", _fmt(doc["end_from_start"], " m", 2))]
     rows = [("command", f"heading {command['heading']:g} deg" if command["heading"] is not None
-             else f"turn {command['turn']} in place"),
-            ("direction of travel", _fmt(doc["travel_direction"], " deg", 1)),
-            ("yaw rate", _fmt(doc["yaw_rate"], " deg/s", 1))]
+             else f"turn {command['turn']} in place")]
     if "heading_error" in doc:
         rows += [("heading error", _fmt(doc["heading_error"], " deg", 1)),
                  ("speed along the command", _fmt(doc["speed_along_command"], " cm/s", 2, 100)),
@@ -395,6 +445,10 @@ CURVED_TURN = math.radians(45)  # more than this: walks in a curve
 BARELY_LIFTS = 0.95  # duty factor above which a foot hardly leaves the ground
 MOSTLY_AIRBORNE = 0.25  # duty factor below which a foot hardly carries any load
 SLOW_SPEED = 0.01  # m/s: slower than this hardly walks
+CRAB = 5.0  # degrees: a walk this far off its forward axis is said, in the report, to crab
+CRABS = 15.0  # degrees: and this far, it falls short (as a commanded walk's OFF_HEADING)
+OFF_HEADING = 15.0  # degrees: a commanded walk further off its heading than this misses it (issue 13's bar)
+SLOW_TURN = 5.0  # degrees/s: a commanded turn slower than this hardly turns
 LINEAR_R = 0.9  # the two twitch directions' weights correlate at least this much: a linear response
 DIFFERENT_R = 0.5  # below this they differ
 NEAR_TIE = 1.05  # eq. (7) won by less than this factor: a near tie
@@ -485,10 +539,40 @@ def _results(doc: dict, compiled: CompiledRobot, places: dict[str, str]) -> tupl
         if n > SLOW_CYCLES:
             short.append(f"**Slow convergence.** {n:.0f} cycles before the phases locked (quick is "
                          f"within {QUICK_CYCLES:.0f}).")
-    speed = doc["speed"]
+    if doc.get("command"):
+        said, missed = _command_text(doc)
+        text += said
+        short += missed
+    else:
+        text += _straight_text(doc, cycle, short)
+    duty = doc["duty_factors"]
+    low, high = min(duty.values()), max(duty.values())
+    text += (f" Each foot was on the ground {100 * low:.0f}-{100 * high:.0f} % of the time (duty "
+             "factors, in the tables)"
+             + (", more than half, so more feet carry the robot than are in the air." if low > 0.5 else "."))
+    for l, d in duty.items():
+        if d >= BARELY_LIFTS:
+            short.append(f"**{l} hardly lifts.** Its foot is loaded {100 * d:.0f} % of the time.")
+        elif d <= MOSTLY_AIRBORNE:
+            short.append(f"**{l} hardly carries load.** Its foot is loaded only {100 * d:.0f} % of the time.")
+    return [text, ""], short
+
+
+def _straight_text(doc: dict, cycle: float, short: list[str]) -> str:
+    """The report's sentence on how fast and how straight a walk without a command went; what
+    fell short of it goes into ``short``."""
+    speed, crab = doc["speed"], doc.get("crab_angle", 0.0)
     direction = "forward" if speed >= 0 else "backward"
-    text += (f" From then on it walked {abs(speed) * 100:.2f} cm/s {direction} "
-             f"({abs(speed) * cycle * 100:.1f} cm a cycle)")
+    text = (f" From then on it walked {abs(speed) * 100:.2f} cm/s {direction} "
+            f"({abs(speed) * cycle * 100:.1f} cm a cycle)")
+    if abs(crab) >= CRAB:
+        text += (f", {abs(crab):.0f} degrees to the {'left' if crab > 0 else 'right'} of its "
+                 f"forward axis ({abs(doc.get('sideways_speed', 0.0)) * 100:.2f} cm/s sideways),")
+        if abs(crab) >= CRABS:
+            short.append(f"**Crabs.** It walks {abs(crab):.0f} degrees to the "
+                         f"{'left' if crab > 0 else 'right'} of its forward axis (within {CRABS:g} "
+                         "counts as along it): its limbs' pushes do not line up with the axis; "
+                         "`--heading` sends it along a chosen direction.")
     radius = doc["radius_of_curvature"]
     walked = abs(speed) * (doc["simulated_time"] - doc["measured_from"])  # m, from convergence on
     turn = 0.0 if radius is None else walked / radius
@@ -509,17 +593,44 @@ def _results(doc: dict, compiled: CompiledRobot, places: dict[str, str]) -> tupl
         short.append(f"**Not straight.** A radius of {radius:.3g} m: the heading turned "
                      f"{math.degrees(turn):.0f}° over the walk (straight: under "
                      f"{math.degrees(STRAIGHT_TURN):.0f}°); unequal limbs or an asymmetric gait steer it.")
-    duty = doc["duty_factors"]
-    low, high = min(duty.values()), max(duty.values())
-    text += (f" Each foot was on the ground {100 * low:.0f}-{100 * high:.0f} % of the time (duty "
-             "factors, in the tables)"
-             + (", more than half, so more feet carry the robot than are in the air." if low > 0.5 else "."))
-    for l, d in duty.items():
-        if d >= BARELY_LIFTS:
-            short.append(f"**{l} hardly lifts.** Its foot is loaded {100 * d:.0f} % of the time.")
-        elif d <= MOSTLY_AIRBORNE:
-            short.append(f"**{l} hardly carries load.** Its foot is loaded only {100 * d:.0f} % of the time.")
-    return [text, ""], short
+    return text
+
+
+def _command_text(doc: dict) -> tuple[str, list[str]]:
+    """The report's sentence on how a commanded walk followed its command (heading, turn or
+    waypoints), and what fell short of it."""
+    command, short = doc["command"], []
+    if "waypoints" in command:
+        points, done = doc["waypoints"], [w for w in doc["waypoints"] if w["reached_at"] is not None]
+        text = (f" Sent through {len(points)} waypoint{'s' if len(points) != 1 else ''}, it reached "
+                f"{len(done)}"
+                + (f", the last at {done[-1]['reached_at']:.0f} s" if done else "")
+                + f", after a path of {doc['path_length']:.2f} m, and ended "
+                f"{doc['end_from_start'] * 100:.0f} cm from where it started.")
+        if len(done) < len(points):
+            short.append(f"**Waypoints missed.** {len(points) - len(done)} of {len(points)} were not "
+                         "reached before the walk's end; a longer walk may reach them.")
+        return text, short
+    if command.get("turn"):
+        rate, sign = doc["yaw_rate"], 1 if command["turn"] == "left" else -1
+        text = (f" Commanded to turn {command['turn']} in place, it turned {abs(rate):.1f}°/s "
+                + ("that way" if sign * rate > 0 else "the other way") + ".")
+        if sign * rate < SLOW_TURN:
+            short.append(f"**Hardly turns.** {sign * rate:.1f}°/s {command['turn']} (under "
+                         f"{SLOW_TURN:g}°/s).")
+        return text, short
+    error = doc["heading_error"]
+    text = (f" Commanded to walk at {command['heading']:g}° from its forward axis, it walked "
+            f"{doc['speed_along_command'] * 100:.2f} cm/s along the command, {abs(error):.1f}° "
+            f"{'to the left' if error > 0 else 'to the right'} of it (drifting "
+            f"{abs(doc['drift']) * 100:.2f} cm/s), turning {doc['yaw_rate']:.1f}°/s.")
+    if abs(error) > OFF_HEADING:
+        short.append(f"**Off its heading.** {error:+.1f}° from the command (within {OFF_HEADING:g}° "
+                     "counts as on it): its limbs' pushes that way do not add up to a straight walk.")
+    if doc["speed_along_command"] < SLOW_SPEED:
+        short.append(f"**Hardly walks that way.** {doc['speed_along_command'] * 100:.2f} cm/s along the "
+                     f"command is less than {SLOW_SPEED * 100:.0f} cm/s.")
+    return text, short
 
 
 def _learning_text(learning: LearningResult, places: dict[str, str]) -> tuple[list[str], list[str]]:
@@ -596,13 +707,14 @@ def _learning_text(learning: LearningResult, places: dict[str, str]) -> tuple[li
 FIGURE_NOTES = {
     "walk_phases": "each limb's phase relative to the first, unwrapped: flat lines are locked phases",
     "walk_gait_diagram": "stance (foot loaded) of each limb at the start and the end, coloured by group",
-    "walk_path": "the body's path seen from above",
+    "walk_path": "the body's path seen from above (and the commanded one, if there was a command)",
     "walk_forces": "each foot's load over the last 6 s",
     "fig2a_twitch": "one twitch: the commanded and the measured servo angle, the load and the IMU",
     "fig2b_convergence": "each motor's weight on its own limb's load cell after each twitch cycle",
     "fig3_jacobian": "the learned Jacobian, both twitch directions, per sensor group",
     "fig4_limb_assignment": "eq. (7): which load cell each motor moves most",
     "fig5_tegotae": "K of eq. (8), and what it means on the body",
+    "directions": "each limb's push and its swing servo's share for each direction, beside the one K",
 }
 
 

@@ -103,6 +103,30 @@ def _cases(name: str, compiled, learning, duration: float) -> list[Case]:
     return cases
 
 
+DIRECTIONS = {"quadruped": ((90.0, None), (180.0, None), (270.0, None), (None, "left"), (None, "right")),
+              "hexapod": ((90.0, None), (180.0, None), (270.0, None), (None, "left"), (None, "right"))}
+
+
+def _direction_cases(name: str, compiled, learning, duration: float) -> list[Case]:
+    """Beyond the paper (issue 13): the robot sent in other directions from phi = 0, and sent
+    along heading 0 from the random starts of the learned K's cases (the forward walk unchanged?)."""
+    from modkit.sim.steering import drive
+
+    n = len(compiled.limb_map.limbs)
+    learned = _Walk(design=str(compiled.robot.design.file), k=tuple(map(tuple, learning.k)),
+                    sigma=learning.sigma, duration=duration)
+    share = lambda heading, turn: tuple(drive(compiled, learning.jacobian, heading, turn).tolist())
+    cases = [Case(f"{name} " + (f"heading {heading:g}" if turn is None else f"turn {turn}"),
+                  initial_phases=tuple([0.0] * n), group="directions", heading=heading, turn=turn,
+                  swing_drive=share(heading, turn), **learned)
+             for heading, turn in DIRECTIONS[name]]
+    ahead = share(0.0, None)
+    rng = lambda i: tuple(np.random.default_rng(i).uniform(0, 2 * math.pi, n))
+    return cases + [Case(f"{name} heading 0 random {i}", initial_phases=rng(i), seed=i,
+                         group="heading-zero", heading=0.0, swing_drive=ahead, **learned)
+                    for i in range(RANDOM_STARTS)]
+
+
 def _figures(learned: dict, folder: OutputFolder) -> dict:
     """The paper's figures for both robots into ``folder``: the quadruped's Jacobian (Fig. 3),
     the limb assignments (Fig. 4), K (Fig. 5, 6) and the gait diagrams (Fig. 7, 8) of the walks
@@ -166,6 +190,7 @@ def reproduce(path: Path, workers: int | None = None, progress: bool = False,
         learning = learn(compiled, seed=0, record_history=False, progress=progress)
         learned[name] = learning
         cases += _cases(name, compiled, learning, duration)
+        cases += _direction_cases(name, compiled, learning, duration)
     outcomes = run_cases(cases, workers)
     for o in outcomes:
         results[o.case.name] = o.result.to_dict()
@@ -177,6 +202,66 @@ def reproduce(path: Path, workers: int | None = None, progress: bool = False,
         folder.write_text(f"{path.stem}.json", json.dumps(raw, indent=1, default=float))
         return folder.write_text(path.name, _report(results, learned, cases, wall, workers, figures,
                                                     reach))
+
+
+def _deg(x, unit=" deg") -> str:
+    return "-" if x is None else f"{x:+.1f}{unit}"
+
+
+def _directions_section(results, cases) -> str:
+    """Walking in other directions (beyond the paper, issue 13): each robot sent sideways,
+    backwards and turning in place, and sent ahead (heading 0) from random starts against the
+    same starts walked without a command."""
+    L = ["## Directions (beyond the paper)\n",
+         "The paper names steering as future work. From the same twitch session, each limb's push "
+         "in stance (its load cell's tangential weights of the Jacobian, in the body's frame) sets "
+         "its swing servo's signed share of the amplitude for a commanded heading or turn; K and "
+         "the lift servos are those of every direction (README, \"Directions\"). Walked from "
+         "phi = 0, measured from convergence on; heading error = direction of travel minus the "
+         "command.\n",
+         "| robot, command | gait | speed along the command | heading error | drift across | "
+         "yaw rate |\n|---|---|---|---|---|---|"]
+    for c in [c for c in cases if c.group == "directions"]:
+        r, m = results[c.name], results[c.name].get("command") or {}
+        a = r.get("after", {})
+        along = m.get("speed_along_command")
+        L.append(f"| {c.name} | {a.get('gait', '-')} | {'-' if along is None else _cm(along)} | "
+                 f"{_deg(m.get('heading_error'))} | "
+                 f"{'-' if m.get('drift') is None else _cm(m['drift'])} | "
+                 f"{_deg(a.get('yaw_rate'), ' deg/s')} |"
+                 + (f" stopped: {r['failure']}" if r.get("failure") else ""))
+    L += ["", "Sent ahead (heading 0) against no command (the limb map's swing signs), from the same "
+          f"{RANDOM_STARTS} random starts (learned K): the shares for heading 0 come from the learned "
+          "pushes, not the limb map's +-1, so the walk may differ. Crab angle: the direction of "
+          "travel in the body's frame, from its forward axis (positive: to its left).\n",
+          "| robot | gaits, no command | gaits, heading 0 | speed, no command | speed, heading 0 | "
+          "crab angle, no command | crab angle, heading 0 |\n|---|---|---|---|---|---|---|"]
+    for name in ("quadruped", "hexapod"):
+        plain = [results[f"{name} learned random {i}"].get("after", {}) for i in range(RANDOM_STARTS)]
+        ahead = [results[f"{name} heading 0 random {i}"].get("after", {}) for i in range(RANDOM_STARTS)]
+        gaits = lambda docs: ", ".join(f"{g} x{n}" for g, n in _counted(d.get("gait") for d in docs))
+        of = lambda docs, key: [d.get(key, math.nan) for d in docs]
+        cells = [_spread(of(docs, key), scale, unit, digits) for key, scale, unit, digits in
+                 (("speed", 100, " cm/s", 2), ("crab_angle", 1, " deg", 1)) for docs in (plain, ahead)]
+        L.append(f"| {name} | {gaits(plain)} | {gaits(ahead)} | " + " | ".join(cells) + " |")
+    return "\n".join(L) + "\n"
+
+
+def _counted(items) -> list[tuple[str, int]]:
+    """Each distinct item with how often it came, the most common first."""
+    from collections import Counter
+
+    return Counter(str(i) for i in items).most_common()
+
+
+def _spread(values, scale: float, unit: str, digits: int = 1) -> str:
+    """The mean +- the standard deviation of ``values`` (NaN: not measured) times ``scale``,
+    with how many and their range, to ``digits`` decimals."""
+    v = np.array([x for x in values if x is not None and not math.isnan(x)], dtype=float) * scale
+    if not len(v):
+        return "-"
+    f = lambda x: f"{x:.{digits}f}"
+    return f"{f(v.mean())} +- {f(v.std())}{unit} (n = {len(v)}, {f(v.min())} to {f(v.max())})"
 
 
 def _assignment_note(lr) -> str:
@@ -445,6 +530,7 @@ def _report(results, learned, cases, wall, workers, figures: dict, reach: dict) 
         add(f"| {w:.2f} | " + " | ".join(A(f"quadruped sweep omega {w:.2f} sigma x{c:g}").get("gait", "-")
                                          for c in (0.5, 1.0, 2.0)) + " |")
     add("")
+    add(_directions_section(results, cases))
     add("## Parameters and versions\n")
     add("```json\n" + json.dumps({"versions": versions(), "random_starts": RANDOM_STARTS,
                                   "durations_s": {"quadruped": QUAD_S, "hexapod": HEX_S},

@@ -7,10 +7,12 @@ import math
 
 import numpy as np
 
+from modkit import controller
 from modkit.controller.steering import LimbPushes, limb_pushes
 from modkit.controller.twitch import SensorLayout
 from modkit.export.compiler import CompiledRobot
 from modkit.sim.runtime import Simulation
+from modkit.sim.walking import WalkRecord, WalkSummary
 
 TURNS = {"left": 1, "right": -1}
 
@@ -48,6 +50,26 @@ def drive(compiled: CompiledRobot, jacobian: np.ndarray, heading: float | None =
     return p.heading_drive(math.radians(heading or 0.0))
 
 
+def axis_direction(record: WalkRecord, time: float = 0.0) -> float:
+    """The design's forward axis in the world at ``time`` (s) of the walk (rad from world x)."""
+    tick = min(int(np.searchsorted(record.times, time)), len(record.times) - 1)
+    return float(record.heading[tick]) + math.atan2(record.forward[1], record.forward[0])
+
+
+def followed(summary: WalkSummary, heading: float) -> dict:
+    """How a walk went against its commanded ``heading`` (degrees from the forward axis), from
+    its ``summary`` (where speed is measured, in the body's frame as it turns, so a turn before
+    the gait locked is no error): the heading error (the crab angle, the direction of travel,
+    minus the command, in (-180, 180]) and the speed along the commanded heading and across it
+    (m/s; drift: positive to its left)."""
+    aim = math.radians(heading)
+    v = np.array([summary.speed, summary.sideways_speed])
+    return {"heading_error": math.degrees(controller.wrap_difference(
+                math.radians(summary.crab_angle) - aim).item()),
+            "speed_along_command": float(v @ np.array([math.cos(aim), math.sin(aim)])),
+            "drift": float(v @ np.array([-math.sin(aim), math.cos(aim)]))}
+
+
 def _yaw(quaternion: np.ndarray) -> float:
     """The yaw (rad) of a world-frame orientation quaternion (w, x, y, z), as the IMU reports it."""
     w, x, y, z = quaternion
@@ -59,12 +81,18 @@ class Navigator:
     robot starts in) with a heading controller on the IMU's yaw and the body's position: every
     ``every`` ticks it aims the walk at the next waypoint, walking straight at it (in the body's
     frame, any heading) where the limbs push that way at least ``min_share`` as strongly as they
-    push in their best direction, and turning towards it in place otherwise. A waypoint closer
-    than ``tolerance`` (m) is reached; :attr:`reached` keeps when, and how near."""
+    push in their best direction, and turning towards it in place otherwise. A change of
+    direction is blended: the swing shares move towards the new ones no faster than from -1 to
+    +1 in ``blend`` seconds (the servos' targets never jump), and the oscillators' phases go on
+    through it. A waypoint closer than ``tolerance`` (m) is reached;
+    :attr:`reached` keeps when, and how near."""
 
     def __init__(self, pushes: LimbPushes, forward: np.ndarray, waypoints, tolerance: float = 0.08,
-                 every: int = 10, min_share: float = 0.6):
+                 every: int = 10, min_share: float = 0.6, blend: float = 1.0):
         self.pushes, self.tolerance, self.every, self.min_share = pushes, tolerance, every, min_share
+        self.blend = blend
+        self._shares: np.ndarray | None = None  # the swing shares sent last
+        self._last = 0.0  # s: when they were sent
         self.waypoints = np.asarray(waypoints, dtype=float).reshape(-1, 2)
         self._forward = math.atan2(forward[1], forward[0])  # the forward axis in the body's frame
         self._best = max(self._strength(t) for t in np.linspace(0.0, 2 * math.pi, 72, endpoint=False))
@@ -75,6 +103,11 @@ class Navigator:
     def _strength(self, heading: float) -> float:
         """How strongly the limbs together push the body along ``heading``."""
         return float(np.sum(np.abs(self.pushes.along(heading))))
+
+    @property
+    def targets(self) -> np.ndarray | None:
+        """The waypoints in the world (x, y, m), once the walk has started, else None."""
+        return None if self._targets is None else self._targets.copy()
 
     @property
     def done(self) -> bool:
@@ -96,5 +129,13 @@ class Navigator:
             return None
         bearing = math.remainder(math.atan2(offset[1], offset[0]) - heading, 2 * math.pi)
         if self._strength(bearing) >= self.min_share * self._best:
-            return self.pushes.heading_drive(bearing)
-        return self.pushes.turning_drive(1 if bearing > 0 else -1)
+            aim = self.pushes.heading_drive(bearing)
+        else:
+            aim = self.pushes.turning_drive(1 if bearing > 0 else -1)
+        if self._shares is None:  # the walk's first direction, from standing
+            self._shares = aim
+        else:
+            most = 2.0 * (time - self._last) / self.blend if self.blend > 0 else 2.0
+            self._shares = self._shares + np.clip(aim - self._shares, -most, most)
+        self._last = time
+        return self._shares

@@ -78,7 +78,9 @@ class WalkRecord:
 class WalkSummary:
     """What emerged from a walk or part of it: the gait in the paper's notation and its groups,
     convergence time (s, None if never), forward speed (m/s), radius of curvature (m, inf when
-    straight), distance (m), duty factors, when the measuring began (s), relative phases (rad)."""
+    straight), distance (m), duty factors, when the measuring began (s), relative phases (rad),
+    and how the body moved against its own axes as it turned: sideways speed (m/s, positive to
+    its left) and yaw rate (degrees/s, counter-clockwise positive); :attr:`crab_angle` follows."""
 
     gait: str
     groups: tuple[tuple[str, ...], ...]
@@ -89,6 +91,14 @@ class WalkSummary:
     duty_factors: dict
     measured_from: float  # s
     relative_phases: dict  # limb -> final phase minus the first limb's, rad in [0, 2 pi)
+    sideways_speed: float = 0.0  # m/s along the body's left axis as it turns, where speed is measured
+    yaw_rate: float = 0.0  # degrees/s, where speed is measured
+
+    @property
+    def crab_angle(self) -> float:
+        """The direction of travel in the body's frame, degrees from its forward axis
+        (counter-clockwise: positive walks to the left of it; 0 when it does not move)."""
+        return math.degrees(math.atan2(self.sideways_speed, self.speed))
 
     def to_dict(self) -> dict:
         """The summary as a JSON-ready dict, an infinite radius of curvature as None."""
@@ -97,7 +107,9 @@ class WalkSummary:
                 "radius_of_curvature": None if math.isinf(self.radius_of_curvature)
                 else self.radius_of_curvature,
                 "distance": self.distance, "duty_factors": self.duty_factors,
-                "measured_from": self.measured_from, "relative_phases": self.relative_phases}
+                "measured_from": self.measured_from, "relative_phases": self.relative_phases,
+                "sideways_speed": self.sideways_speed, "crab_angle": self.crab_angle,
+                "yaw_rate": self.yaw_rate}
 
 
 def motor_map(compiled: CompiledRobot) -> MotorMap:
@@ -245,7 +257,12 @@ def summarize(record: WalkRecord, start: float | None = None, end: float | None 
     xy = body[window]
     # yaw from the start of the walk, when the body faced the design's forward axis
     yaw = np.unwrap(record.heading)[keep][window] - record.heading[0]
-    speed = controller.speed_along(xy, t[window], record.forward, yaw) if window.sum() > 1 else 0.0
+    speed = sideways = turning = 0.0
+    if window.sum() > 1:
+        left = np.cross([0.0, 0.0, 1.0], record.forward)
+        speed = controller.speed_along(xy, t[window], record.forward, yaw)
+        sideways = controller.speed_along(xy, t[window], left, yaw)
+        turning = math.degrees(float(yaw[-1] - yaw[0]) / float(t[window][-1] - t[window][0]))
     radius = (controller.path_curvature_radius(xy, _stride_samples(t[window], phi[window]))
               if window.sum() > 10 else math.inf)
     threshold = stance_threshold(record.normal_forces)
@@ -253,7 +270,7 @@ def summarize(record: WalkRecord, start: float | None = None, end: float | None 
     return WalkSummary(gait.notation, tuple(tuple(g) for g in gait.groups), conv, speed, radius,
                        float(np.linalg.norm(body[-1, :2] - body[0, :2])),
                        dict(zip(names, map(float, duty))), float(since),
-                       dict(zip(names, map(float, final))))
+                       dict(zip(names, map(float, final))), sideways, turning)
 
 
 UPRIGHT_TILT = math.radians(30)  # estimate: a body leaning further, on average, is not upright

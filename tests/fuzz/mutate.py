@@ -466,7 +466,10 @@ def copy_subtree(ctx, doc):
 def number_perturb(ctx, doc):
     p, v = pick(ctx.rng, doc.data(), lambda p, v: is_number(v))
     factor = ctx.rng.choice([-1, 0, 2, 10, 1e3, 1e6, 1e-3, 1e-9, 1e300, -1e300, 0.999999])
-    new = v * factor
+    try:
+        new = v * factor
+    except OverflowError:  # an earlier mutation made v an int beyond any float
+        raise Skip("too large to scale") from None
     put(doc.data(), p, new)
     return f"{fmt_path(p)}: {v!r} * {factor!r}"
 
