@@ -126,7 +126,7 @@ def evaluate(job: tuple[str, str, object, int]) -> dict:
                                dataclasses.replace(walking, seed=i)))
             random_ok += robot.walks_its_gait(s.groups)
     return {"design": design, "parameter": parameter, "value": value,
-            "own_limb": sum(result.agreement), "motors": len(result.motors),
+            "own_limb": result.found, "motors": result.limb_motors,
             "agreement": a.to_dict(), "direction_agreement": result.direction_agreement,
             "gait": walked.gait, "paper_gait": robot.walks_its_gait(walked.groups), "speed": walked.speed,
             "robot_k_gait": robot_walk.gait, "robot_k_paper_gait": robot.walks_its_gait(robot_walk.groups),

@@ -6,6 +6,7 @@ can drive a simulated robot or real servos. Equation numbers refer to the source
 Units: radians, seconds, newtons.
 """
 
+from .body import BODY_AMPLITUDE, BodyDrive, body_coupling
 from .errors import ControllerError, DivergentLearningRate, ShapeError
 from .filters import MovingAverage, cumulative_integral, derivative, moving_average
 from .gait import (
@@ -63,6 +64,9 @@ from .tegotae import (
 from .twitch import SensorLayout, TwitchProtocol, twitch_rates
 
 __all__ = [
+    "BODY_AMPLITUDE",
+    "BodyDrive",
+    "body_coupling",
     "BIPOD", "GAIT_NAMES", "TRIPOD", "TROT",
     "Circle", "ControllerError", "DivergentLearningRate", "FixedGait", "Gait", "GaitMatch", "HebbianConfig",
     "HebbianLearner", "LimbAssignment", "LimbDrive", "MotorMap", "MovingAverage", "SensorLayout",

@@ -62,35 +62,53 @@ class TegotaeCoefficients:
 
 
 def tegotae_coefficients(jacobian: np.ndarray, lc_z_rows: Sequence[int],
-                         lift_motor_per_limb: Sequence[int]) -> TegotaeCoefficients:
-    """Eq. (8): k_ij = -sign(w[LCz(i), m_lift(i)]) * w[LCz(j), m_lift(i)].
+                         lift_motor_per_limb: Sequence[int],
+                         own_cells: Sequence[Sequence[int]] | None = None,
+                         up_signs: Sequence[int] | None = None) -> TegotaeCoefficients:
+    """Eq. (8), for any number and place of load cells: k_ic = -s_i * u_c * w[LCz(c), m_lift(i)].
 
-    Row i of K is how the lift (hip) motor of limb i changes the load of every limb j, with
-    the sign chosen so that k_ii = -|w_ii| < 0, the sign of simple Tegotae (eq. (1)). The
-    normalised K divides by the largest |k_ij| of the whole matrix, so only sigma scales the
+    u_c (``up_signs``, default +1) is +1 where cell c's "z" axis points up, -1 where it points
+    down: eq. (3) multiplies k_ic by the normal force N_c, which is u_c times the cell's force
+    along that axis (the Jacobian's row), so a weight on an upside-down cell has the other sign.
+
+    Row i of K is how the lift (hip) motor of limb i changes the load of every cell c (the
+    paper's "every limb j" where each limb has one cell: ``own_cells`` None, cell i limb i's),
+    with the sign s_i chosen so that the limb's own load falls where its lift raises it: s_i is
+    the sign of the lift motor's effect on the limb's own cells ``own_cells[i]``, summed (for one
+    cell the paper's sign(w_ii), so that k_ii = -|w_ii| < 0, the sign of simple Tegotae, eq. (1)).
+    The normalised K divides by the largest |k_ic| of the whole matrix, so only sigma scales the
     feedback against the descending drive in eq. (3).
 
     Raises:
-        ControllerError: if the two sequences differ in length, an index is outside the
-            Jacobian, or a limb's lift motor has no effect on its own load cell (w_ii = 0).
+        ControllerError: if a limb has no lift motor or no cell, an index is outside the
+            Jacobian, or a limb's lift motor has no effect on its own cells (no sign).
     """
     w = checked_array("jacobian", jacobian, (None, None))
     z_rows, lift = np.asarray(lc_z_rows, dtype=int), np.asarray(lift_motor_per_limb, dtype=int)
-    if z_rows.ndim != 1 or z_rows.shape != lift.shape or len(z_rows) == 0:
-        raise ControllerError("lc_z_rows, lift_motor_per_limb",
-                              "need one entry per limb, the same number each",
-                              value=(len(z_rows), len(lift)))
-    for name, index, bound in (("lc_z_rows", z_rows, w.shape[0]), ("lift_motor_per_limb", lift, w.shape[1])):
-        if index.min() < 0 or index.max() >= bound:
+    own = [(i,) for i in range(len(lift))] if own_cells is None else [tuple(c) for c in own_cells]
+    if z_rows.ndim != 1 or lift.ndim != 1 or len(lift) == 0 or len(own) != len(lift):
+        raise ControllerError("lc_z_rows, lift_motor_per_limb, own_cells",
+                              "need a row per cell, and a lift motor and its own cells per limb",
+                              value=(len(z_rows), len(lift), len(own)))
+    for name, index, bound in (("lc_z_rows", z_rows, w.shape[0]), ("lift_motor_per_limb", lift, w.shape[1]),
+                               ("own_cells", np.array([c for cs in own for c in cs] or [0]), len(z_rows))):
+        if len(index) and (index.min() < 0 or index.max() >= bound):
             raise ControllerError(name, "index outside the Jacobian", value=index.tolist(),
                                   expected=f"indices 0 .. {bound - 1}")
-    effect = w[np.ix_(z_rows, lift)]  # effect[j, i] = w[LCz(j), m_lift(i)]
-    own = np.diag(effect)
-    if np.any(own == 0.0):
+    if any(not cs for cs in own):
+        raise ControllerError("own_cells", "every limb needs a load cell of its own for the sign of eq. (8)",
+                              value=[i for i, cs in enumerate(own) if not cs])
+    signs_up = np.ones(len(z_rows)) if up_signs is None else np.asarray(up_signs, dtype=float)
+    if signs_up.shape != z_rows.shape or not np.all(np.abs(signs_up) == 1.0):
+        raise ControllerError("up_signs", "need +1 or -1 per cell", value=signs_up.tolist())
+    effect = signs_up[:, None] * w[np.ix_(z_rows, lift)]  # effect[c, i] = u_c w[LCz(c), m_lift(i)]
+    signs = np.sign([effect[list(cs), i].sum() for i, cs in enumerate(own)])
+    if np.any(signs == 0.0):
         raise ControllerError("jacobian",
                               "a lift motor does not change its own limb's load, so eq. (8) has no sign",
-                              value=np.flatnonzero(own == 0.0).tolist(), expected="w[LCz(i), m_lift(i)] != 0")
-    raw = -np.sign(own)[:, None] * effect.T
+                              value=np.flatnonzero(signs == 0.0).tolist(),
+                              expected="w[LCz(i), m_lift(i)] != 0")
+    raw = -signs[:, None] * effect.T
     return TegotaeCoefficients(raw, raw / np.abs(raw).max())
 
 
@@ -106,21 +124,28 @@ def simple_tegotae(n_limbs: int) -> np.ndarray:
     return -np.eye(n_limbs)
 
 
-def sigma_from_k(K: np.ndarray, omega: float, robot_weight: float) -> float:
+def sigma_from_k(K: np.ndarray, omega: float, robot_weight: float,
+                 own_cells: Sequence[Sequence[int]] | None = None) -> float:
     """The feedback gain of section IV: omega / 2 = sigma * |tr K| / n * N_robot.
 
     The expected feedback term (mean diagonal coefficient times the whole robot's weight in
-    newtons) is scaled to half the descending drive; magnitudes are used, since tr K < 0.
+    newtons) is scaled to half the descending drive; magnitudes are used, since tr K < 0. With
+    several cells per limb (``own_cells[i]``: limb i's, columns of K), the trace becomes the sum
+    of every limb's coefficients on its own cells, so that the feedback a limb's own load gives
+    is as strong as with one cell.
     """
     k = checked_array("K", K, (None, None))
-    if k.shape[0] != k.shape[1]:
-        raise ControllerError("K", "must be square (limbs x limbs)", value=k.shape)
-    if np.trace(k) == 0.0:
+    own = [(i,) for i in range(len(k))] if own_cells is None else [tuple(c) for c in own_cells]
+    if len(own) != k.shape[0] or any(c < 0 or c >= k.shape[1] for cs in own for c in cs):
+        raise ControllerError("K, own_cells", "need a row of K per limb and own cells among its columns",
+                              value=(k.shape, own))
+    trace = float(sum(k[i, c] for i, cs in enumerate(own) for c in cs))
+    if trace == 0.0:
         raise ControllerError("K", "has a zero trace, so no sigma can scale its feedback to omega / 2",
                               expected="a non-zero diagonal")
     if not robot_weight > 0.0:
         raise ControllerError("robot_weight", "must be a positive weight in newtons", value=robot_weight)
-    return abs(omega) * len(k) / (2.0 * abs(np.trace(k)) * robot_weight)
+    return abs(omega) * len(k) / (2.0 * abs(trace) * robot_weight)
 
 
 # The paper's locomotion settings (section IV)
@@ -134,11 +159,12 @@ STANCE_LIFT_AMPLITUDE = math.radians(4.0)  # a', the lift amplitude in stance
 class TegotaeConfig:
     """Settings of the generalised Tegotae controller (eqs. (3)-(5)); defaults from section IV.
 
-    ``K`` is stored as a tuple of tuples (any square array-like is accepted); use
-    :attr:`k_matrix` for a read-only numpy view. ``sigma`` is in rad / (s N).
+    ``K`` is stored as a tuple of tuples (any limbs x cells array-like is accepted: square
+    with one cell per limb, as in the paper); use :attr:`k_matrix` for a read-only numpy view.
+    ``sigma`` is in rad / (s N).
     """
 
-    K: tuple[tuple[float, ...], ...] | np.ndarray  # any square array-like; stored as a tuple of tuples
+    K: tuple[tuple[float, ...], ...] | np.ndarray  # limbs x cells; stored as a tuple of tuples
     sigma: float
     omega: float = OMEGA
     swing_amplitude: float = SWING_AMPLITUDE
@@ -148,8 +174,8 @@ class TegotaeConfig:
 
     def __post_init__(self) -> None:
         k = checked_array("TegotaeConfig.K", self.K, (None, None))
-        if k.shape[0] != k.shape[1] or len(k) == 0:
-            raise ControllerError("TegotaeConfig.K", "must be a non-empty square matrix (limbs x limbs)",
+        if len(k) == 0 or k.shape[1] == 0:
+            raise ControllerError("TegotaeConfig.K", "must be a non-empty matrix (limbs x load cells)",
                                   value=k.shape)
         object.__setattr__(self, "K", tuple(tuple(float(v) for v in row) for row in k))
         for name in ("sigma", "omega", "swing_amplitude", "lift_amplitude", "stance_lift_amplitude", "dt"):
@@ -165,8 +191,13 @@ class TegotaeConfig:
         return len(self.K)
 
     @property
+    def n_cells(self) -> int:
+        """How many load cells' forces K reads."""
+        return len(self.K[0])
+
+    @property
     def k_matrix(self) -> np.ndarray:
-        """K as a read-only (n_limbs, n_limbs) array."""
+        """K as a read-only (n_limbs, n_cells) array."""
         k = np.array(self.K)
         k.flags.writeable = False
         return k
@@ -197,9 +228,10 @@ class TegotaeOscillators:
         return self._steps * self.config.dt
 
     def step(self, normal_forces: Sequence[float] | np.ndarray) -> np.ndarray:
-        """Eq. (3), explicit Euler: phi_i += dt * (omega + sigma * sum_j k_ij N_j cos(phi_i)), wrapped."""
+        """Eq. (3), explicit Euler: phi_i += dt * (omega + sigma * sum_c k_ic N_c cos(phi_i)), wrapped;
+        ``normal_forces`` one per load cell (the paper's N_j, one cell per limb)."""
         c = self.config
-        n = checked_array("normal_forces", normal_forces, (c.n_limbs,))
+        n = checked_array("normal_forces", normal_forces, (c.n_cells,))
         self._phi = wrap_phase(self._phi + c.dt * (c.omega + c.sigma * (self._k @ n) * np.cos(self._phi)))
         self._steps += 1
         return self.phases
@@ -208,8 +240,8 @@ class TegotaeOscillators:
 class FixedGait:
     """The hard-coded baseline: phi_i = omega t + offset_i, no feedback (Table I, "HC").
 
-    :meth:`step` has the signature of :meth:`TegotaeOscillators.step`; the forces are checked
-    for length and otherwise ignored.
+    :meth:`step` has the signature of :meth:`TegotaeOscillators.step`; the forces (one per load
+    cell) are checked to be numbers and otherwise ignored.
     """
 
     def __init__(self, phase_offsets: Sequence[float] | np.ndarray, omega: float = math.pi,
@@ -233,7 +265,7 @@ class FixedGait:
 
     def step(self, normal_forces: Sequence[float] | np.ndarray) -> np.ndarray:
         """Advance one control period (the forces are ignored) and return the phases."""
-        checked_array("normal_forces", normal_forces, (len(self._offsets),))
+        checked_array("normal_forces", normal_forces, (None,))
         self._steps += 1
         return self.phases
 

@@ -10,8 +10,11 @@ baseline.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 
+from .body import BodyDrive
 from .errors import checked_array
 from .frame import SensorFrame
 from .tegotae import MotorMap, TegotaeConfig, wrapped_motor_targets
@@ -22,9 +25,10 @@ class TegotaeWalker:
     with the load cells' normal forces, and eq. (4)/(5) turn the phases into servo targets."""
 
     def __init__(self, config: TegotaeConfig, motor_map: MotorMap, phases_source,
-                 swing_scale: np.ndarray | None = None):
+                 swing_scale: np.ndarray | None = None, body: Sequence[BodyDrive] = ()):
         self.config = config
         self.motor_map = motor_map
+        self.body = tuple(body)  # body servos (a spine) driven from the phases; others held at 0
         self.oscillators = phases_source
         self.phases = np.asarray(phases_source.phases, dtype=float)
         self.swing_scale: np.ndarray | None = None  # a direction's signed swing shares, or the map's signs
@@ -40,4 +44,7 @@ class TegotaeWalker:
     def step(self, frame: SensorFrame) -> np.ndarray:
         """The servo targets (rad, in motor order) for the sensor frame of this tick."""
         self.phases = self.oscillators.step(frame.normal_forces)  # checked, in [0, 2 pi)
-        return wrapped_motor_targets(self.phases, self.config, self.motor_map, self.swing_scale)
+        targets = wrapped_motor_targets(self.phases, self.config, self.motor_map, self.swing_scale)
+        for drive in self.body:
+            targets[drive.motor] = drive.target(self.phases)
+        return targets

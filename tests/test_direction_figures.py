@@ -112,7 +112,8 @@ def test_directions_say_what_is_wrong_with_them():
         DF.Directions(d.design, d.labels, d.feet, d.force, d.swing, d.lift, d.K, d.sigma, d.panels,
                       commanded="nowhere")
     wrong = (DF.DirectionPanel("heading 0 deg", np.zeros(3), aim=0.0),)
-    with pytest.raises(ValueError, match=r"K is of shape \(3, 3\), not \(4, 4\); panel 'heading 0 deg' has"):
+    with pytest.raises(ValueError, match=r"K is of shape \(3, 3\), not \(4, 4\): limbs x load cells; "
+                                         r"panel .heading 0 deg. has"):
         DF.Directions(d.design, d.labels, d.feet, d.force, d.swing, d.lift, np.eye(3), d.sigma, wrong)
     with pytest.raises(ValueError, match="a heading .aim. or a turn"):
         DF.DirectionPanel("both", np.zeros(4), aim=0.0, turn=1)

@@ -110,7 +110,8 @@ def test_limb_table_gives_the_own_cell_against_the_best_other():
     from modkit.sim.learning import LearningResult
 
     result = SimpleNamespace(limbs=("R1", "L1"), motors=("a", "b"), structural_limb=("R1", "L1"),
-                             assigned_limb=("R1", "R1"), impact=np.array([[12.0, 10.0], [8.0, 9.0]]))
+                             cell_limbs=("R1", "L1"), assigned_limb=("R1", "R1"),
+                             impact=np.array([[12.0, 10.0], [8.0, 9.0]]), agreement=(True, False))
     result.own_cell_margin = LearningResult.own_cell_margin.fget(result)
     rows = [line.split() for line in _limb_table(result).splitlines()[2:]]
     assert rows[0] == ["a", "R1", "R1", "yes", "150", "%"]  # wins: 12 against 8

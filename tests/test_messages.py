@@ -44,8 +44,10 @@ def test_a_misspelt_shipped_design_is_suggested(tmp_path, capsys, monkeypatch):
     monkeypatch.chdir(tmp_path)
     (line,) = errors_of(capsys, "compile", "hexapd", "-o", str(tmp_path / "out"))
     assert line.startswith("hexapd: cannot read a design: No such file or directory, and no shipped "
-                           "design has this name (did you mean 'hexapod'?); shipped designs: hexapod, ")
-    assert "quadruped_unequal" in line and not (tmp_path / "out").exists()
+                           "design has this name (did you mean 'hexapod'?); shipped designs: ")
+    shipped = line.split("shipped designs: ")[1].split(" (`modkit designs`)")[0].split(", ")
+    assert {"hexapod", "quadruped", "quadruped_unequal"} <= set(shipped) and shipped == sorted(shipped)
+    assert not (tmp_path / "out").exists()
 
 
 def test_a_misspelt_design_file_is_suggested_from_its_folder(tmp_path, capsys):

@@ -160,7 +160,8 @@ def test_the_tripod_stands_but_cannot_lift_a_foot():
 @pytest.mark.parametrize("name", DESIGNS)
 def test_every_shipped_design_stands_and_all_but_the_tripod_can_step(name):
     r = report(name)
-    assert r.stands and r.floating_feet == () and r.limbless_servos == ()
+    assert r.stands and r.floating_feet == ()
+    assert r.limbless_servos == (("spine_servo",) if name == "spine_quadruped" else ())
     assert r.can_step == (name != "tripod")
 
 
@@ -175,7 +176,8 @@ def test_a_foot_off_the_floor_carries_no_weight_and_a_servo_of_no_limb_is_listed
     assert r.limbless_servos == ("spare",)
     lines = stability_lines(r)
     assert f"feet off the floor at the neutral pose: {floating.label} (foot2) 56.0 mm up" in lines
-    assert "servos of no limb (held at 0 while walking): spare" in lines
+    assert ("servos of no limb (body servos, driven from the limbs' phases while walking; "
+            "--hold-body holds them at 0): spare") in lines
     assert stability_problem(r, None).code == "tips-at-rest"  # one foot down: it cannot stand
 
 

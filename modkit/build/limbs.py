@@ -74,15 +74,19 @@ GRAVITY = 9.81  # m/s^2: MuJoCo's default, which the MJCF writer keeps (the runt
 
 @dataclass(frozen=True)
 class LoadCellMap:
-    """A limb's load cell. Its MuJoCo ``force`` sensor reads, in the site frame,
-    the force between the two halves; the ground's normal reaction on the foot
-    at rest is ``-up_sign * reading[up_axis] + mass_below * g`` (the sensor
-    does not carry the half-cell and foot hanging below it)."""
+    """A load cell and its place in the graph. Its MuJoCo ``force`` sensor reads, in the site
+    frame, the force between the two halves; the ground's normal reaction on the foot at rest
+    is ``-up_sign * reading[up_axis] + mass_below * g`` (the sensor does not carry the
+    half-cell and foot hanging below it). ``limb`` is the limb whose path from the body to its
+    foot it sits on (None where it carries several limbs, in a body or a spine), ``to_foot``
+    how far it is from that foot's ground contact at the neutral pose (m)."""
 
     part: str
     up_axis: int  # which axis of the sensor site points most nearly up at the neutral pose
     up_sign: int
     mass_below: float  # kg of robot below the sensing plane
+    limb: str | None = None
+    to_foot: float = 0.0
 
     def normal_force(self, reading, g: float = GRAVITY) -> float:
         """The ground's normal reaction on the foot, N, from one force ``reading`` (3 values)."""
@@ -129,6 +133,7 @@ class LimbMap:
     mass: float
     weight: float
     addresses: Addresses = field(default_factory=Addresses)
+    cells: tuple[LoadCellMap, ...] = ()  # every load cell: the limbs' own (limb order), then the others
 
     def limb(self, label: str) -> Limb:
         """The limb labelled ``label`` (e.g. ``R1``)."""
@@ -136,8 +141,28 @@ class LimbMap:
 
     @property
     def load_cells(self) -> tuple[LoadCellMap, ...]:
-        """Every limb's load cell, in limb order (of a drivable map: see require_drivable)."""
-        return tuple(l.load_cell for l in self.limbs if l.load_cell is not None)
+        """Every load cell the controller reads: each limb's own (the one nearest its foot), in
+        limb order, then every other cell of the robot (a second one in a limb, one in the
+        body), in the order of :attr:`cells`."""
+        own = tuple(l.load_cell for l in self.limbs if l.load_cell is not None)
+        return own + tuple(c for c in self.cells if c not in own)
+
+    @property
+    def cell_labels(self) -> tuple[str, ...]:
+        """A name per load cell of :attr:`load_cells`: its limb's label for a limb's own cell,
+        the limb's label and the cell's own name for another cell in a limb ("L1 thigh_cell"),
+        else the cell's part name."""
+        own = {l.load_cell.part: l.label for l in self.limbs if l.load_cell is not None}
+        return tuple(own.get(c.part) or (f"{c.limb} {c.part.rsplit('.', 1)[-1]}" if c.limb else c.part)
+                     for c in self.load_cells)
+
+    def own_cells(self) -> tuple[tuple[int, ...], ...]:
+        """Per limb (limb order), the indices in :attr:`load_cells` of the cells on its own
+        path (its own first): where eq. (8) takes the sign of the limb's row of K."""
+        cells = self.load_cells
+        return tuple(tuple(sorted((i for i, c in enumerate(cells) if c.limb == l.label
+                                   or (l.load_cell is not None and c.part == l.load_cell.part)),
+                                  key=lambda i: cells[i].to_foot)) for l in self.limbs)
 
     def require_drivable(self, location=None) -> None:
         """Raise DesignError unless every limb has a lift and a swing servo and a load cell,
@@ -172,6 +197,7 @@ class LimbMap:
                               "servos": tuple(l["servos"]),
                               "load_cell": LoadCellMap(**l["load_cell"]) if l["load_cell"] else None})
                       for l in d["limbs"])
+        cells = tuple(LoadCellMap(**c) for c in d.get("cells", ()))
         servos = tuple(ServoRole(**{**s, "role": Role(s["role"]),
                                     "foot_velocity": tuple(s["foot_velocity"])})
                        for s in d["servos"])
@@ -180,7 +206,7 @@ class LimbMap:
                               {k: tuple(v) for k, v in a.get("sensors", {}).items()},
                               a.get("forces", {}), a.get("imu", {}))
         return cls(d["robot"], tuple(d["forward"]), d["labelling"], limbs, servos, d["mass"],
-                   d["weight"], addresses)
+                   d["weight"], addresses, cells)
 
 
 def _maps_onto(points: np.ndarray, image: np.ndarray) -> bool:
@@ -242,6 +268,7 @@ def derive_limb_map(robot: Robot) -> tuple[LimbMap, list[Problem]]:
                                 robot.design.location))
     labelling, labels, ccw = _labels(robot, feet)
     owners: dict[str, list[str]] = {}
+    carried: dict[str, list[str]] = {}  # load cell -> the feet whose paths it is on
     limb_of: dict[str, str] = {}
     raw_limbs = []
     for foot in feet:
@@ -255,6 +282,8 @@ def derive_limb_map(robot: Robot) -> tuple[LimbMap, list[Problem]]:
                                     "between it and the body: its limb gets no force feedback",
                                     locations[foot], subject=foot, severity=Severity.WARNING))
         raw_limbs.append((foot, servos, cells[-1] if cells else None))
+        for c in cells:
+            carried.setdefault(c, []).append(foot)
     for s in robot.servos:
         if s not in owners:
             problems.append(Problem("limb-without-foot", f"servo '{s}' leads to no foot: every "
@@ -306,32 +335,48 @@ def derive_limb_map(robot: Robot) -> tuple[LimbMap, list[Problem]]:
                 ambiguous = _ambiguous_role(chosen, role, label, velocity[chosen], locations[chosen])
                 if ambiguous is not None:
                     problems.append(ambiguous)
-        load = None
-        if cell is not None:
-            sensing = robot.sensing_link(cell)
-            site_rot = robot.link(sensing).world[:3, :3]
-            up = site_rot.T @ UP
-            up_axis = int(np.argmax(np.abs(up)))
-            below = robot.subtree(sensing)
-            mass_below = sum(float(b.body.mass.value) for b in robot.bodies + robot.connectors
-                             if b.link in below)
-            load = LoadCellMap(cell, up_axis, 1 if up[up_axis] > 0 else -1, mass_below)
+        load = None if cell is None else _cell_map(robot, cell, label, contact)
         x, y, z = (float(c) for c in contact)
         limbs.append(Limb(label, ccw[foot], foot, (x, y, z), tuple(servos), lift, swing, load))
     for s in robot.servos:
-        if s not in roles:
-            shared = len(owners.get(s, [])) > 1
-            roles[s] = ServoRole(s, None, Role.OTHER, 1, False, (0.0, 0.0, 0.0))
-            if shared:
-                problems.append(Problem("shared-servo", f"servo '{s}' moves {len(owners[s])} feet; "
-                                        "it belongs to no limb and is held at 0 while walking",
-                                        locations[s], subject=s, severity=Severity.WARNING))
+        if s not in roles:  # it moves several feet (a spine) or none (an error above)
+            o = overrides.get(s)
+            roles[s] = ServoRole(s, None, Role.BODY, (o.sign if o else None) or 1, o is not None,
+                                 (0.0, 0.0, 0.0))
+            if o is not None and o.role not in (None, Role.BODY):
+                problems.append(Problem("body-servo-role", f"servo '{s}' moves {len(owners.get(s, []))} "
+                                        f"feet, so it belongs to no limb and is a body servo: it cannot "
+                                        f"be a {o.role.value} servo", o.location, subject=s,
+                                        valid=(Role.BODY.value,)))
+    for s, o in overrides.items():
+        if o.role is Role.BODY and s in limb_of:
+            problems.append(Problem("body-servo-role", f"servo '{s}' is in limb {limb_of[s]}: the "
+                                    "body role is for servos of no limb (a spine's); a limb's servo "
+                                    "lifts, swings or does neither", o.location, subject=s,
+                                    valid=(Role.LIFT.value, Role.SWING.value, Role.OTHER.value)))
     mass = robot.total_mass
     fx, fy, fz = (float(c) for c in f)
+    own_maps = {l.load_cell.part: l.load_cell for l in limbs if l.load_cell is not None}
+    all_cells = tuple(own_maps.get(c) or (
+        _cell_map(robot, c, labels[carried[c][0]], robot.lowest_point(carried[c][0]))
+        if len(carried.get(c, ())) == 1 else _cell_map(robot, c, None, None)) for c in robot.load_cells)
     limb_map = LimbMap(robot.design.name, (fx, fy, fz), labelling,
                        tuple(sorted(limbs, key=lambda l: l.ccw_index)),
-                       tuple(roles[s] for s in robot.servos), mass, mass * GRAVITY)
+                       tuple(roles[s] for s in robot.servos), mass, mass * GRAVITY, cells=all_cells)
     return limb_map, problems
+
+
+def _cell_map(robot: Robot, cell: str, limb: str | None, contact: np.ndarray | None) -> LoadCellMap:
+    """Load cell ``cell``'s map: its up axis at the neutral pose, the mass below it, its
+    ``limb`` and its distance to that limb's foot ``contact`` (0 without one)."""
+    sensing = robot.sensing_link(cell)
+    site = robot.link(sensing).world
+    up = site[:3, :3].T @ UP
+    up_axis = int(np.argmax(np.abs(up)))
+    below = robot.subtree(sensing)
+    mass_below = sum(float(b.body.mass.value) for b in robot.bodies + robot.connectors if b.link in below)
+    to_foot = 0.0 if contact is None else float(np.linalg.norm(site[:3, 3] - contact))
+    return LoadCellMap(cell, up_axis, 1 if up[up_axis] > 0 else -1, mass_below, limb, to_foot)
 
 
 def _ambiguous_role(servo: str, role: Role, label: str, velocity, location) -> Problem | None:

@@ -296,7 +296,8 @@ def stability_lines(report: StabilityReport) -> list[str]:
         lines.append("feet off the floor at the neutral pose: " + ", ".join(
             f"{f.label} ({f.foot}) {f.height * 1000:.1f} mm up" for f in report.floating_feet))
     if report.limbless_servos:
-        lines.append(f"servos of no limb (held at 0 while walking): {', '.join(report.limbless_servos)}")
+        lines.append("servos of no limb (body servos, driven from the limbs' phases while walking; "
+                     f"--hold-body holds them at 0): {', '.join(report.limbless_servos)}")
     return lines
 
 

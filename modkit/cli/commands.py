@@ -196,6 +196,12 @@ def cmd_show(args, out: Console) -> int:
              f"(weight {m.weight:.2f} N), forward {m.forward}, labels by {m.labelling}")
     out.info(text_table(limb_rows(m), ["limb", "ccw", "servo", "role", "sign", "override",
                                        "foot mm/rad (up, fwd, lat)", "load cell", "sensor adr"]))
+    own = {l.load_cell for l in m.limbs if l.load_cell is not None}
+    extra = [c for c in m.load_cells if c not in own]
+    if extra:
+        place = lambda c: f"limb {c.limb}, {1000 * c.to_foot:.0f} mm from its foot" if c.limb else "body"
+        out.info("load cells besides each limb's own (every one a column of K): "
+                 + ", ".join(f"{c.part} ({place(c)})" for c in extra))
     for line in stability_lines(stability):
         out.info(line)
     imu = [f"{name} @ {m.addresses.sensors[name][0]}" for name in m.addresses.imu.values()]
@@ -309,9 +315,10 @@ def _robot_matrix(compiled, result):
 def _limb_table(result) -> str:
     """Eq. (7) per motor, and the own limb's cell against the strongest other cell: above 100 %
     the motor is assigned to its own limb, and by how clear a margin; below, how near it came."""
-    rows = [[m, str(s or "-"), a, "yes" if s == a else "no", "-" if math.isnan(r) else f"{100 * r:.0f} %"]
-            for m, s, a, r in zip(result.motors, result.structural_limb, result.assigned_limb,
-                                  result.own_cell_margin)]
+    rows = [[m, str(s or "-"), str(a or "body"), "-" if ok is None else "yes" if ok else "no",
+             "-" if math.isnan(r) else f"{100 * r:.0f} %"]
+            for m, s, a, ok, r in zip(result.motors, result.structural_limb, result.assigned_limb,
+                                      result.agreement, result.own_cell_margin)]
     return text_table(rows, ["motor", "limb (map)", "limb (eq. 7)", "agree", "own / best other"])
 
 
@@ -347,11 +354,15 @@ def cmd_learn(args, out: Console) -> int:
     out.info(f"{compiled.name}: twitched {len(result.motors)} servos for {result.simulated_time:.0f} s "
              f"simulated in {result.wall_time:.1f} s; eta {result.eta:.3g}, sigma {result.sigma:.3g}")
     out.info(_limb_table(result))
-    out.info(f"{sum(result.agreement)}/{len(result.motors)} motors assigned to their own limb by eq. (7)")
+    out.info(f"{result.found}/{result.limb_motors} motors assigned to their own limb by eq. (7)"
+             + ("" if result.limb_motors == len(result.motors) else
+                f" ({len(result.motors) - result.limb_motors} of no limb: body servos)"))
     roles = ", ".join(f"{role} servos {r:+.2f}" for role, r in result.direction_agreement_by_role.items())
     out.info(f"the two twitch directions agree: r = {result.direction_agreement:+.2f} ({roles}; 1 = "
              f"linear response); feet moved at most {1000 * result.foot_drift.max():.1f} mm while twitching")
-    out.info("K (rows and columns: " + " ".join(result.limbs) + "):")
+    out.info("K (rows and columns: " + " ".join(result.limbs) + "):" if result.cells == result.limbs else
+             "K (rows: the limbs' lift servos " + " ".join(result.limbs) + "; columns: the load cells "
+             + " ".join(result.cells) + "):")
     for label, row in zip(result.limbs, result.k):
         out.info(f"  {label:>3} " + " ".join(f"{x:+.2f}" for x in row))
     robot = _robot_matrix(compiled, result)
@@ -387,10 +398,13 @@ def _walk_and_report(args, out: Console, compiled, coefficients, phases, learnin
     else:
         K, sigma, label = coefficients if coefficients else pipeline.coefficients(
             "learned", compiled, learning)
+        body = (learning.body_coupling if learning is not None and learning.body_motors
+                and not args.hold_body else None)
         record = walk(compiled, K, sigma, phases, settings, mode=label, progress=not args.quiet,
                       keep_qpos=not args.no_video,
                       swing_drive=command.drive(compiled, learning)
-                      if command.given and navigator is None else None, navigator=navigator)
+                      if command.given and navigator is None else None, navigator=navigator,
+                      body_coupling=body)
     summary, failure = judged(record)
     doc = pipeline.walk_document(record, summary, label, failure, command, navigator)
     from modkit.report.figures import foot_layout
@@ -434,7 +448,7 @@ def _learning_for(args, compiled, folder: OutputFolder, out: Console, drawing):
     learning = learn(compiled, seed=args.seed, progress=not args.quiet)
     write_learning(learning, folder, figures=False)
     figs = drawing.submit("learning figures", learning, foot_layout(compiled))
-    out.detail(f"learned: {sum(learning.agreement)}/{len(learning.motors)} motors on their own limb")
+    out.detail(f"learned: {learning.found}/{learning.limb_motors} motors on their own limb")
     return learning, figs
 
 
@@ -608,6 +622,9 @@ def parser() -> argparse.ArgumentParser:
                            help="fixes every random choice (default 0)")
     walk_opts.add_argument("-o", "--output", metavar="DIR", help="run folder (default runs/<name>)")
     walk_opts.add_argument("--no-video", action="store_true", help="skip the MP4")
+    walk_opts.add_argument("--hold-body", action="store_true",
+                           help="hold the body servos (a spine: servos of no limb) at 0 instead of "
+                           "driving them from the limbs' phases with the learned coupling")
     direction = walk_opts.add_mutually_exclusive_group()
     direction.add_argument("--heading", type=number(float, opt.HEADING), metavar="DEG",
                            help="walk this way: degrees from the design's forward axis, "

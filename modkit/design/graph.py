@@ -28,6 +28,7 @@ class Role(str, Enum):
     LIFT = "lift"    # moves the foot mostly vertically
     SWING = "swing"  # moves the foot mostly along the forward axis
     OTHER = "other"
+    BODY = "body"    # belongs to no limb (it moves several feet: a spine), driven from the limbs' phases
 
 
 @dataclass(frozen=True)

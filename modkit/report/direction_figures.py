@@ -93,6 +93,7 @@ class Directions:
     sigma: float
     panels: tuple[DirectionPanel, ...]
     commanded: str | None = None
+    cells: tuple[str, ...] = ()  # K's columns, where they are not one load cell per limb (labels)
 
     def __post_init__(self) -> None:
         n = len(self.labels)
@@ -101,8 +102,9 @@ class Directions:
         problems = []
         if force.shape != (n, 2):
             problems.append(f"force is of shape {force.shape}, not ({n}, 2): (forward, left) per limb")
-        if K.shape != (n, n):
-            problems.append(f"K is of shape {K.shape}, not ({n}, {n})")
+        cells = tuple(self.cells) or self.labels
+        if K.shape != (n, len(cells)):
+            problems.append(f"K is of shape {K.shape}, not ({n}, {len(cells)}): limbs x load cells")
         for name, servos in (("swing", self.swing), ("lift", self.lift)):
             if len(servos) != n:
                 problems.append(f"{name} names {len(servos)} servos, not one per limb ({n})")
@@ -336,7 +338,7 @@ def _draw_directions(d: Directions) -> Drawn:
     title_h = _title_space(PANEL_TITLE)
     # K at the right: its row names, the matrix about square, its colour bar and the bar's labels
     rows_k = [f"lift {label}" for label in labels]
-    cols_k = [f"load\n{label}" for label in labels]
+    cols_k = [f"load\n{label}" for label in (d.cells or labels)]
     side = min(3.2, max(1.7, 0.34 * n + 0.5))
     names_w = TICKS + _text_size(rows_k, 7)[0]
     names_h = TICKS + _text_size(cols_k, 7)[1]

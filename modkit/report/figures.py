@@ -704,7 +704,7 @@ def jacobian(result, path: Path) -> Path:
 
 def _draw_jacobian(result) -> Drawn:
     W = result.learning.jacobian.interleaved.copy()
-    n_lc = len(result.limbs)
+    n_lc = len(result.cells)
     groups = [("load cells", slice(0, 3 * n_lc), "N/rad"),
               ("body speed", slice(3 * n_lc, 3 * n_lc + 3), "(m/s)/(rad/s)"),
               ("gyro", slice(3 * n_lc + 3, None), "(rad/s)/(rad/s)")]
@@ -756,10 +756,10 @@ def _draw_limb_assignment(result, feet=None) -> Drawn:
     cols = [f"{m}\n{own or '-'} {role}" + ("" if math.isnan(margin) else f"\n×{margin:.2f}")
             for m, own, role, margin in zip(result.motors, result.structural_limb, result.motor_roles,
                                             margins)]
-    fig = _figure(max(6, 0.75 * len(result.motors) + 2.5), 0.5 * len(result.limbs) + 2.2)
+    fig = _figure(max(6, 0.75 * len(result.motors) + 2.5), 0.5 * len(result.cells) + 2.2)
     ax = fig.add_subplot()
     where = locations(result.limbs, feet)
-    rows = [f"LC {l} ({where[l]})" if where[l] else f"LC {l}" for l in result.limbs]
+    rows = [f"LC {c} ({where[c]})" if where.get(c) else f"LC {c}" for c in result.cells]
     image = _heatmap(ax, impact, rows, cols, "", cmap="Purples", vmax=100, fontsize=7)
     bar = _colorbar(image, "impact, % of the motor's strongest")
     ax.tick_params(axis="x", rotation=0)
@@ -770,8 +770,7 @@ def _draw_limb_assignment(result, feet=None) -> Drawn:
                                    ec="#1a9641" if own == assigned else "#d7191c", lw=2.5))
         if assigned != own and assigned in result.limbs:
             ax.plot(j, result.limbs.index(assigned) - 0.3, marker="v", color="#d7191c", ms=5)
-    agree = sum(result.agreement)
-    n = len(result.motors)
+    agree, n = result.found, result.limb_motors
     width, height = fig.get_size_inches()  # the matrix and its colour bar in the left 82 %
     _place_heatmap(ax, bar, EDGE + TICKS + _text_size(rows, 7)[0], EDGE + TICKS + _text_size(cols, 7)[1],
                    0.82 * width - EDGE, height - EDGE)
@@ -816,7 +815,8 @@ def _draw_tegotae_matrix(result, feet=None) -> Drawn:
     fig = _figure(10, 4.3)
     heat, ax = fig.add_axes((0.0, 0.0, 0.5, 1.0)), fig.add_axes((0.5, 0.0, 0.5, 1.0))
     rows = [f"lift {l}" for l in result.limbs]
-    image = _heatmap(heat, K, rows, [f"load {l}" for l in result.limbs], "K, eq. (8), normalised",
+    image = _heatmap(heat, K, rows, [f"load {c}".replace(" ", "\n") for c in result.cells],
+                     "K, eq. (8), normalised",
                      fmt="{:+.2f}", vmax=1.0, fontsize=7.5)
     bar = _colorbar(image, "k_ij (1 = " f"{scale:.3g} N/rad)")
     heat.tick_params(axis="x", rotation=0)
@@ -845,9 +845,7 @@ def _draw_tegotae_matrix(result, feet=None) -> Drawn:
     _place_heatmap(heat, bar, left, bottom, split, height - EDGE - _title_space(9))
     ax.set_position(_rect(fig, split + gap, bottom, width - EDGE - split - gap,
                           height - EDGE - _title_space(7) - bottom))
-    diag = np.diag(K)
-    off = np.abs(K - np.diag(diag))
-    largest = int(np.sum(np.abs(diag) >= off.max(axis=1)))
+    largest, extra = result.own_largest, K.shape[1] > n
     title = f"{result.design}: Tegotae coefficients K of eq. (8); sigma = {result.sigma:.3g}"
     caption = ("Left: row i is limb i's lift servo, column j limb j's load cell: k_ij is how the load "
                "on j changes as limb i lifts (eq. 8: w[LCz(j), lift(i)], signed so that k_ii < 0), "
@@ -855,7 +853,9 @@ def _draw_tegotae_matrix(result, feet=None) -> Drawn:
                "alone sets the feedback's strength in eq. (3). Right: the same on the body: a blue "
                "line joins limbs that unload together (lifting one unloads the other, as it unloads "
                "itself), a red line limbs where one takes up the load the other sheds; the thicker, "
-               f"the stronger. In {largest} of {n} rows the diagonal (own load) is the largest entry.")
+               f"the stronger. In {largest} of {n} rows the diagonal (own load) is the largest entry."
+               + (" Columns beyond the limbs' own cells are the other load cells (a second cell in a "
+                  "limb, one in the body); the body view shows the limbs' own cells only." if extra else ""))
     return _finish(fig, title, caption)
 
 

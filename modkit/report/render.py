@@ -47,7 +47,7 @@ MIN_RADIUS = 0.05  # m: the perspective camera frames at least a sphere of this 
 LABEL_OFFSET = 0.03  # m: a limb's label sits this far out from its foot (top view)
 ARROW = (0.02, 0.06)  # m: the forward arrow starts this far ahead of the robot and is this long
 ROLE_STYLE = {Role.LIFT: ("^", "#e66101", "lift servo"), Role.SWING: ("D", "#5e3c99", "swing servo"),
-              Role.OTHER: ("o", "#8c8c8c", "other servo")}
+              Role.OTHER: ("o", "#8c8c8c", "other servo"), Role.BODY: ("h", "#d95f02", "body servo")}
 CELL_STYLE = ("s", "#1b9e77", "load cell")
 AMBIGUOUS = "ambiguous-role"  # the limb map's warning code (modkit.build.limbs)
 _GL_FAILURE: list[str] = []  # why offscreen OpenGL failed in this process, once it has
@@ -346,8 +346,9 @@ def _annotate(compiled: CompiledRobot, views: list[_View], points: _Points, arro
         fig.suptitle(f"{m.robot}: {_count(len(m.limbs), 'limb')}, {_count(len(m.servos), 'servo')}, "
                      f"{_count(cells, 'load cell')}, {m.mass:.2f} kg, at the neutral pose (every "
                      "servo at 0)", fontsize=10)
-        handles = [Line2D([], [], ls="", marker=mk, color=c, markeredgecolor="white", markersize=7,
-                          label=text) for mk, c, text in ROLE_STYLE.values()]
+        shown = [r for r in ROLE_STYLE if r is not Role.BODY or any(s.role is r for s in m.servos)]
+        handles = [Line2D([], [], ls="", marker=ROLE_STYLE[r][0], color=ROLE_STYLE[r][1],
+                          markeredgecolor="white", markersize=7, label=ROLE_STYLE[r][2]) for r in shown]
         handles.append(Line2D([], [], ls="", marker=CELL_STYLE[0], color=CELL_STYLE[1],
                               markeredgecolor="white", markersize=7, label=CELL_STYLE[2]))
         if ambiguous:

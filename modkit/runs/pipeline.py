@@ -33,23 +33,24 @@ class RunError(ModkitError):
 def coefficients(mode: str, compiled: CompiledRobot, learning: LearningResult | None):
     """(K, sigma, label) for ``learned``, ``simple`` or a JSON file with ``k`` (and ``sigma``)."""
     m = compiled.limb_map
-    n = len(m.limbs)
+    n, cells, own = len(m.limbs), len(m.load_cells), m.own_cells()
     if mode == "learned":
         if learning is None:
             raise RunError("learned coefficients need a learning result")
         return learning.k, learning.sigma, "learned"
-    if mode == "simple":
-        K = controller.simple_tegotae(n)
-        return K, controller.sigma_from_k(K, OMEGA, m.weight), "simple"
+    if mode == "simple":  # eq. (1): each limb's own cell only (the one nearest its foot)
+        K = np.hstack([controller.simple_tegotae(n), np.zeros((n, cells - n))])
+        return K, controller.sigma_from_k(K, OMEGA, m.weight, own), "simple"
     path = Path(mode)
     labels = [l.label for l in m.limbs]
-    expected = (f"expected 'learned', 'simple', or a JSON file with 'k', a {n}x{n} list of "
+    shape = f"{n}x{cells}" + ("" if cells == n else f" (limbs x load cells: {', '.join(m.cell_labels)})")
+    expected = (f"expected 'learned', 'simple', or a JSON file with 'k', a {shape} list of "
                 f"numbers within {K_ENTRY}, for the limbs {', '.join(labels)} (e.g. a learning.json)")
     doc = read_json(path, "a coefficient file")
     if not isinstance(doc, dict) or "k" not in doc:
         raise RunError(f"{path}: {expected}")
-    if not _is_matrix(doc["k"], n):
-        raise RunError(f"{path}: 'k' must be a {n}x{n} matrix of numbers within {K_ENTRY}: "
+    if not _is_matrix(doc["k"], n, cells):
+        raise RunError(f"{path}: 'k' must be a {shape} matrix of numbers within {K_ENTRY}: "
                        f"{m.robot} has {n} limbs ({', '.join(labels)})")
     K = np.array(doc["k"], dtype=float)
     limbs = doc.get("limbs", labels)
@@ -61,7 +62,7 @@ def coefficients(mode: str, compiled: CompiledRobot, learning: LearningResult | 
                        f"but {m.robot} has {', '.join(labels)}")
     sigma = doc.get("sigma")
     if sigma is None:
-        sigma = controller.sigma_from_k(K, OMEGA, m.weight)
+        sigma = controller.sigma_from_k(K, OMEGA, m.weight, own)
     if isinstance(sigma, bool) or not isinstance(sigma, (int, float)) or sigma not in SIGMA:
         raise RunError(f"{path}: 'sigma' is {quote(sigma)}; valid: {SIGMA}")
     return K, float(sigma), f"file {path.name}"
@@ -71,10 +72,10 @@ K_ENTRY = Range(-100.0, 100.0)  # a learned K is normalised to [-1, 1] (eq. 8); 
 SIGMA = Range(0.0, 1e4)  # feedback strength, eq. (3); the shipped robots learn about 1-10
 
 
-def _is_matrix(value, n: int) -> bool:
-    """``value`` is an ``n`` x ``n`` list of lists of numbers within :data:`K_ENTRY`."""
+def _is_matrix(value, n: int, columns: int) -> bool:
+    """``value`` is an ``n`` x ``columns`` list of lists of numbers within :data:`K_ENTRY`."""
     return isinstance(value, list) and len(value) == n and all(
-        isinstance(row, list) and len(row) == n and all(
+        isinstance(row, list) and len(row) == columns and all(
             not isinstance(x, bool) and isinstance(x, (int, float)) and x in K_ENTRY for x in row)
         for row in value)
 
@@ -213,7 +214,8 @@ def directions(compiled: CompiledRobot, learning: LearningResult, command: Comma
     limbs = compiled.limb_map.limbs
     return Directions(compiled.name, tuple(l.label for l in limbs), foot_layout(compiled), p.force,
                       tuple(l.swing or "-" for l in limbs), tuple(l.lift or "-" for l in limbs),
-                      learning.k, learning.sigma, panels, commanded if commanded in titles else None)
+                      learning.k, learning.sigma, panels, commanded if commanded in titles else None,
+                      learning.cells if len(learning.cells) > len(limbs) else ())
 
 
 def waypoints(text: str) -> tuple[tuple[float, float], ...]:
@@ -256,6 +258,7 @@ def walk_document(record: WalkRecord, summary: WalkSummary | None, coefficient_l
             "reason": failure, "time": record.failure_time if record.failure else None},
         "limbs": list(record.limbs),
         "k": None if record.k is None else record.k.tolist(),
+        "body_coupling": None if record.body_coupling is None else record.body_coupling.tolist(),
         "sigma": record.sigma,
         "initial_phases": record.initial_phases.tolist(),
         "settings": asdict(record.settings),
@@ -637,17 +640,20 @@ def _learning_text(learning: LearningResult, places: dict[str, str]) -> tuple[li
     """The report's account of the twitching: eq. (7), the two directions, slip, K; and what
     fell short of it."""
     n = len(learning.motors)
-    agree = sum(learning.agreement)
+    agree, in_limbs = learning.found, learning.limb_motors
     margins = learning.own_cell_margin
     short: list[str] = []
     lines = [f"{learning.simulated_time:.0f} s of twitching simulated in {learning.wall_time:.1f} s; "
              f"eta = {learning.eta:.3g}.", ""]
-    wrong = [j for j, ok in enumerate(learning.agreement) if not ok]
+    wrong = [j for j, ok in enumerate(learning.agreement) if ok is False]
     found = [m for m in range(n) if learning.agreement[m]]
-    text = (f"**Limb assignment, eq. (7): {agree}/{n} motors on their own limb.** Eq. (7) puts each "
-            "motor on the limb whose load cell its twitch moves most; a motor put on its own limb "
-            "means the twitching found, from the sensors alone, which servo drives which leg.")
-    if agree == n:
+    body = [learning.motors[m] for m in range(n) if learning.agreement[m] is None]
+    text = (f"**Limb assignment, eq. (7): {agree}/{in_limbs} motors on their own limb.** Eq. (7) puts "
+            "each motor on the limb whose load cell its twitch moves most; a motor put on its own limb "
+            "means the twitching found, from the sensors alone, which servo drives which leg."
+            + (f" {_and(body)} belong{'s' if len(body) == 1 else ''} to no limb (a body servo): "
+               "not counted." if body else ""))
+    if agree == in_limbs:
         tie = [learning.motors[j] for j in found if margins[j] < NEAR_TIE]
         text += " All were found: the body's structure was recovered"
         if tie:
@@ -664,10 +670,10 @@ def _learning_text(learning: LearningResult, places: dict[str, str]) -> tuple[li
         reach = [100 * margins[j] for j in wrong if not math.isnan(margins[j])]
         near = (f", their own cell reaching {min(reach):.0f}-{max(reach):.0f} % of the strongest other"
                 if reach else "")
-        text += (f" {n - agree} were put on another limb: {missed}{near}. A twitch that moves every "
+        text += (f" {in_limbs - agree} were put on another limb: {missed}{near}. A twitch that moves every "
                  "foot's load about alike (a lift twitch rocks the whole body on its feet) leaves "
                  "eq. (7) to small differences.")
-        short.append(f"**Eq. (7) found {agree}/{n}.** {missed} were put on another limb{near}. This "
+        short.append(f"**Eq. (7) found {agree}/{in_limbs}.** {missed} were put on another limb{near}. This "
                      "does not change the walk: K (eq. 8) takes each limb's lift servo from the "
                      "compiled robot, not from eq. (7).")
     lines += [text, ""]
@@ -690,15 +696,16 @@ def _learning_text(learning: LearningResult, places: dict[str, str]) -> tuple[li
     if drift > 1000 * SLIP:
         short.append(f"**Feet slid {drift:.1f} mm while twitching** (more than {1000 * SLIP:.0f} mm): "
                      "the weights partly measure slip.")
-    K = np.asarray(learning.k)
-    diag = np.abs(np.diag(K))
-    largest = int(np.sum(diag >= np.max(np.abs(K - np.diag(np.diag(K))), axis=1)))
+    extra = len(learning.cells) > len(learning.limbs)
     lines += ["**K, eq. (8)**, normalised to [-1, 1]: row i is limb i's lift servo, column j limb "
               "j's load cell; k_ij < 0 when lifting limb i unloads limb j too (k_ii < 0 always), "
               "k_ij > 0 when limb j takes up the load. The diagonal, a limb's own load, is the "
-              f"largest entry in {largest} of {len(diag)} rows. sigma = {learning.sigma:.3g} "
-              "scales the feedback against the drive (eq. 3).", "",
-              *markdown_table(["limb", *learning.limbs],
+              f"largest entry in {learning.own_largest} of {len(learning.limbs)} rows. sigma = "
+              f"{learning.sigma:.3g} scales the feedback against the drive (eq. 3)."
+              + (" The columns after the limbs' own cells are the robot's other load cells, each "
+                 "by its part's name; a limb's entries on all its own cells take the diagonal's "
+                 "place." if extra else ""), "",
+              *markdown_table(["limb", *learning.cells],
                               ([f"{l} ({places[l]})" if places.get(l) else l, *(f"{x:+.2f}" for x in row)]
                                for l, row in zip(learning.limbs, learning.k)))]
     return lines, short

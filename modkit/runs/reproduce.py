@@ -266,7 +266,7 @@ def _spread(values, scale: float, unit: str, digits: int = 1) -> str:
 
 def _assignment_note(lr) -> str:
     """Which motors eq. (7) gives to another limb, and how close their own cell came."""
-    wrong = [i for i, ok in enumerate(lr.agreement) if not ok]
+    wrong = [i for i, ok in enumerate(lr.agreement) if ok is False]
     limbs = list(lr.limbs)
     share = [lr.own_cell_margin[i] for i in wrong]  # another cell is the highest
     kinds = {lr.motor_roles[i] for i in wrong}
@@ -340,7 +340,7 @@ def _robot_section(results, learned, figures: dict) -> str:
                            for i in range(RANDOM_STARTS)) for who in ("learned", "robot K")}
         walked = " / ".join(f"{'yes' if _walks_paper_gait(robot, doc) else 'no'} ({doc.get('gait')})"
                             for doc in zero.values())
-        L.append(f"| {name} | {sum(lr.agreement)}/{len(lr.motors)} | {a.entries:.2f} | "
+        L.append(f"| {name} | {lr.found}/{lr.limb_motors} | {a.entries:.2f} | "
                  f"{a.magnitudes:.2f} | {a.signs}/{a.n_entries} | {a.diagonal_largest}/{a.rows} / "
                  f"{a.robot_diagonal_largest}/{a.rows} | {walked} | "
                  + " / ".join(f"{n}/{RANDOM_STARTS}" for n in random.values()) + " |")
@@ -375,9 +375,8 @@ def _report(results, learned, cases, wall, workers, figures: dict, reach: dict) 
     add("## Learning (section III-B)\n")
     add("| result | paper | modkit | note |\n|---|---|---|---|")
     for name, lr, paper in (("quadruped", q, "8/8"), ("hexapod", h, "12/12 (Fig. 4b)")):
-        agree = sum(lr.agreement)
-        add(f"| {name}: motors assigned to their own limb, eq. (7) | {paper} | {agree}/{len(lr.motors)} | "
-            + ("Same." if agree == len(lr.motors) else _assignment_note(lr)) + " |")
+        add(f"| {name}: motors assigned to their own limb, eq. (7) | {paper} | {lr.found}/{lr.limb_motors} | "
+            + ("Same." if lr.found == lr.limb_motors else _assignment_note(lr)) + " |")
     for name, lr in (("quadruped", q), ("hexapod", h)):
         add(f"| {name}: the two twitch directions' load weights (Fig. 3) | 'very similar' | "
             f"correlation {lr.direction_agreement:.2f} (" + ", ".join(

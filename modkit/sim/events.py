@@ -18,10 +18,10 @@ from modkit.errors import ModkitError
 
 
 class UnknownLimb(ModkitError):
-    """An event names limbs the robot does not have."""
+    """An event names limbs (or load cells) the robot does not have."""
 
-    def __init__(self, names: tuple[str, ...], limbs: tuple[str, ...]):
-        super().__init__(f"no limb {', '.join(names)}; the limbs are {', '.join(limbs)}")
+    def __init__(self, names: tuple[str, ...], limbs: tuple[str, ...], what: str = "limb"):
+        super().__init__(f"no {what} {', '.join(names)}; the {what}s are {', '.join(limbs)}")
         self.names, self.limbs = names, limbs
 
 
@@ -53,10 +53,12 @@ class ExtraLoad:
 
 @dataclass(frozen=True)
 class SensorLoss:
-    """The load cells of ``limbs`` read 0 from ``at`` on."""
+    """From ``at`` on, every load cell of ``limbs`` reads 0, and so do the ``cells`` named by
+    their parts (e.g. one of a limb's two cells)."""
 
     at: float
     limbs: tuple[str, ...]
+    cells: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -83,7 +85,9 @@ class EventSchedule:
         self.limb_servos = {l.label: [motor_names.index(s) for s in l.servos] for l in limb_map.limbs}
         self.lift = {l.label: (motor_names.index(l.lift), limb_map.servo(l.lift).sign)
                      for l in limb_map.limbs if l.lift}
-        self.masked = np.zeros(len(self.labels), dtype=bool)
+        self.cells = [c.part for c in limb_map.load_cells]  # as the frames have them
+        self.limb_cells = dict(zip(self.labels, limb_map.own_cells()))
+        self.masked = np.zeros(len(self.cells), dtype=bool)
         self.held: dict[int, float] = {}
         self.folded: dict[int, float] = {}
         self._started: set[int] = set()
@@ -95,6 +99,9 @@ class EventSchedule:
             bad = [l for l in getattr(e, "limbs", ()) if l not in self.labels]
             if bad:
                 raise UnknownLimb(tuple(bad), tuple(self.labels))
+            bad = [c for c in getattr(e, "cells", ()) if c not in self.cells]
+            if bad:
+                raise UnknownLimb(tuple(bad), tuple(self.cells), "load cell")
 
     def sense(self, frame: SensorFrame) -> SensorFrame:
         """``frame`` as the controller senses it: the lost load cells (sensor loss, amputation)
@@ -136,10 +143,12 @@ class EventSchedule:
             sim.add_body_mass(e.mass)
         elif isinstance(e, SensorLoss):
             for label in e.limbs:
-                self.masked[self.labels.index(label)] = True
+                self.masked[list(self.limb_cells[label])] = True
+            for cell in e.cells:
+                self.masked[self.cells.index(cell)] = True
         elif isinstance(e, Amputation):
             for label in e.limbs:
-                self.masked[self.labels.index(label)] = True
+                self.masked[list(self.limb_cells[label])] = True
                 for k in self.limb_servos[label]:
                     self.folded[k] = 0.0
                 k, sign = self.lift[label]

@@ -57,21 +57,28 @@ class LearningResult:
     motors: tuple[str, ...]
     limbs: tuple[str, ...]
     sensors: tuple[str, ...]
+    # the load cells, columns of K: each limb's own (its label) in limb order, then any other
+    # (its part name); the limb each is on (None in a body), and each limb's cells (own first)
+    cells: tuple[str, ...]
+    cell_limbs: tuple[str | None, ...]
+    own_cells: tuple[tuple[int, ...], ...]
     w_negative: np.ndarray
     w_positive: np.ndarray
     jacobian: np.ndarray
-    impact: np.ndarray  # eq. (7), (n_load_cells, n_motors)
+    impact: np.ndarray  # eq. (7), (n_cells, n_motors)
     direction_agreement: float  # correlation of the load-cell weights of the two twitch directions
     direction_agreement_by_role: dict  # the same over the swing, the lift (and other) servos
     foot_drift: np.ndarray  # m per limb: the furthest each foot moved from where it stood when the
     # twitching began, seen at the neutral pose between twitches (slip)
-    assigned_limb: tuple[str, ...]  # per motor, the limb of its highest-impact load cell
+    assigned_limb: tuple[str | None, ...]  # per motor, the limb of its highest-impact cell (None: a body's)
     structural_limb: tuple[str | None, ...]  # per motor, its limb in the compiled map
     motor_roles: tuple[str, ...]  # per motor, its role in the compiled map: lift, swing or other
     lift_motors: tuple[str, ...]  # per limb
-    normal_rows: tuple[int, ...]  # per limb: the Jacobian row of its cell's up axis
-    k_raw: np.ndarray
+    normal_rows: tuple[int, ...]  # per cell: the Jacobian row of its up axis
+    k_raw: np.ndarray  # (n_limbs, n_cells), eq. (8)
     k: np.ndarray  # normalised to [-1, 1]
+    body_motors: tuple[str, ...]  # the servos of no limb (a spine's)
+    body_coupling: np.ndarray  # (n_body, n_limbs): controller.body's c_i of each
     sigma: float
     omega: float
     eta: float
@@ -85,23 +92,45 @@ class LearningResult:
     routine: TwitchRoutine = field(repr=False)
 
     @property
-    def agreement(self) -> tuple[bool, ...]:
-        """Per motor, whether eq. (7) assigned it to its own limb in the compiled map."""
-        return tuple(a == s for a, s in zip(self.assigned_limb, self.structural_limb))
+    def agreement(self) -> tuple[bool | None, ...]:
+        """Per motor, whether eq. (7) assigned it to its own limb in the compiled map; None for
+        a servo of no limb (a spine's), which has no own limb to be found on."""
+        return tuple(None if s is None else a == s for a, s in zip(self.assigned_limb, self.structural_limb))
+
+    @property
+    def found(self) -> int:
+        """How many of the limbs' motors eq. (7) assigned to their own limb."""
+        return sum(a is True for a in self.agreement)
+
+    @property
+    def limb_motors(self) -> int:
+        """How many motors belong to a limb (eq. (7) can find them)."""
+        return sum(s is not None for s in self.structural_limb)
 
     @property
     def own_cell_margin(self) -> tuple[float, ...]:
         """Per motor, eq. (7)'s impact on its own limb's cell over the strongest other cell's:
         above 1 it is assigned to its own limb (by that margin), below 1 how near it came; NaN
         for a motor outside every limb, a robot of one limb, or no response elsewhere."""
-        limbs = list(self.limbs)
         margins = []
         for j, own_limb in enumerate(self.structural_limb):
-            others = list(self.impact[:, j])
-            own = others.pop(limbs.index(own_limb)) if own_limb in limbs else math.nan
+            mine = [self.impact[c, j] for c, l in enumerate(self.cell_limbs) if l == own_limb]
+            others = [self.impact[c, j] for c, l in enumerate(self.cell_limbs) if l != own_limb]
+            own = max(mine) if own_limb is not None and mine else math.nan
             best = max(others, default=0.0)
             margins.append(own / best if best > 0.0 else math.nan)
         return tuple(margins)
+
+    @property
+    def own_largest(self) -> int:
+        """In how many rows of K a limb's entry on its own cell(s) (the diagonal, with one cell a
+        limb) is the largest of the row."""
+        K = np.abs(np.asarray(self.k))
+        own = np.zeros(K.shape, dtype=bool)
+        for i, cells in enumerate(self.own_cells):
+            own[i, list(cells)] = True
+        return int(np.sum(np.max(np.where(own, K, 0.0), axis=1)
+                          >= np.max(np.where(own, 0.0, K), axis=1, initial=0.0)))
 
     def to_dict(self) -> dict:
         """``learning.json`` (``modkit-learning/1``): the matrices, the per-motor results, K
@@ -109,7 +138,8 @@ class LearningResult:
         return {
             "format": "modkit-learning/1",
             "design": self.design, "motors": list(self.motors), "limbs": list(self.limbs),
-            "sensors": list(self.sensors),
+            "sensors": list(self.sensors), "cells": list(self.cells), "cell_limbs": list(self.cell_limbs),
+            "own_cells": [list(c) for c in self.own_cells],
             "jacobian": self.jacobian.tolist(), "w_negative": self.w_negative.tolist(),
             "w_positive": self.w_positive.tolist(), "impact": self.impact.tolist(),
             "direction_agreement": self.direction_agreement,
@@ -119,16 +149,17 @@ class LearningResult:
             "motor_roles": list(self.motor_roles),
             "agreement": list(self.agreement), "lift_motors": list(self.lift_motors),
             "k_raw": self.k_raw.tolist(), "k": self.k.tolist(), "sigma": self.sigma,
+            "body_motors": list(self.body_motors), "body_coupling": self.body_coupling.tolist(),
             "omega": self.omega, "eta": self.eta, "weight": self.weight,
             "parameters": self.parameters, "seed": self.seed, "versions": self.versions,
             "simulated_time": self.simulated_time, "wall_time": self.wall_time,
         }
 
 
-def sensor_names(limbs: list[str]) -> tuple[str, ...]:
-    """The Jacobian's row names: each limb's load cell x, y, z, then body speed x, y, z, then
-    gyro roll, pitch, yaw."""
-    names = [f"LC {l} {a}" for l in limbs for a in "xyz"]
+def sensor_names(cells: list[str]) -> tuple[str, ...]:
+    """The Jacobian's row names: each load cell's x, y, z (a limb's own cell by the limb's
+    label), then body speed x, y, z, then gyro roll, pitch, yaw."""
+    names = [f"LC {c} {a}" for c in cells for a in "xyz"]
     return tuple(names + ["speed x", "speed y", "speed z", "gyro roll", "gyro pitch", "gyro yaw"])
 
 
@@ -194,21 +225,29 @@ def learn(compiled: CompiledRobot, seed: int = 0, protocol: TwitchProtocol = Twi
     learning = routine.learn(record_history=record_history)
     W = learning.jacobian.jacobian
     w_neg, w_pos = learning.jacobian.w_negative, learning.jacobian.w_positive
-    layout = SensorLayout(len(m.limbs))
+    cells = m.load_cells  # each limb's own cell first, in limb order (Simulation reads them so)
+    layout = SensorLayout(len(cells))
     limbs = [l.label for l in m.limbs]
     motors = [s.name for s in m.servos]
-    assignment = controller.limb_assignment(W, layout.load_cell_rows)  # eq. (7)
+    assignment = controller.limb_assignment(W, layout.load_cell_rows)  # eq. (7), over every cell
     lift: list[int] = []
-    up_axes: list[int] = []  # the "z" of eq. (8): the cell axis that points up at the neutral pose
     for l in m.limbs:
         assert l.lift is not None and l.load_cell is not None  # Simulation() refuses a limb without
         lift.append(motors.index(l.lift))
-        up_axes.append(l.load_cell.up_axis)
-    normal_rows = tuple(3 * i + axis for i, axis in enumerate(up_axes))
-    coefficients = controller.tegotae_coefficients(W, normal_rows, lift)  # eq. (8)
-    sigma = controller.sigma_from_k(coefficients.normalized, OMEGA, m.weight)
+    # the "z" of eq. (8): each cell's axis that points up at the neutral pose
+    normal_rows = tuple(3 * i + c.up_axis for i, c in enumerate(cells))
+    own = m.own_cells()
+    coefficients = controller.tegotae_coefficients(W, normal_rows, lift, own,  # eq. (8)
+                                                   [c.up_sign for c in cells])
+    sigma = controller.sigma_from_k(coefficients.normalized, OMEGA, m.weight, own)
+    cell_labels = m.cell_labels
+    body = [i for i, s in enumerate(m.servos) if s.role is Role.BODY]
+    own_rows = [normal_rows[cs[0]] for cs in own]
+    coupling = np.array([controller.body_coupling(W, own_rows, i, [cells[cs[0]].up_sign for cs in own])
+                         for i in body]).reshape(len(body), len(limbs))
     return LearningResult(
-        design=m.robot, motors=tuple(motors), limbs=tuple(limbs), sensors=sensor_names(limbs),
+        design=m.robot, motors=tuple(motors), limbs=tuple(limbs), sensors=sensor_names(list(cell_labels)),
+        cells=cell_labels, cell_limbs=tuple(c.limb for c in cells), own_cells=own,
         w_negative=learning.jacobian.w_negative, w_positive=learning.jacobian.w_positive,
         jacobian=W, impact=assignment.impact,
         direction_agreement=direction_agreement(w_neg, w_pos, layout),
@@ -217,11 +256,12 @@ def learn(compiled: CompiledRobot, seed: int = 0, protocol: TwitchProtocol = Twi
                                             [i for i, s in enumerate(m.servos) if s.role == role])
             for role in Role if any(s.role == role for s in m.servos)},
         foot_drift=foot_drift,
-        assigned_limb=tuple(limbs[i] for i in assignment.load_cell_of_motor),
+        assigned_limb=tuple(cells[i].limb for i in assignment.load_cell_of_motor),
         structural_limb=tuple(s.limb for s in m.servos),
         motor_roles=tuple(s.role.value for s in m.servos),
         lift_motors=tuple(motors[i] for i in lift), normal_rows=normal_rows,
         k_raw=coefficients.raw, k=coefficients.normalized,
+        body_motors=tuple(motors[i] for i in body), body_coupling=coupling,
         sigma=sigma, omega=OMEGA, eta=learning.eta, weight=m.weight,
         parameters={"protocol": dataclasses.asdict(protocol),
                     "runtime": dataclasses.asdict(settings),

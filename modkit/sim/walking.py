@@ -17,8 +17,11 @@ import numpy as np
 
 from modkit import controller
 from modkit.controller import tegotae
+from modkit.controller.body import BodyDrive
+from modkit.controller.errors import checked_array
 from modkit.controller.tegotae import FixedGait, LimbDrive, MotorMap, TegotaeConfig, TegotaeOscillators
 from modkit.controller.walker import TegotaeWalker
+from modkit.design.graph import Role
 from modkit.export.compiler import CompiledRobot
 from modkit.progress import Progress
 from modkit.sim.events import EventSchedule
@@ -56,7 +59,7 @@ class WalkRecord:
     initial_phases: np.ndarray
     times: np.ndarray  # (T,)
     phases: np.ndarray  # (T, n_limbs)
-    normal_forces: np.ndarray  # (T, n_limbs)
+    normal_forces: np.ndarray  # (T, n_limbs): each limb's own load cell (the one nearest its foot)
     body: np.ndarray  # (T, 3) ground truth
     heading: np.ndarray  # (T,) yaw, rad
     forward: np.ndarray
@@ -67,6 +70,8 @@ class WalkRecord:
     events: tuple = ()
     tilt: np.ndarray | None = None  # (T,) the body's tilt from upright, rad (ground truth)
     failure_time: float | None = None  # s, when the simulation stopped early
+    cell_forces: np.ndarray | None = None  # (T, n_cells) every cell, where a robot has more than its limbs'
+    body_coupling: np.ndarray | None = None  # the body servos' coupling, where they were driven
 
     @property
     def cycle(self) -> float:
@@ -131,16 +136,20 @@ def walk(compiled: CompiledRobot, k: np.ndarray | None, sigma: float, initial_ph
          settings: WalkSettings = WalkSettings(), mode: str = "learned",
          fixed_offsets=None, progress: bool = False, keep_qpos: bool = False,
          runtime: RuntimeSettings | None = None, events=(),
-         swing_drive: np.ndarray | None = None, navigator=None) -> WalkRecord:
+         swing_drive: np.ndarray | None = None, navigator=None,
+         body_coupling: np.ndarray | None = None) -> WalkRecord:
     """Walk for ``settings.duration``; with ``fixed_offsets`` the hard-coded baseline;
     ``events`` (:mod:`modkit.sim.events`) perturb the walk; ``swing_drive`` (one signed share
     per limb, :mod:`modkit.sim.steering`) sends it in a commanded direction; a ``navigator``
     (:class:`modkit.sim.steering.Navigator`) steers it through waypoints, and the walk ends
-    when the last is reached."""
+    when the last is reached; ``body_coupling`` (a row per body servo, in motor order:
+    :mod:`controller.body`) drives the servos of no limb (a spine) from the phases, which are
+    otherwise held at 0."""
     start = time.perf_counter()
     sim = Simulation(compiled, runtime or RuntimeSettings(seed=settings.seed))
     n = len(compiled.limb_map.limbs)
-    config = TegotaeConfig(K=k if k is not None else np.zeros((n, n)), sigma=sigma,
+    cells = len(compiled.limb_map.load_cells)
+    config = TegotaeConfig(K=k if k is not None else np.zeros((n, cells)), sigma=sigma,
                            omega=settings.omega, swing_amplitude=settings.swing_amplitude,
                            lift_amplitude=settings.lift_amplitude,
                            stance_lift_amplitude=settings.stance_lift_amplitude,
@@ -150,12 +159,16 @@ def walk(compiled: CompiledRobot, k: np.ndarray | None, sigma: float, initial_ph
         source = FixedGait(fixed_offsets, settings.omega, config.dt)
     else:
         source = config.make_instance(initial_phases)
-    walker = TegotaeWalker(config, motor_map(compiled), source, swing_drive)
+    body = [i for i, s in enumerate(compiled.limb_map.servos) if s.role is Role.BODY]
+    drives = () if body_coupling is None else tuple(
+        BodyDrive(i, row) for i, row in zip(body, checked_array("body_coupling", body_coupling,
+                                                                (len(body), n))))
+    walker = TegotaeWalker(config, motor_map(compiled), source, swing_drive, drives)
     schedule = EventSchedule(events, sim, [s.name for s in compiled.limb_map.servos],
                              compiled.limb_map)
     schedule.validate()
     ticks = round(settings.duration / config.dt)
-    log = _WalkLog(ticks, n, sim.model.nq if keep_qpos else 0)
+    log = _WalkLog(ticks, n, cells, sim.model.nq if keep_qpos else 0)
     frame = sim.reset()
     bar = Progress(ticks, "walking", progress)
     failure = failure_time = None
@@ -181,20 +194,21 @@ def walk(compiled: CompiledRobot, k: np.ndarray | None, sigma: float, initial_ph
         compiled.name, mode, tuple(l.label for l in compiled.limb_map.limbs),
         None if k is None else np.asarray(k), sigma,
         np.asarray(initial_phases if fixed_offsets is None else fixed_offsets, dtype=float),
-        times=log.times[:done], phases=log.phases[:done], normal_forces=log.forces[:done],
+        times=log.times[:done], phases=log.phases[:done], normal_forces=log.forces[:done, :n],
+        cell_forces=log.forces[:done] if log.forces.shape[1] > n else None,
         body=log.body[:done], heading=log.heading[:done], forward=np.array(compiled.limb_map.forward),
         settings=settings, failure=failure, wall_time=time.perf_counter() - start,
         qpos=log.qpos[:done] if keep_qpos else None, events=tuple(events), tilt=log.tilt[:done],
-        failure_time=failure_time)
+        failure_time=failure_time, body_coupling=None if body_coupling is None else np.asarray(body_coupling))
 
 
 class _WalkLog:
     """What a walk records each tick, in arrays allocated once for every tick of the walk."""
 
-    def __init__(self, ticks: int, n_limbs: int, nq: int) -> None:
+    def __init__(self, ticks: int, n_limbs: int, n_cells: int, nq: int) -> None:
         self.times = np.empty(ticks)
         self.phases = np.empty((ticks, n_limbs))
-        self.forces = np.empty((ticks, n_limbs))
+        self.forces = np.empty((ticks, n_cells))  # each limb's own cell first (LimbMap.load_cells)
         self.body = np.empty((ticks, 3))
         self.heading = np.empty(ticks)
         self.tilt = np.empty(ticks)

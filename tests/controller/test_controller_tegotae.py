@@ -163,8 +163,12 @@ def test_phases_stay_wrapped_under_large_forces():
 
 
 def test_shape_validation():
-    with pytest.raises(ControllerError, match="square"):
-        TegotaeConfig(K=np.zeros((2, 3)), sigma=1.0)
+    with pytest.raises(ControllerError, match="non-empty matrix"):
+        TegotaeConfig(K=np.zeros((2, 0)), sigma=1.0)
+    wide = TegotaeConfig(K=np.zeros((2, 3)), sigma=1.0)  # limbs x load cells: a third cell
+    assert (wide.n_limbs, wide.n_cells) == (2, 3)
+    with pytest.raises(ShapeError):
+        wide.make_instance().step([1.0, 2.0])  # one force per cell, not per limb
     oscillators = TegotaeConfig(K=np.eye(3), sigma=1.0).make_instance()
     with pytest.raises(ShapeError) as info:
         oscillators.step([1.0, 2.0])
@@ -229,3 +233,23 @@ def test_motor_targets_set_every_limb_at_once_as_one_at_a_time():
     for limb, s, l in zip(motor_map.limbs, swing, lift):
         expected[limb.lift_motor], expected[limb.swing_motor] = limb.lift_sign * l, limb.swing_sign * s
     assert np.array_equal(motor_targets(phases, config, motor_map), expected)
+
+
+def test_eq8_with_two_cells_a_limb_and_one_in_the_body():
+    # cells: limb 0's foot cell, limb 1's foot cell, limb 0's thigh cell (upside down), a body cell
+    z_rows = [2, 5, 8, 11]
+    w = np.zeros((12, 2))
+    w[2, 0], w[8, 0] = -3.0, 2.0  # lift 0 unloads its foot cell; the upside-down thigh cell reads -2
+    w[5, 0], w[11, 0] = 1.5, 0.5
+    w[5, 1], w[2, 1], w[8, 1] = -4.0, 1.0, -1.0
+    c = tegotae_coefficients(w, z_rows, [0, 1], own_cells=[(0, 2), (1,)], up_signs=[1, 1, -1, 1])
+    # the thigh cell's normal force falls with the foot's (u_c w = -2): both own entries negative
+    np.testing.assert_allclose(c.raw, [[-3.0, 1.5, -2.0, 0.5], [1.0, -4.0, 1.0, 0.0]])
+    assert np.abs(c.normalized).max() == 1.0
+    # without the up sign the thigh cell would seem to load as the foot unloads
+    wrong = tegotae_coefficients(w, z_rows, [0, 1], own_cells=[(0, 2), (1,)])
+    assert wrong.raw[0, 2] > 0
+    # sigma: the trace is every limb's own cells: -3 - 2 for limb 0, -4 for limb 1
+    assert sigma_from_k(c.raw, 2.0, 10.0, [(0, 2), (1,)]) == pytest.approx(2.0 * 2 / (2 * 9.0 * 10.0))
+    with pytest.raises(ControllerError, match="a load cell of its own"):
+        tegotae_coefficients(w, z_rows, [0, 1], own_cells=[(0, 2), ()])
