@@ -14,6 +14,11 @@ import numpy as np
 from modkit.errors import ModkitError
 
 
+def _rebuilt(cls, args: tuple, kwargs: dict):
+    """An error of class ``cls`` made again from its arguments (for pickle)."""
+    return cls(*args, **kwargs)
+
+
 class ControllerError(ModkitError, ValueError):
     """An input the controller cannot work with (modkit's one error root, and a ValueError).
 
@@ -35,6 +40,11 @@ class ControllerError(ModkitError, ValueError):
             text += f"; expected {expected}"
         super().__init__(text)
 
+    def __reduce__(self):
+        """Pickled by its arguments (an error raised in a worker process reaches the parent whole)."""
+        return _rebuilt, (type(self), (self.quantity, self.problem),
+                          {"value": self.value, "expected": self.expected})
+
 
 class ShapeError(ControllerError):
     """An array whose shape does not fit; ``shape`` and ``expected_shape`` are kept (``None`` = any size)."""
@@ -45,6 +55,10 @@ class ShapeError(ControllerError):
         wanted = "(" + ", ".join("any" if n is None else str(n) for n in self.expected_shape) + ")"
         super().__init__(quantity, "wrong array shape", value=shape, expected=f"shape {wanted}")
 
+    def __reduce__(self):
+        """Pickled by its arguments."""
+        return _rebuilt, (type(self), (self.quantity, self.shape, self.expected_shape), {})
+
 
 class DivergentLearningRate(ControllerError):
     """eta * mdot_j**2 >= 1 in eq. (6): the weight would overshoot its fixed point instead of settling.
@@ -52,6 +66,10 @@ class DivergentLearningRate(ControllerError):
     Attributes ``eta`` and ``mdot_squared`` (the largest mdot_j**2 of the step) are kept, and
     ``eta_limit`` = 1 / mdot_squared is the bound eta must stay under for this sample.
     """
+
+    def __reduce__(self):
+        """Pickled by its arguments."""
+        return _rebuilt, (type(self), (self.eta, self.mdot_squared), {})
 
     def __init__(self, eta: float, mdot_squared: float) -> None:
         self.eta = eta

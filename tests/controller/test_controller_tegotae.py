@@ -253,3 +253,15 @@ def test_eq8_with_two_cells_a_limb_and_one_in_the_body():
     assert sigma_from_k(c.raw, 2.0, 10.0, [(0, 2), (1,)]) == pytest.approx(2.0 * 2 / (2 * 9.0 * 10.0))
     with pytest.raises(ControllerError, match="a load cell of its own"):
         tegotae_coefficients(w, z_rows, [0, 1], own_cells=[(0, 2), ()])
+
+
+def test_controller_errors_survive_pickling_as_a_worker_process_sends_them():
+    import pickle
+
+    from modkit.controller.errors import DivergentLearningRate
+
+    for error in (ControllerError("K", "is wrong", value=(2, 3), expected="square"),
+                  ShapeError("forces", (2,), (3, None)), DivergentLearningRate(2.0, 1.5)):
+        again = pickle.loads(pickle.dumps(error))
+        assert type(again) is type(error) and str(again) == str(error)
+        assert again.quantity == error.quantity and again.value == error.value
