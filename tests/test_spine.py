@@ -69,3 +69,17 @@ def test_the_body_role_is_for_servos_of_no_limb(tmp_path):
     design.write_text(text)
     with pytest.raises(modkit.DesignError, match="servo 'hip_fl' is in limb L1: the body role is for servos"):
         modkit.compile_design(design)
+
+
+def test_run_drives_the_spine_unless_told_to_hold_it(tmp_path):
+    import json
+
+    from modkit.cli import main
+
+    for flags, driven in (([], True), (["--hold-body"], False)):
+        out = tmp_path / ("held" if flags else "driven")
+        assert main(["run", "spine_quadruped", "--duration", "8", "--no-video", "-q", "-o", str(out),
+                     *flags]) == 0
+        doc = json.loads((out / "summary.json").read_text())
+        assert (doc["body_coupling"] is not None) == driven
+        assert "**Body servo spine_servo** (of no limb)" in (out / "report.md").read_text()

@@ -708,6 +708,11 @@ def _learning_text(learning: LearningResult, places: dict[str, str]) -> tuple[li
               *markdown_table(["limb", *learning.cells],
                               ([f"{l} ({places[l]})" if places.get(l) else l, *(f"{x:+.2f}" for x in row)]
                                for l, row in zip(learning.limbs, learning.k)))]
+    for motor, row in zip(learning.body_motors, learning.body_coupling):
+        lines += ["", f"**Body servo {motor}** (of no limb): its twitches moved the limbs' loads so "
+                  "that it is driven, unless `--hold-body` holds it at 0, with theta = A sum_i c_i "
+                  "sin(phi_i) (A = 20 degrees; it unloads the limbs in swing): c = "
+                  + ", ".join(f"{l} {c:+.2f}" for l, c in zip(learning.limbs, row)) + "."]
     return lines, short
 
 
