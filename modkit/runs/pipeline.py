@@ -203,13 +203,12 @@ def directions(compiled: CompiledRobot, learning: LearningResult, command: Comma
 
     p = pushes(compiled, learning.jacobian)
     headings = [0.0, 90.0, 180.0, 270.0]
-    if command.heading is not None and command.heading % 360 not in headings:
-        headings.append(command.heading)
+    heading = None if command.heading is None else command.heading % 360
+    if heading is not None and heading not in headings:
+        headings.append(heading)
     panels = direction_panels(p, headings)
-    commanded = (f"heading {command.heading:g} deg" if command.heading is not None
+    commanded = (f"heading {heading:g} deg" if heading is not None
                  else f"turn {command.turn}" if command.turn is not None else None)
-    if command.heading is not None and command.heading % 360 in headings:
-        commanded = f"heading {command.heading % 360:g} deg"
     titles = {panel.title for panel in panels}
     limbs = compiled.limb_map.limbs
     return Directions(compiled.name, tuple(l.label for l in limbs), foot_layout(compiled), p.force,
