@@ -26,14 +26,15 @@ def test_hexapod_map_matches_the_paper():
 
 
 def test_labels_follow_the_feet_symmetry():
-    from modkit.build.limbs import _symmetry
+    from modkit.build.limbs import feet_symmetry
 
     offset = np.array([[0.276, -0.046], [0.046, 0.276], [-0.276, 0.046], [-0.046, -0.276]])
-    assert _symmetry(offset) == "radial"  # a quarter turn maps it onto itself, not a mirror
+    assert feet_symmetry(offset) == "radial"  # a quarter turn maps it onto itself, not a mirror
     rectangle = np.array([[0.116, 0.186], [0.116, -0.186], [-0.116, 0.186], [-0.116, -0.186]])
-    assert _symmetry(rectangle) == "sides"
-    assert _symmetry(np.array([[0.116, 0.186], [0.116, -0.186], [-0.116, 0.226], [-0.116, -0.186]])) is None
-    assert _symmetry(np.array([[0.2, 0.0], [0.0, 0.2], [-0.2, 0.0], [0.0, -0.2]])) == "radial"
+    assert feet_symmetry(rectangle) == "sides"
+    one_long = np.array([[0.116, 0.186], [0.116, -0.186], [-0.116, 0.226], [-0.116, -0.186]])
+    assert feet_symmetry(one_long) is None
+    assert feet_symmetry(np.array([[0.2, 0.0], [0.0, 0.2], [-0.2, 0.0], [0.0, -0.2]])) == "radial"
     m = compiled("starfish4").limb_map  # two feet each side of the forward axis, but a starfish
     assert m.labelling == "radial" and [l.label for l in m.limbs] == ["P4", "P1", "P2", "P3"]
     assert compiled("quadruped_unequal").limb_map.labelling == "sides"  # no symmetry: by its sides

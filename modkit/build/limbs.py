@@ -217,7 +217,7 @@ def _maps_onto(points: np.ndarray, image: np.ndarray) -> bool:
             and bool(np.all(distance[np.arange(len(points)), nearest] < SYMMETRY_TOLERANCE)))
 
 
-def _symmetry(plan: np.ndarray) -> str | None:
+def feet_symmetry(plan: np.ndarray) -> str | None:
     """"radial" or "sides" for feet at ``plan`` (n, 2: forward, left from the body's centre)
     with the symmetry of the module's docstring, None for neither."""
     n = len(plan)
@@ -242,7 +242,7 @@ def _labels(robot: Robot, feet: list[str]) -> tuple[str, dict, dict]:
     ccw = {k: i + 1 for i, k in enumerate(sorted(feet, key=lambda k: (ccw_key[k], k)))}
     lefts = [k for k in feet if lat[k] > SIDE_TOLERANCE]
     rights = [k for k in feet if lat[k] < -SIDE_TOLERANCE]
-    symmetry = _symmetry(np.array([[fwd[k], lat[k]] for k in feet]).reshape(-1, 2))
+    symmetry = feet_symmetry(np.array([[fwd[k], lat[k]] for k in feet]).reshape(-1, 2))
     if symmetry == "sides" or (symmetry is None and feet and len(lefts) == len(rights)
                                and len(lefts) + len(rights) == len(feet)):
         labels = {}

@@ -36,7 +36,7 @@ from enum import Enum
 import numpy as np
 
 from modkit.build.assembly import FOOT_GAP, Robot
-from modkit.build.limbs import UP, LimbMap, _symmetry  # _symmetry: the labels' rule, reused
+from modkit.build.limbs import UP, LimbMap, feet_symmetry
 from modkit.errors import Problem, Severity, SourceLocation
 
 COLLINEAR = 1e-12  # m^2: twice the area of a triangle of feet below which its corner is on a line
@@ -234,7 +234,7 @@ def analyse(robot: Robot, limb_map: LimbMap) -> StabilityReport:
                         (np.asarray(l.foot_position) - origin) @ left] for l in limbs]).reshape(-1, 2)
     x, y = (float(v) for v in com)
     return StabilityReport(limb_map.robot, (x, y), support_margin(plan(down), com), lifted,
-                           floating, limbless, limb_map.labelling, _symmetry(around))
+                           floating, limbless, limb_map.labelling, feet_symmetry(around))
 
 
 def _reading_order(limb) -> tuple:
