@@ -57,6 +57,7 @@ from modkit import controller  # noqa: E402
 from modkit.controller.gait import phase_differences  # noqa: E402
 from modkit.export.compiler import compile_design  # noqa: E402
 from modkit.report.tables import markdown_table  # noqa: E402
+from modkit.runs import reproduce  # noqa: E402
 from modkit.runs.experiments import Case, Outcome, run_cases  # noqa: E402
 from modkit.shipped import resolve_design  # noqa: E402
 from modkit.sim.learning import learn  # noqa: E402
@@ -81,7 +82,7 @@ def learned(design: str) -> dict:
 
 def random_start(i: int, n: int) -> tuple[float, ...]:
     """Random start i of n limbs, as ``modkit reproduce`` draws it."""
-    return tuple(np.random.default_rng(i).uniform(0, 2 * math.pi, n))
+    return reproduce.random_start(i, n)
 
 
 def cases(learning: dict, starts: int, duration: float, k: Sequence[Sequence[float]] | None = None,

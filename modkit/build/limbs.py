@@ -148,6 +148,11 @@ class LimbMap:
         return own + tuple(c for c in self.cells if c not in own)
 
     @property
+    def body_motors(self) -> tuple[int, ...]:
+        """The motor indices (actuator order) of the body servos: those of no limb (a spine's)."""
+        return tuple(i for i, s in enumerate(self.servos) if s.role is Role.BODY)
+
+    @property
     def cell_labels(self) -> tuple[str, ...]:
         """A name per load cell of :attr:`load_cells`: its limb's label for a limb's own cell,
         the limb's label and the cell's own name for another cell in a limb ("L1 thigh_cell"),

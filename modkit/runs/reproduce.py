@@ -45,6 +45,12 @@ class _SimpleWalk(_Walk):
     coefficients: str
 
 
+def random_start(seed: int, n: int) -> tuple[float, ...]:
+    """The initial phases of random start ``seed`` of ``n`` limbs (rad), the same in every
+    experiment that compares walks from random starts."""
+    return tuple(np.random.default_rng(seed).uniform(0, 2 * math.pi, n))
+
+
 def _cases(name: str, compiled, learning, duration: float) -> list[Case]:
     labels = tuple(l.label for l in compiled.limb_map.limbs)
     n = len(labels)
@@ -56,7 +62,7 @@ def _cases(name: str, compiled, learning, duration: float) -> list[Case]:
     learned = _Walk(design=design, k=K, sigma=learning.sigma, duration=duration)
     plain = _SimpleWalk(design=design, k=tuple(map(tuple, simple)), sigma=s_sigma, duration=duration,
                         coefficients="simple")
-    rng = lambda i: tuple(np.random.default_rng(i).uniform(0, 2 * math.pi, n))
+    rng = lambda i: random_start(i, n)
     cases = [Case(f"{name} learned zero", initial_phases=zero, group="convergence", **learned),
              Case(f"{name} simple zero", initial_phases=zero, group="convergence", **plain)]
     cases += [Case(f"{name} learned random {i}", initial_phases=rng(i), seed=i, group="random",
@@ -121,7 +127,7 @@ def _direction_cases(name: str, compiled, learning, duration: float) -> list[Cas
                   swing_drive=share(heading, turn), **learned)
              for heading, turn in DIRECTIONS[name]]
     ahead = share(0.0, None)
-    rng = lambda i: tuple(np.random.default_rng(i).uniform(0, 2 * math.pi, n))
+    rng = lambda i: random_start(i, n)
     return cases + [Case(f"{name} heading 0 random {i}", initial_phases=rng(i), seed=i,
                          group="heading-zero", heading=0.0, swing_drive=ahead, **learned)
                     for i in range(RANDOM_STARTS)]

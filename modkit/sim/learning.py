@@ -241,7 +241,7 @@ def learn(compiled: CompiledRobot, seed: int = 0, protocol: TwitchProtocol = Twi
                                                    [c.up_sign for c in cells])
     sigma = controller.sigma_from_k(coefficients.normalized, OMEGA, m.weight, own)
     cell_labels = m.cell_labels
-    body = [i for i, s in enumerate(m.servos) if s.role is Role.BODY]
+    body = m.body_motors
     own_rows = [normal_rows[cs[0]] for cs in own]
     coupling = np.array([controller.body_coupling(W, own_rows, i, [cells[cs[0]].up_sign for cs in own])
                          for i in body]).reshape(len(body), len(limbs))

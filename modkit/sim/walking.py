@@ -21,7 +21,6 @@ from modkit.controller.body import BodyDrive
 from modkit.controller.errors import checked_array
 from modkit.controller.tegotae import FixedGait, LimbDrive, MotorMap, TegotaeConfig, TegotaeOscillators
 from modkit.controller.walker import TegotaeWalker
-from modkit.design.graph import Role
 from modkit.export.compiler import CompiledRobot
 from modkit.progress import Progress
 from modkit.sim.events import EventSchedule
@@ -159,7 +158,7 @@ def walk(compiled: CompiledRobot, k: np.ndarray | None, sigma: float, initial_ph
         source = FixedGait(fixed_offsets, settings.omega, config.dt)
     else:
         source = config.make_instance(initial_phases)
-    body = [i for i, s in enumerate(compiled.limb_map.servos) if s.role is Role.BODY]
+    body = compiled.limb_map.body_motors
     drives = () if body_coupling is None else tuple(
         BodyDrive(i, row) for i, row in zip(body, checked_array("body_coupling", body_coupling,
                                                                 (len(body), n))))
