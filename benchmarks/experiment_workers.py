@@ -40,7 +40,7 @@ def main() -> None:
         times[workers] = time.perf_counter() - start
         gaits = {}
         for o in outcomes:
-            g = o.result["after"]["gait"]
+            g = o.result.after.gait if o.result.after is not None else f"stopped: {o.result.failure}"
             gaits[g] = gaits.get(g, 0) + 1
         print(f"{workers} worker(s): {times[workers]:6.1f} s for {args.runs} walks of "
               f"{args.duration:g} s ({args.design}); gaits {gaits}")

@@ -11,16 +11,13 @@ for ``--duration`` s, every walk of every design in one process pool
   term of eq. (3), sigma sum_j k_ij N_j, as a share of omega: how hard the loads pull on the
   oscillators against the descending drive;
 * how many starts converged by modkit's rule (``controller.convergence_time``: every pairwise
-  phase difference within 0.3 rad of its final value for the rest of the walk, at least 3
-  cycles), the median and range of their convergence times;
-* the same rule applied to each phase difference's circular mean over the cycle centred on each
-  sample (:func:`cycle_mean_convergence`): converged starts and median time. The feedback speeds
-  each oscillator up and slows it down within a cycle, so the instantaneous differences of a
-  locked gait swing about their cycle means (by about the feedback share, rad: the notes under
-  the table); beyond the 0.3 rad tolerance modkit's rule reads a locked gait as unconverged;
+  phase difference, averaged over each cycle, within 0.3 rad of its last cycle's for the rest
+  of the walk, at least 3 cycles), the median and range of their convergence times; the notes
+  under the table give how far the instantaneous differences swing about their cycle means (by
+  about the feedback share, rad), which is why the rule averages over cycles;
 * the gaits the converged starts reached (groups of limbs in phase, ``controller.classify_gait``),
   each with its count, and the agreement: the share of all starts ending in the most common one;
-* the end states of the starts settled by the cycle-mean rule, counted as the same when no
+* the end states of the converged starts, counted as the same when no
   pairwise phase difference differs by more than the gait tolerance (0.5 rad) and a state and
   its left-right mirror image as one (:func:`end_states`; notation splits states whose limbs sit
   near 0.5 rad apart, as a ten-limb wave's neighbours, 0.63 rad, do);
@@ -119,23 +116,6 @@ def _cycle_means(outcome: Outcome) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return t[centre], delta[centre], mean
 
 
-def cycle_mean_convergence(outcome: Outcome, tolerance: float = 0.3,
-                           hold_cycles: float = 3.0) -> float | None:
-    """``controller.convergence_time``'s rule on the cycle means of the phase differences: the
-    earliest time from which every pairwise difference, averaged over the cycle centred there,
-    stays within ``tolerance`` of its last such average for the rest of the walk (at least
-    ``hold_cycles`` cycles); None if none. The instantaneous differences of a locked gait swing
-    within each cycle (the feedback speeds each oscillator up and slows it down), and that swing
-    is no departure from the gait."""
-    times, _, mean = _cycle_means(outcome)
-    error = np.max(np.abs(controller.wrap_difference(mean - mean[-1])), axis=1)
-    outside = np.flatnonzero(error > tolerance)
-    k = 0 if len(outside) == 0 else outside[-1] + 1
-    if k == len(times) or outcome.times[-1] - times[k] < hold_cycles * 2 * math.pi / outcome.case.omega:
-        return None
-    return float(times[k])
-
-
 def ripple(outcome: Outcome) -> float:
     """How far the instantaneous phase differences swing about their cycle means over the last
     FEEDBACK_WINDOW s of the walk (rad, the 95th percentile of the largest pair's): what
@@ -190,9 +170,6 @@ def summary(learning: dict, outcomes: Sequence[Outcome]) -> dict:
     times = [o.result.after.convergence_time for o in converged]
     gaits = Counter(gait_label(o) for o in converged)
     top = gaits.most_common(1)[0][1] if gaits else 0
-    cycle_mean = {id(o): cycle_mean_convergence(o) for o in walked}
-    settled = [o for o in walked if cycle_mean[id(o)] is not None]
-    settled_times = [cycle_mean[id(o)] for o in settled]
     zero_after = zero.result.after
     return {
         "design": learning["design"], "limbs": len(learning["limbs"]), "servos": learning["servos"],
@@ -205,9 +182,7 @@ def summary(learning: dict, outcomes: Sequence[Outcome]) -> dict:
         "convergence_range": (min(times), max(times)) if times else None,
         "gaits": gaits.most_common(), "agreement": top / len(randoms) if randoms else None,
         "ripple": statistics.median(ripple(o) for o in walked) if walked else None,
-        "cycle_mean_times": [cycle_mean.get(id(o)) for o in randoms],
-        "cycle_mean_median": statistics.median(settled_times) if settled_times else None,
-        "end_states": end_states(settled, GAIT_TOLERANCE),
+        "end_states": end_states(converged, GAIT_TOLERANCE),
         "speed": statistics.median(o.result.after.speed for o in walked) if walked else None,
         "zero_gait": gait_label(zero) if zero.result.failure is None else "failed",
         "zero_convergence": None if zero_after is None else zero_after.convergence_time,
@@ -243,21 +218,20 @@ def _seconds(t: float | None) -> str:
 def table(rows: Sequence[dict]) -> list[str]:
     """The markdown table of the summaries."""
     header = ["design", "limbs", "servos", "sigma rad/(s N)", "feedback / omega", "converged",
-              "convergence s: median (range)", "cycle means: converged, median s", "gaits reached (starts)",
+              "convergence s: median (range)", "gaits reached (starts)",
               "agreement", "end states (starts)", "speed cm/s", "from phi = 0"]
     body = []
     for r in rows:
         spread = ("-" if r["convergence_range"] is None else
                   f"{r['convergence_median']:.1f} ({r['convergence_range'][0]:.1f}-"
                   f"{r['convergence_range'][1]:.1f})")
-        settled = sum(t is not None for t in r["cycle_mean_times"])
         gaits = ", ".join(f"{g} ({c})" for g, c in r["gaits"]) or "-"
         if r["failed"]:
             gaits += f"; {len(r['failed'])} stopped"
         body.append([r["design"], r["limbs"], r["servos"], f"{r['sigma']:.3f}",
                      "-" if r["feedback"] is None else f"{r['feedback']:.2f}",
                      f"{r['converged']}/{r['starts']}", spread,
-                     f"{settled}/{r['starts']}, {_seconds(r['cycle_mean_median'])}", gaits,
+                     gaits,
                      "-" if r["agreement"] is None else f"{100 * r['agreement']:.0f} %",
                      " + ".join(map(str, r["end_states"])) or "-",
                      "-" if r["speed"] is None else f"{100 * r['speed']:.1f}",

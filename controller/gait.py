@@ -38,12 +38,18 @@ def convergence_time(times: np.ndarray, phases: np.ndarray, *, omega: float = ma
                      hold_cycles: float = 3.0) -> float | None:
     """The time from which the phase relation between the limbs stays fixed, or ``None``.
 
-    Definition: let T = 2 pi / omega be one cycle. The final value of each pairwise phase
-    difference is its circular mean over the last cycle of the record (times >= t_end - T).
-    The result is the earliest sample time t_k such that, for every sample from k to the end
-    and every pair, the circular distance between the difference and its final value is at
-    most ``tolerance`` (rad), and the record from t_k on lasts at least ``hold_cycles`` * T.
-    ``None`` if no sample satisfies both.
+    Definition: let T = 2 pi / omega be one cycle. A cycle's phase relation is the circular
+    mean of each pairwise phase difference over the samples of one cycle, [s, s + T]; the final
+    relation is that of the record's last cycle (times >= t_end - T). The result is the earliest
+    sample time s such that the relation of every cycle that starts at or after s and ends
+    within the record is within ``tolerance`` (rad, every pair) of the final one, and the record
+    from s on lasts at least ``hold_cycles`` * T. ``None`` if no sample satisfies both.
+
+    Cycle means, not instantaneous differences: under strong feedback a locked gait's
+    differences swing within each cycle (eq. (2) speeds each oscillator up in stance and
+    slows it down in swing), by more than ``tolerance`` on many designs, and that swing is no
+    departure from the gait. The paper estimates convergence "using the phase differences
+    between the limbs" (section IV-A) and does not say more.
     """
     t = checked_array("times", times, (None,))
     phi = checked_array("phases", phases, (len(t), None))
@@ -59,12 +65,16 @@ def convergence_time(times: np.ndarray, phases: np.ndarray, *, omega: float = ma
                               expected=f"at least 2 pi / omega = {period:.3g} s")
     delta = phase_differences(phi)
     final = circular_mean(delta[t >= t[-1] - period], axis=0)
-    error = np.max(np.abs(wrap_difference(delta - final)), axis=1)
+    starts = np.flatnonzero(t + period <= t[-1] + 1e-9 * period)
+    ends = np.searchsorted(t, t[starts] + period * (1.0 + 1e-9), side="right")
+    unit = np.cumsum(np.vstack([np.zeros((1, delta.shape[1])), np.exp(1j * delta)]), axis=0)
+    cycle = np.angle(unit[ends] - unit[starts])
+    error = np.max(np.abs(wrap_difference(cycle - final)), axis=1)
     outside = np.flatnonzero(error > tolerance)
     k = 0 if len(outside) == 0 else outside[-1] + 1
-    if k == len(t) or t[-1] - t[k] < hold_cycles * period:
+    if k == len(starts) or t[-1] - t[starts[k]] < hold_cycles * period:
         return None
-    return float(t[k])
+    return float(t[starts[k]])
 
 
 def label_order(label: str) -> tuple[int, int, str]:

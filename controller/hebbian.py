@@ -203,7 +203,8 @@ class TwitchJacobian:
 
 
 def learn_twitch_jacobian(records: Sequence[TwitchRecord], config: HebbianConfig, *,
-                          record_history: bool = False) -> TwitchJacobian:
+                          record_history: bool = False,
+                          one_way: Sequence[tuple[int, int]] = ()) -> TwitchJacobian:
     """Learn both twitch directions with eq. (6), in the order of ``records``.
 
     Positive and negative ramps each train their own :class:`HebbianLearner`. Of a record's
@@ -211,9 +212,14 @@ def learn_twitch_jacobian(records: Sequence[TwitchRecord], config: HebbianConfig
     their weights unchanged): a compliant servo pushed by the twitch is a response, not a cause,
     and letting it in would credit it with the twitching motor's effect.
 
+    ``one_way`` lists (motor, direction) pairs that may have no record (the motor never moved
+    that way): their weights are the other direction's, so that the average (the Jacobian) is
+    the one slope that was measured.
+
     Raises:
         ControllerError: if there are no records, their sizes differ, or some motor was not
-            twitched in both directions (all records are checked before learning starts).
+            twitched in both directions, other than ``one_way``'s, or in neither (all records
+            are checked before learning starts).
     """
     if not records:
         raise ControllerError("records", "no twitch records to learn from")
@@ -225,7 +231,11 @@ def learn_twitch_jacobian(records: Sequence[TwitchRecord], config: HebbianConfig
                                   value=(record.mdot.shape[1], record.sdot.shape[1]),
                                   expected=f"(n_motors, n_sensors) = {(n_motors, n_sensors)}")
     missing = sorted({(j, d) for j in range(n_motors) for d in (-1, 1)}
-                     - {(r.motor, r.direction) for r in records})
+                     - {(r.motor, r.direction) for r in records} - set(one_way))
+    unlearned = sorted({j for j, _ in one_way} - {r.motor for r in records})
+    if unlearned:
+        raise ControllerError("records", "some motors have no record in either direction",
+                              value=unlearned, expected="at least one direction per motor")
     if missing:
         raise ControllerError("records", "some motors were not twitched in both directions",
                               value=missing, expected="at least one record per (motor, direction)")
@@ -233,5 +243,7 @@ def learn_twitch_jacobian(records: Sequence[TwitchRecord], config: HebbianConfig
                 for d in (-1, 1)}
     for record in records:
         learners[record.direction].update_one_motor(record.motor, record.mdot[:, record.motor], record.sdot)
-    return TwitchJacobian(learners[-1].weights, learners[1].weights,
-                          learners[-1].history, learners[1].history)
+    weights = {d: learners[d].weights for d in (-1, 1)}
+    for j, d in one_way:
+        weights[d][:, j] = weights[-d][:, j]
+    return TwitchJacobian(weights[-1], weights[1], learners[-1].history, learners[1].history)

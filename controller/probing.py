@@ -21,6 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .errors import ControllerError
 from .frame import SensorFrame
 from .hebbian import HebbianConfig, TwitchJacobian, TwitchRecord, eta_for_convergence, learn_twitch_jacobian
 from .protocol import FILTER_WINDOW
@@ -49,11 +50,15 @@ class TwitchRecording:
 @dataclass(frozen=True, eq=False)
 class TwitchLearning:
     """What the twitching learned: the Jacobian of eq. (6), the learning rate eta it was
-    learned with, and every twitch's record."""
+    learned with, every twitch's record it learned from, the twitches it left out because the
+    motor did not move the commanded way ((motor, direction, net motion in rad) each), and the
+    (motor, direction) pairs none of whose twitches moved, learned from the other direction."""
 
     jacobian: TwitchJacobian
     eta: float
     records: tuple[TwitchRecord, ...]
+    unmoved: tuple[tuple[int, int, float], ...] = ()
+    one_way: tuple[tuple[int, int], ...] = ()
 
 
 def within_range(load_forces: np.ndarray, limit: float) -> np.ndarray:
@@ -167,17 +172,37 @@ class TwitchRoutine:
         Rates come from :func:`~controller.twitch.twitch_rates` over each whole
         recording (filter, then differentiate or integrate); the learning uses
         the ramp samples only, the still ones before them are dropped.
+
+        A twitch whose motor did not move the commanded way (read back, its net motion over the
+        ramp is zero or the other way: a small ramp a loaded servo's compliance and gearbox
+        absorb) measures no slope in that direction and is left out; a motor none of whose
+        twitches moved one way is learned from the other (``TwitchLearning.one_way``).
+
+        Raises:
+            ControllerError: a motor that moved in neither direction.
         """
         dt = self.protocol.dt
-        records = []
+        records, unmoved = [], []
         for r in self.recordings:
             mdot, sdot = twitch_rates(r.servo_positions, r.load_forces, r.accelerometer, r.gyro, dt,
                                       rest_samples=STILL_FRAMES)
+            net = float(np.sum(mdot[STILL_FRAMES:, r.motor]) * dt)
+            if np.sign(net) != r.direction:
+                unmoved.append((r.motor, r.direction, net))
+                continue
             records.append(TwitchRecord(r.motor, r.direction, mdot[STILL_FRAMES:],
                                         sdot[STILL_FRAMES:]))
+        learned = {(rec.motor, rec.direction) for rec in records}
+        one_way = tuple(sorted({(m, d) for m, d, _ in unmoved} - learned))
+        stuck = sorted({m for m, d in one_way if (m, -d) in one_way})
+        if stuck:
+            raise ControllerError("twitching", "some servos did not move in either direction in any "
+                                  "twitch, so nothing can be learned of them", value=stuck,
+                                  expected="a larger twitch amplitude")
         if eta is None:
             mdot_sq = float(np.mean([np.mean(rec.mdot[:, rec.motor] ** 2) for rec in records]))
             eta = eta_for_convergence(mdot_sq, self.protocol.ramp_samples, self.protocol.cycles,
                                       tolerance)
-        jacobian = learn_twitch_jacobian(records, HebbianConfig(eta), record_history=record_history)
-        return TwitchLearning(jacobian, eta, tuple(records))
+        jacobian = learn_twitch_jacobian(records, HebbianConfig(eta), record_history=record_history,
+                                         one_way=one_way)
+        return TwitchLearning(jacobian, eta, tuple(records), tuple(unmoved), one_way)

@@ -39,7 +39,7 @@ _PUBLIC = {  # name -> module that defines it
     "PartInstance": "modkit.design.graph", "Role": "modkit.design.graph",
     "SubAssembly": "modkit.design.graph",
     "design_to_yaml": "modkit.design.dsl", "load_design": "modkit.design.dsl",
-    "parse_design": "modkit.design.dsl",
+    "parse_design": "modkit.design.dsl", "design_parameters": "modkit.design.dsl",
     "CatalogueError": "modkit.errors", "DesignError": "modkit.errors",
     "ModkitError": "modkit.errors", "Problem": "modkit.errors", "SourceLocation": "modkit.errors",
     "Limb": "modkit.build.limbs", "LimbMap": "modkit.build.limbs",

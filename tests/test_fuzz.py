@@ -1,8 +1,9 @@
 """Fuzzing: a design (or part catalogue) either compiles, or fails with located messages;
 never a traceback, a hang, a file outside the output folder, or a partial output.
 
-~300 seeded mutants of every shipped design and of the catalogue (tests/fuzz/mutate.py),
-each compiled in a sandbox by a pool of 2 worker processes (tests/fuzz/harness.py). On a
+~300 seeded mutants of every shipped design, of a design family (tests/data/family.yaml: its
+parameters, ${}, repeats and --set values) and of the catalogue (tests/fuzz/mutate.py), each
+compiled in a sandbox by a pool of 2 worker processes (tests/fuzz/harness.py). On a
 failure the message lists every violating case with the command that reproduces it::
 
     python tests/fuzz/run_fuzz.py --only CASE --seed SEED -v

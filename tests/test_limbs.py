@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import shutil
+
 import mujoco
 import numpy as np
 import pytest
@@ -122,3 +124,18 @@ def test_analytic_foot_jacobian_matches_finite_differences(name):
             v = (points[1] - points[0]) / (2 * h)
             numeric = np.array([v[2], v @ f, v @ left])
             assert np.allclose(numeric, m.servo(s).foot_velocity, atol=1e-5), (limb.label, s)
+
+
+def test_a_design_whose_feet_are_no_feet_is_told_so(tmp_path):
+    # a catalogue in which the foot is a plain structure: the robot stands on nothing (found by
+    # the fuzz run, seed 1 case 1512, which once crashed labelling no feet)
+    from conftest import REPO
+
+    parts = tmp_path / "parts"
+    shutil.copytree(REPO / "parts", parts)
+    foot = parts / "foot.yaml"
+    foot.write_text(foot.read_text().replace("\nkind: foot\n", "\nkind: structure\n"))
+    with pytest.raises(modkit.DesignError) as info:
+        modkit.compile_design(REPO / "designs" / "quadruped.yaml", modkit.load_catalogue(parts))
+    codes = [p.code for p in info.value.problems]
+    assert codes[0] == "no-feet" and "limb-without-foot" in codes

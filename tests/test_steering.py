@@ -195,11 +195,11 @@ def test_a_crabbing_walk_reports_its_crab_angle_as_its_path_shows_it(quadruped):
                   swing_drive=command.drive(robot, learning))
     summary = summarize(record)
     keep = record.times >= summary.measured_from
-    # the body's axis midway (it turns a little): the frame the straight path is seen in
-    start = float(np.mean(np.unwrap(record.heading)[keep])) + math.atan2(record.forward[1], record.forward[0])
-    dx, dy = record.body[keep][-1, :2] - record.body[keep][0, :2]
-    along = dx * math.cos(start) + dy * math.sin(start)
-    across = -dx * math.sin(start) + dy * math.cos(start)
+    # the path, step by step, in the frame of the body's axis at that step (it turns a little)
+    axis = np.unwrap(record.heading)[keep][:-1] + math.atan2(record.forward[1], record.forward[0])
+    dx, dy = np.diff(record.body[keep][:, :2], axis=0).T
+    along = float(np.sum(dx * np.cos(axis) + dy * np.sin(axis)))
+    across = float(np.sum(-dx * np.sin(axis) + dy * np.cos(axis)))
     assert abs(summary.yaw_rate) < 1.0  # nearly straight
     assert summary.crab_angle == pytest.approx(math.degrees(math.atan2(across, along)), abs=1.0)
     assert summary.to_dict()["crab_angle"] == summary.crab_angle and summary.crab_angle > 15

@@ -21,6 +21,7 @@ import numpy as np
 
 from modkit import geometry as geo
 from modkit.catalogue.parts import Catalogue, PartBody, PartKind, PartType, ServoSpec
+from modkit.catalogue.printed import part_type_name_error
 from modkit.design.graph import MAX_PARTS, TURNS, Connection, Design
 from modkit.errors import Problem, Severity, SourceLocation, raise_if_errors
 from modkit.io.schema import NAME_RULE, choices_text, did_you_mean, name_error, quote
@@ -43,8 +44,9 @@ class PlacedBody:
 
     @property
     def mesh_name(self) -> str:
-        """One per part type and body; the dot cannot appear in names, so no two collide."""
-        return f"{self.part_type.name}.{self.body.name}"
+        """One per part type and body, a file name too; the dot cannot appear in names (nor in a
+        printed part's file stem), so no two collide."""
+        return f"{self.part_type.file_stem}.{self.body.name}"
 
 
 @dataclass(frozen=True, eq=False)
@@ -245,7 +247,8 @@ def check_references(design: Design, catalogue: Catalogue) -> list[Problem]:
 
 def _name_problems(design: Design) -> list[Problem]:
     """The design's name, every part's (pieces joined by dots) and every port's must be names
-    (:data:`modkit.io.schema.NAME`): they become file, body and sensor names."""
+    (:data:`modkit.io.schema.NAME`): they become file, body and sensor names. A part type is a
+    name or a printed part's family with its arguments (the catalogue checks those)."""
     problems = []
     why = name_error(design.name, "the design's name")
     if why:
@@ -257,7 +260,8 @@ def _name_problems(design: Design) -> list[Problem]:
     for p in design.parts:
         for what, value in (("part name", p.name), (f"the type of part {quote(p.name)}", p.part_type)):
             pieces = value.split(".") if isinstance(value, str) and what == "part name" else [value]
-            if any(name_error(x, what) for x in pieces):
+            check = name_error if what == "part name" else part_type_name_error
+            if any(check(x, what) for x in pieces):
                 problems.append(Problem("bad-name", f"{what} {quote(value)} is not {NAME_RULE}",
                                         p.location, subject=quote(value)))
     for c in design.connections:

@@ -255,6 +255,8 @@ def _labels(robot: Robot, feet: list[str]) -> tuple[str, dict, dict]:
             for i, k in enumerate(sorted(group, key=lambda k: (-fwd[k], k))):
                 labels[k] = f"{side}{i + 1}"
         return "sides", labels, ccw
+    if not feet:  # nothing to label (derive_limb_map reports a design without feet)
+        return "radial", {}, ccw
     first = min(feet, key=lambda k: (abs(angle[k]), -angle[k], k))  # nearest the forward axis
     order = sorted(feet, key=lambda k: ((angle[k] - angle[first]) % (2 * math.pi), k))
     return "radial", {k: f"P{i + 1}" for i, k in enumerate(order)}, ccw

@@ -4,24 +4,32 @@ Every physical number in a part file is written as ``{value: ..., source: ...}``
 so that where it comes from (datasheet, derivation, or "estimate") stays next
 to it. Ports carry a frame: a position, an outward normal and a reference
 direction, so that a connection and its turn fix the child's pose exactly.
+
+Besides the fixed parts, a catalogue may hold the printed bodies: central bodies built to
+order from a family and its arguments, ``printed_ring(ports=6)``, from the data of its
+printed-bodies file (``parts/printed.yaml``; :mod:`modkit.catalogue.printed`).
 """
 
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass, field
 from enum import Enum
 from pathlib import Path
-from typing import Generic, TypeVar, overload
+from typing import TYPE_CHECKING, Generic, TypeVar, overload
 
 import numpy as np
 
 from modkit.catalogue.shapes import MassProperties, Shape, ShapeKind, mass_properties
 from modkit.errors import CatalogueError, Problem, SourceLocation, raise_if_errors
-from modkit.io.schema import Range, Reader, choices_text, did_you_mean, name_error, quote
+from modkit.io.schema import NAME, Range, Reader, choices_text, did_you_mean, name_error, quote
 from modkit.io.userfiles import MAX_YAML_BYTES, UserFileError, read_text
-from modkit.io.yamlsource import YamlSyntaxError, load_yaml
+from modkit.io.yamlsource import SourceMap, YamlSyntaxError, load_yaml
 from modkit.shipped import data_dir
+
+if TYPE_CHECKING:  # the printed bodies' module builds on this one
+    from modkit.catalogue.printed import PrintedBodies
 
 
 class PartKind(str, Enum):
@@ -63,6 +71,8 @@ CONTACT_RANGES = {  # MuJoCo's meaning: solref (time constant, damping ratio), s
 COLOUR = Range(0.0, 1.0)
 
 MAX_PART_FILES = 200
+MAX_BUILT = 256  # printed part types a catalogue keeps built; then it starts afresh
+STEM_SEPARATOR = "--"  # in a printed part's file stem, before each argument
 MAX_SHAPES = 64  # primitive shapes in one body (the shipped parts use at most 3)
 
 MAX_PORTS = {PartKind.SERVO: 5, PartKind.BODY: 8, PartKind.STRUCTURE: 8,
@@ -180,6 +190,11 @@ class PartType:
         """The part's port names, in the order its part file lists them."""
         return tuple(p.name for p in self.ports)
 
+    @property
+    def file_stem(self) -> str:
+        """The name as file and model element names spell it (:func:`file_stem`)."""
+        return file_stem(self.name)
+
     def body(self, name: str) -> PartBody:
         """The body called ``name`` (e.g. a servo's ``case`` or ``horn``); raise KeyError if none is."""
         for b in self.bodies:
@@ -188,23 +203,76 @@ class PartType:
         raise KeyError(name)
 
 
+def file_stem(name: str) -> str:
+    """A part type's ``name`` as file and model element names spell it: a name
+    (:data:`modkit.io.schema.NAME`) as it is; a printed part's, ``printed_ring(ports=6,
+    radius=0.072)``, in letters, digits, '_' and '-' only: ``printed_ring--ports-6--radius-0p072``
+    (each argument after :data:`STEM_SEPARATOR` as name-value, its '.' spelt 'p', a '-' 'm',
+    any other sign '_'). No fixed part's name has the separator (:func:`load_catalogue`)."""
+    if NAME.fullmatch(name):
+        return name
+    spelt = lambda text: re.sub(r"[^A-Za-z0-9_]", "_", text.strip().replace(".", "p").replace("-", "m"))
+    family, _, rest = name.partition("(")
+    arguments = [a.partition("=") for a in rest.rstrip().removesuffix(")").split(",") if a.strip()]
+    return STEM_SEPARATOR.join([spelt(family), *(f"{spelt(k)}-{spelt(v)}" for k, _, v in arguments)])
+
+
 @dataclass(frozen=True)
 class Catalogue:
-    """All part types, by name. ``connector`` is the one connector type."""
+    """All part types, by name. ``connector`` is the one connector type.
+
+    ``parts`` are the fixed part types of the part files. With ``printed`` (the printed-bodies
+    file's data) the catalogue also holds every printed body, named by its family and arguments,
+    ``printed_ring(ports=6)``: built the first time it is asked for and kept. They are not part of
+    the catalogue's equality (nor of its :func:`modkit.digest.digest`), which compares the part
+    files' parts, so that a catalogue's digest is what it was before printed bodies existed."""
 
     parts: dict = field(default_factory=dict)
     directory: str = ""
+    printed: PrintedBodies | None = field(default=None, compare=False)
+    _built: dict = field(default_factory=dict, init=False, compare=False, repr=False)
 
     def __getitem__(self, name: str) -> PartType:
-        return self.parts[name]
+        if name in self.parts:
+            return self.parts[name]
+        part = self._printed_part(name)
+        if part is None:
+            raise KeyError(name)
+        return part
 
     def __contains__(self, name: str) -> bool:
-        return name in self.parts
+        return name in self.parts or self._printed_part(name) is not None
+
+    def printed_parts(self, names) -> tuple[PartType, ...]:
+        """The printed bodies among the part types ``names`` (in the order of their canonical
+        names, each once): what a digest of a design and this catalogue must add, since the
+        catalogue's own digest leaves the printed-bodies data out."""
+        built = {self[n].name: self[n] for n in set(names) if n not in self.parts and n in self}
+        return tuple(built[n] for n in sorted(built))
+
+    def _printed_part(self, name: str) -> PartType | None:
+        """The printed body ``name`` names (any spelling of it), built once; None if it names none."""
+        if self.printed is None or not isinstance(name, str):
+            return None
+        part = self._built.get(name)
+        if part is not None:
+            return part
+        part = self.printed.part_type(name)
+        if part is None:
+            return None
+        part = self._built.get(part.name, part)  # one object for every spelling of one part
+        if len(self._built) >= MAX_BUILT:
+            self._built.clear()
+        self._built[part.name] = self._built[name] = part
+        return part
 
     @property
     def names(self) -> tuple[str, ...]:
-        """Every part type's name, sorted, the connector's included."""
-        return tuple(sorted(self.parts))
+        """Every fixed part type's name, the connector's included, and for each printed family
+        an example of its use, ``printed_ring(ports=6)`` (its description gives the family's
+        arguments and their ranges); sorted. Each of them is a valid part type."""
+        examples = self.printed.examples if self.printed is not None else ()
+        return tuple(sorted([*self.parts, *examples]))
 
     @property
     def connector(self) -> PartType:
@@ -212,9 +280,14 @@ class Catalogue:
         return self.parts["connector"]
 
     def unknown_type_message(self, name: str) -> str:
-        """The message for an unknown part type ``name``: the closest valid name, if any is close,
-        and the part types a design may use (every one but the connector)."""
-        valid = [n for n in self.names if self.parts[n].kind is not PartKind.CONNECTOR]
+        """The message for an unknown part type ``name``: for a printed family's name with
+        arguments that are not valid, what is wrong with them and how the family is used; else
+        the closest valid name, if any is close, and the part types a design may use (every one
+        but the connector)."""
+        why = self.printed.why_not(name) if self.printed is not None else None
+        if why is not None:
+            return why
+        valid = [n for n in self.names if self[n].kind is not PartKind.CONNECTOR]
         return f"unknown part type '{name}'{did_you_mean(name, valid)}; part types: {choices_text(valid)}"
 
 
@@ -245,14 +318,24 @@ def load_catalogue(directory: str | Path | None = None) -> Catalogue:
     if not files:
         problems.append(Problem("empty-catalogue", f"no part files (*.yaml) in {directory}",
                                 SourceLocation(str(directory))))
+    printed: PrintedBodies | None = None
     for path in files:
-        part = _read_part(path, problems)
-        if part is None:
+        read = _read_file(path, problems)
+        if read is None:
             continue
-        if part.name in parts:
-            problems.append(Problem("duplicate-part", f"part type '{part.name}' is also defined in "
-                                    f"{parts[part.name].file}", SourceLocation(str(path), 1, 1)))
-        parts[part.name] = part
+        if not isinstance(read, PartType):
+            if printed is not None:
+                problems.append(Problem("duplicate-printed", f"the printed bodies are also described in "
+                                        f"{printed.file}; a catalogue has one printed-bodies file",
+                                        SourceLocation(str(path), 1, 1)))
+            printed = read
+            continue
+        if read.name in parts:
+            problems.append(Problem("duplicate-part", f"part type '{read.name}' is also defined in "
+                                    f"{parts[read.name].file}", SourceLocation(str(read.file), 1, 1)))
+        parts[read.name] = read
+    if printed is not None:
+        problems.extend(_printed_name_clashes(parts, printed))
     if "connector" not in parts and not problems:
         problems.append(Problem("no-connector", "the catalogue needs a part named 'connector'",
                                 SourceLocation(str(directory))))
@@ -261,9 +344,20 @@ def load_catalogue(directory: str | Path | None = None) -> Catalogue:
                                 "it must be of kind connector (every connection is one)",
                                 SourceLocation(parts["connector"].file, 1, 1)))
     raise_if_errors(problems, CatalogueError)
-    catalogue = Catalogue(parts, str(directory))
+    catalogue = Catalogue(parts, str(directory), printed)
     _CATALOGUES[key] = catalogue
     return catalogue
+
+
+def _printed_name_clashes(parts: dict[str, PartType], printed: PrintedBodies) -> list[Problem]:
+    """A fixed part named as a printed family, or with the printed parts' file-stem separator in
+    its name, would be mistaken for a printed part (or its files for a printed part's)."""
+    families = sorted(printed.families)
+    return [Problem("duplicate-part", f"part type '{p.name}' is named as a printed family "
+                    f"({', '.join(families)}, of {printed.file}) or has '{STEM_SEPARATOR}' in its "
+                    "name, as printed parts' files do; rename it", SourceLocation(p.file, 1, 1),
+                    subject=p.name)
+            for p in parts.values() if p.name in families or STEM_SEPARATOR in p.name]
 
 
 @overload
@@ -363,13 +457,24 @@ def _read_shape(r: Reader, raw, path: tuple) -> Shape | None:
     return Shape(kind, tuple(float(x) for x in size), pos, axis)
 
 
-def _read_part(path: Path, problems: list[Problem]) -> PartType | None:
+def _read_file(path: Path, problems: list[Problem]) -> PartType | PrintedBodies | None:
+    """One file of a catalogue: a part file, or the printed-bodies file (a mapping of the one
+    key ``printed_bodies``); None, with its problems appended to ``problems``, if not valid."""
+    from modkit.catalogue.printed import PRINTED_KEY, read_printed_bodies
+
     file = str(path)
     try:
         data, source = load_yaml(read_text(path, "a part file", MAX_YAML_BYTES), file)
     except (UserFileError, YamlSyntaxError) as exc:
         problems.append(exc.problem)
         return None
+    if isinstance(data, dict) and PRINTED_KEY in data:
+        return read_printed_bodies(data, source, file, problems)
+    return _read_part(data, source, file, problems)
+
+
+def _read_part(data, source: SourceMap, file: str, problems: list[Problem]) -> PartType | None:
+    """The part type a part file's ``data`` describes; None, with its problems, if not valid."""
     r = Reader(source, problems)
     before = len(problems)
     if not r.check_type(data, "mapping", (), "a part file"):

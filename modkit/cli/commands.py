@@ -53,12 +53,34 @@ class Console:
         print(text, file=sys.stderr)
 
 
+def _settings(args) -> dict[str, str]:
+    """The ``--set NAME=VALUE`` of the command line, name -> value as typed; DesignError for one
+    that is not NAME=VALUE."""
+    from modkit.design.family import settings_from_arguments
+
+    return settings_from_arguments(args.settings)
+
+
+def _design(arg: str, settings: dict[str, str]):
+    """The design a command-line argument names (a file or a shipped design's name): the member
+    of its family that ``settings`` pick."""
+    from modkit.design.dsl import load_design
+
+    return load_design(resolve_design(arg), settings)
+
+
 def _compiled(args):
-    """The design named on the command line, compiled with the chosen catalogue."""
+    """The design named on the command line (the member ``--set`` picks), compiled with the
+    chosen catalogue."""
     from modkit.catalogue.parts import load_catalogue
     from modkit.export.compiler import compile_design
 
-    return compile_design(resolve_design(args.design), load_catalogue(args.catalogue))
+    return compile_design(_design(args.design, _settings(args)), load_catalogue(args.catalogue))
+
+
+def _parameters_text(design) -> str:
+    """A family member's parameter values for a line of output: ``legs=6, leg=leg``."""
+    return ", ".join(f"{name}={value}" for name, value in design.parameters)
 
 
 def _run_folder(args, compiled) -> Path:
@@ -71,7 +93,7 @@ def cmd_parts(args, out: Console) -> int:
     from modkit.catalogue.parts import load_catalogue
 
     catalogue = load_catalogue(args.catalogue)
-    names = [n for n in catalogue.names if args.name in (None, n)]
+    names = list(catalogue.names) if args.name is None else [args.name] if args.name in catalogue else []
     if args.name and not names:
         out.error(catalogue.unknown_type_message(args.name))
         return 1
@@ -125,11 +147,12 @@ def cmd_validate(args, out: Console) -> int:
 
     status = 0
     report = {}
+    settings = _settings(args)
     for arg in args.designs:
         path = Path(arg)
         try:
             path = resolve_design(arg)
-            compiled = compile_design(path, load_catalogue(args.catalogue))
+            compiled = compile_design(_design(arg, settings), load_catalogue(args.catalogue))
         except DesignError as exc:  # reported (no such file, or its errors), the others checked
             problems = deduplicated(exc.problems)
         else:  # its warnings, and whether it can stand and step (modkit.build.stability)
@@ -187,13 +210,18 @@ def cmd_show(args, out: Console) -> int:
 
         target = check_picture_path(_picture_path(args.picture, compiled.name))  # before rendering
         picture = write_picture(render_design(compiled), target)
+    design = compiled.robot.design
     if args.json:
-        print(json.dumps({**compiled.maps_document(), "stability": stability.to_dict()}, indent=2))
+        member = {"parameters": dict(design.parameters)} if design.parameters else {}
+        print(json.dumps({**compiled.maps_document(), **member, "stability": stability.to_dict()},
+                         indent=2))
         return 0
-    for w in deduplicated(compiled.warnings) + stability_problems(stability, compiled.robot.design.location):
+    for w in deduplicated(compiled.warnings) + stability_problems(stability, design.location):
         out.error(str(w))
     out.info(f"{m.robot}: {len(m.limbs)} limbs, {len(m.servos)} servos, mass {m.mass:.3f} kg "
              f"(weight {m.weight:.2f} N), forward {m.forward}, labels by {m.labelling}")
+    if design.parameters:
+        out.info(f"parameters: {_parameters_text(design)}")
     out.info(text_table(limb_rows(m), ["limb", "ccw", "servo", "role", "sign", "override",
                                        "foot mm/rad (up, fwd, lat)", "load cell", "sensor adr"]))
     own = {l.load_cell for l in m.limbs if l.load_cell is not None}
@@ -262,11 +290,12 @@ def cmd_render(args, out: Console) -> int:
     from modkit.report.render import check_picture_path, render_design, write_picture
 
     catalogue = load_catalogue(args.catalogue)
+    settings = _settings(args)
     compiled: list = []
     problems: list = []  # every design's problems are reported before anything is written
     for design in args.designs:
         try:
-            compiled.append(compile_design(resolve_design(design), catalogue))
+            compiled.append(compile_design(_design(design, settings), catalogue))
         except DesignError as exc:
             problems.extend(exc.problems)
     if problems:
@@ -360,6 +389,10 @@ def cmd_learn(args, out: Console) -> int:
     roles = ", ".join(f"{role} servos {r:+.2f}" for role, r in result.direction_agreement_by_role.items())
     out.info(f"the two twitch directions agree: r = {result.direction_agreement:+.2f} ({roles}; 1 = "
              f"linear response); feet moved at most {1000 * result.foot_drift.max():.1f} mm while twitching")
+    if result.unmoved_twitches:
+        out.info(f"{result.unmoved_twitches} twitches left out: their servo did not move the commanded way"
+                 + (f"; learned from the other direction only: {', '.join(result.one_way)}"
+                    if result.one_way else ""))
     out.info("K (rows and columns: " + " ".join(result.limbs) + "):" if result.cells == result.limbs else
              "K (rows: the limbs' lift servos " + " ".join(result.limbs) + "; columns: the load cells "
              + " ".join(result.cells) + "):")
@@ -545,9 +578,12 @@ def cmd_experiment_entry(args, out: Console) -> int:
 def cmd_reproduce(args, out: Console) -> int:
     """Run the paper's experiments on both shipped robots; write docs/reproduction/reproduction.md,
     its .json and figures/."""
+    from modkit.cli.sweep import executor_for
     from modkit.runs.reproduce import reproduce
 
-    path = reproduce(Path(args.output), args.workers, progress=not args.quiet, force=args.force)
+    with executor_for(args) as executor:
+        path = reproduce(Path(args.output), args.workers, progress=not args.quiet, force=args.force,
+                         executor=executor)
     out.info(f"written: {path}")
     return 0
 
@@ -566,8 +602,12 @@ def parser() -> argparse.ArgumentParser:
     writes = argparse.ArgumentParser(add_help=False)
     writes.add_argument("--force", action="store_true", help="write into the output folder even "
                         "if it holds files modkit did not write (they are kept)")
+    family = argparse.ArgumentParser(add_help=False)
+    family.add_argument("--set", dest="settings", action="append", default=[], metavar="NAME=VALUE",
+                        help="a parameter of a design family (a design with 'parameters:'), "
+                        "repeatable; the others take their defaults (docs/designing.md, section 10)")
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    s = sub.add_parser("compile", parents=[common, writes], help="compile a design to URDF, MJCF, "
+    s = sub.add_parser("compile", parents=[common, writes, family], help="compile a design to URDF, MJCF, "
                        "meshes and maps.json", description="Validate DESIGN and write "
                        "<name>.urdf, <name>.xml (MuJoCo), meshes/ and maps.json into one folder.")
     s.add_argument("design", help="design file, or the name of a shipped design")
@@ -575,7 +615,7 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("--no-picture", action="store_true", help="skip the picture <name>.png "
                    "(see `modkit render`)")
     s.set_defaults(func=cmd_compile)
-    s = sub.add_parser("render", parents=[common], help="pictures of designs at their neutral pose",
+    s = sub.add_parser("render", parents=[common, family], help="pictures of designs at their neutral pose",
                        description="Compile each DESIGN in memory and render its neutral pose "
                        "(perspective, top and side; limbs labelled with their name and paper index, "
                        "servos marked by role, load cells, the forward arrow) to a PNG.")
@@ -585,19 +625,19 @@ def parser() -> argparse.ArgumentParser:
                    "folder for <name>.png each (default ./<name>.png); replaces only pictures "
                    "modkit rendered")
     s.set_defaults(func=cmd_render)
-    s = sub.add_parser("validate", parents=[common], help="report every problem of designs",
+    s = sub.add_parser("validate", parents=[common, family], help="report every problem of designs",
                        description="Check designs completely, report every problem with its "
                        "location, and exit 1 if any has an error.")
     s.add_argument("designs", nargs="+", metavar="DESIGN",
                    help="design files, or names of shipped designs (`modkit designs`)")
     s.set_defaults(func=cmd_validate)
-    s = sub.add_parser("show", parents=[common], help="the limb/sensor map of a design as a table",
+    s = sub.add_parser("show", parents=[common, family], help="the limb/sensor map of a design as a table",
                        description="Compile DESIGN in memory and print its derived limb map.")
     s.add_argument("design", help="design file, or the name of a shipped design (`modkit designs`)")
     s.add_argument("-o", "--picture", metavar="FILE.png|DIR", help="also render the design's "
                    "picture (as `modkit render -o` does)")
     s.set_defaults(func=cmd_show)
-    s = sub.add_parser("learn", parents=[common, writes], help="twitch in simulation and learn the "
+    s = sub.add_parser("learn", parents=[common, writes, family], help="twitch in simulation and learn the "
                        "Jacobian, the limb assignment and the Tegotae matrix",
                        description="Compile DESIGN, twitch every servo in MuJoCo (paper III-B) and "
                        "write learning.json and figures.")
@@ -634,8 +674,8 @@ def parser() -> argparse.ArgumentParser:
     direction.add_argument("--waypoints", metavar="X,Y;X,Y;...",
                            help="walk through these points, metres forward and to the left of the "
                            "start, and end at the last (e.g. '1,0;1,1;0,1;0,0'); learned coefficients only")
-    s = sub.add_parser("walk", parents=[common, writes, walk_opts], help="walk a design with the Tegotae "
-                       "controller and report the gait", description="Walk DESIGN with the "
+    s = sub.add_parser("walk", parents=[common, writes, family, walk_opts], help="walk a design with the "
+                       "Tegotae controller and report the gait", description="Walk DESIGN with the "
                        "generalized Tegotae controller (eq. 3-5) or a hard-coded gait, and write "
                        "summary.json, report.md, figures and walk.mp4 into the run folder.")
     s.add_argument("design", help="design file, or the name of a shipped design (`modkit designs`)")
@@ -647,14 +687,14 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("--fixed", metavar="trot|tripod|bipod|PHASES",
                    help="hard-coded gait with these phase offsets and no feedback (the baseline)")
     s.set_defaults(func=cmd_walk)
-    s = sub.add_parser("run", parents=[common, writes, walk_opts], help="compile, learn and walk with "
-                       "defaults: the main job", description="Compile DESIGN, learn by twitching, "
+    s = sub.add_parser("run", parents=[common, writes, family, walk_opts], help="compile, learn and walk "
+                       "with defaults: the main job", description="Compile DESIGN, learn by twitching, "
                        "walk it from phases 0 with the learned coefficients and report what emerged.")
     s.add_argument("design", help="design file, or the name of a shipped design (`modkit designs`)")
     s.set_defaults(func=cmd_run)
     from modkit.cli.experiment import add_arguments
 
-    s = sub.add_parser("experiment", parents=[common, writes], help="robustness experiments: initial "
+    s = sub.add_parser("experiment", parents=[common, writes, family], help="robustness experiments: initial "
                        "phases, push, block, load, sensor loss, amputation, parameter sweep",
                        description="Learn once, then run the experiment's walks in parallel and "
                        "report the gait before and after each event.")
@@ -671,6 +711,11 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("--workers", type=number(int, opt.WORKERS), default=None,
                    help="processes (default: every core)")
     s.set_defaults(func=cmd_reproduce)
+    from modkit.cli.sweep import add_executor_options
+    from modkit.cli.sweep import register as register_sweep
+
+    add_executor_options(s)  # reproduce's --ray, --ray-address
+    register_sweep(sub, [common, writes])
     s = sub.add_parser("parts", parents=[common], help="the part catalogue and each part's ports",
                        description="List the part catalogue, or describe one part type.")
     s.add_argument("name", nargs="?", help="a part type to describe")
@@ -682,7 +727,8 @@ def parser() -> argparse.ArgumentParser:
     return p
 
 
-TIMED = ("compile", "render", "learn", "walk", "run", "experiment", "reproduce")  # end on their wall time
+TIMED = ("compile", "render", "learn", "walk", "run", "experiment", "reproduce",
+         "sweep")  # end on their wall time
 
 
 def wall_time_line(command: str, seconds: float, stages: list[tuple[str, float]]) -> str:

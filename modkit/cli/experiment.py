@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from modkit.cli.sweep import add_executor_options, executor_for
 from modkit.io import options as opt
 from modkit.io.options import number, numbers
 from modkit.io.outputs import OutputFolder
@@ -28,7 +29,8 @@ def add_arguments(s: argparse.ArgumentParser) -> None:
                    help="learned by twitching once before the walks (default), simple Tegotae "
                    "(eq. 1), or a JSON file with 'k' such as a learning.json")
     s.add_argument("--workers", type=number(int, opt.WORKERS), default=None,
-                   help="processes (default: every core)")
+                   help="processes, or with --ray tasks at a time (default: every core)")
+    add_executor_options(s)
     s.add_argument("-o", "--output", metavar="DIR", help="folder (default runs/<name>-<kind>)")
     s.add_argument("--runs", type=number(int, opt.RUNS), default=10,
                    help="init: random initial phase sets, 1-1000 (default 10)")
@@ -65,10 +67,9 @@ def build_cases(args, compiled, tegotae: tuple) -> list:
     labels = tuple(l.label for l in compiled.limb_map.limbs)
     K, sigma, label = tegotae
     k = tuple(map(tuple, np.asarray(K)))
-    design = str(compiled.robot.design.file)
     zero = tuple(np.zeros(len(labels)))
-    base = dict(design=design, k=k, sigma=sigma, duration=args.duration, seed=args.seed,
-                coefficients=label)
+    base = dict(design=compiled.robot.design, catalogue=compiled.robot.catalogue, k=k, sigma=sigma,
+                duration=args.duration, seed=args.seed, coefficients=label)
     limbs = tuple(x for x in args.limbs.split(",") if x)
     bad = [l for l in limbs if l not in labels]
     if bad:
@@ -146,14 +147,16 @@ def cmd_experiment(args, out, compiled) -> int:
     from modkit.sim.learning import learn
 
     folder_path = Path(args.output or Path("runs") / f"{compiled.name}-{args.kind}")
-    # bad options, a bad coefficient file or a folder in the way: refused before any work
+    # bad options, a bad coefficient file, a folder in the way or no Ray: refused before any work
     given = None if args.coefficients == "learned" else coefficients(args.coefficients, compiled, None)
     build_cases(args, compiled, given or coefficients("simple", compiled, None))
     OutputFolder.check(folder_path, f"experiment {args.kind}", force=args.force)
+    runner = executor_for(args)
     learning = learn(compiled, seed=args.seed, record_history=False,
                      progress=not args.quiet) if given is None else None
     cases = build_cases(args, compiled, given or coefficients("learned", compiled, learning))
-    outcomes = run_cases(cases, args.workers)
+    with runner:
+        outcomes = run_cases(cases, executor=runner, progress=not args.quiet)
     extra = {"learned": None if learning is None else {"k": learning.k.tolist(), "sigma": learning.sigma}}
     notes = sweep_table(outcomes, args) if args.kind == "sweep" else []
     with OutputFolder.claim(folder_path, f"experiment {args.kind}", force=args.force) as folder:

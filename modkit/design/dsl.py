@@ -25,14 +25,22 @@ port: 0, 90, 180 or 270. Structural errors are collected with their
 locations; meaning (part types, ports, geometry) is checked when the design is
 assembled and compiled (:func:`modkit.build.assembly.check_references`,
 :func:`modkit.export.compiler.validate`).
+
+A design may be a family: it declares ``parameters:``, uses ``${...}`` wherever a value goes
+and ``repeat:`` for counts (:mod:`modkit.design.family`). ``settings`` (``--set legs=6``)
+pick a member, which records its parameters' values (:class:`~modkit.design.graph.FamilyMember`);
+:func:`design_parameters` lists what a family declares.
 """
 
 from __future__ import annotations
 
+import re
+from collections.abc import Mapping
 from pathlib import Path
 
 import yaml
 
+from modkit.design.family import Parameter, ParameterKind, member, read_parameters
 from modkit.design.graph import (
     AXES,
     MAX_ASSEMBLY_DEPTH,
@@ -40,43 +48,83 @@ from modkit.design.graph import (
     AssemblyConnection,
     Design,
     DesignBuilder,
+    FamilyMember,
     PartInstance,
     Role,
     ServoOverride,
     SubAssembly,
 )
 from modkit.errors import DesignError, Problem, raise_if_errors
-from modkit.io.schema import NAME_RULE, Reader, choices_text, name_error, quote
+from modkit.io.schema import NAME, NAME_RULE, Reader, choices_text, name_error, quote
 from modkit.io.userfiles import MAX_YAML_BYTES, UserFileError, read_text
 from modkit.io.yamlsource import SourceMap, YamlSyntaxError, load_yaml
 
-TOP_KEYS = ("modkit", "name", "description", "forward", "root", "assemblies", "parts",
-            "connections", "servos")
-ASSEMBLY_KEYS = ("parts", "connections", "ports", "servos")
+TOP_KEYS = ("modkit", "name", "description", "parameters", "forward", "root", "assemblies", "parts",
+            "connections", "servos", "repeat")
+ASSEMBLY_KEYS = ("parts", "connections", "ports", "servos", "repeat")
+# A part type written as a call, family(arguments): let through to the catalogue, which builds
+# printed parts from it and says what is wrong with the arguments, if anything
+PART_CALL = re.compile(rf"\s*{NAME.pattern}\s*\([^()\x00-\x1f\x7f]*\)\s*")
+MAX_PART_CALL = 200  # characters of a part type written as a call
 
 
-def load_design(path: str | Path) -> Design:
-    """Read a design file; raise DesignError with every structural problem."""
+def load_design(path: str | Path, settings: Mapping[str, str] | None = None) -> Design:
+    """Read a design file, the member of its family that ``settings`` pick (parameter name ->
+    value as typed on a command line, ``{"legs": "6"}``; the others take their defaults);
+    raise DesignError with every structural problem."""
     path = Path(path)
+    return parse_design(_design_text(path), str(path), settings)
+
+
+def parse_design(text: str, file: str = "<string>", settings: Mapping[str, str] | None = None) -> Design:
+    """Read a design from YAML ``text``, ``file`` naming it in locations, the member of its
+    family that ``settings`` pick (as :func:`load_design`); raise DesignError with every
+    structural problem. A design that declares parameters is a :class:`FamilyMember`."""
+    data, source = _yaml(text, file)
+    problems: list[Problem] = []
+    chosen = member(data, source, settings, problems)
+    raise_if_errors(problems)
+    assert chosen is not None
+    read: list[Problem] = []
+    design = _read(chosen.data, chosen.source, Reader(chosen.source, read), file)
+    raise_if_errors(chosen.annotated(read))
+    assert design is not None
+    return design if chosen.parameters is None else FamilyMember.of(design, chosen.parameters)
+
+
+def design_parameters(path: str | Path | None = None, *, text: str | None = None,
+                      file: str = "<string>") -> tuple[Parameter, ...]:
+    """The parameters a design declares, in the order written (none for a design of no family):
+    of the design file ``path``, or of the YAML ``text`` (``file`` naming it in locations).
+    Raise DesignError when the file cannot be read or its declarations have problems."""
+    if (path is None) == (text is None):
+        raise TypeError("design_parameters takes a design file's path or its text, one of them")
+    if path is not None:
+        text, file = _design_text(Path(path)), str(Path(path))
+    assert text is not None
+    data, source = _yaml(text, file)
+    problems: list[Problem] = []
+    r = Reader(source, problems)
+    found = read_parameters(data, r) if r.check_type(data, "mapping", (), "a design file") else {}
+    raise_if_errors(problems)
+    return tuple(found.values())
+
+
+def _design_text(path: Path) -> str:
+    """The text of the design file ``path``; DesignError when it cannot be read."""
     try:
-        text = read_text(path, "a design", MAX_YAML_BYTES)
+        return read_text(path, "a design", MAX_YAML_BYTES)
     except UserFileError as exc:
         raise DesignError((exc.problem,)) from None
-    return parse_design(text, str(path))
 
 
-def parse_design(text: str, file: str = "<string>") -> Design:
-    """Read a design from YAML ``text``, ``file`` naming it in locations; raise DesignError with
-    every structural problem."""
+def _yaml(text: str, file: str):
+    """The data of a design's YAML ``text`` and where each value was written; DesignError when
+    it does not parse."""
     try:
-        data, source = load_yaml(text, file)
+        return load_yaml(text, file)
     except YamlSyntaxError as exc:
         raise DesignError((exc.problem,)) from None
-    problems: list[Problem] = []
-    design = _read(data, source, Reader(source, problems), file)
-    raise_if_errors(problems)
-    assert design is not None
-    return design
 
 
 def _connections(r: Reader, raw, path: tuple) -> list[AssemblyConnection]:
@@ -141,10 +189,17 @@ def _parts(r: Reader, raw, path: tuple) -> list[PartInstance]:
     for name, kind in (raw or {}).items():
         if not _dotted_name(r, name, path + (name,), "part name"):
             continue
-        if r.check_type(kind, "str", path + (name,), f"the type of part '{name}'") and \
-                r.check_name(kind, path + (name,), f"the type of part '{name}'"):
+        what = f"the type of part '{name}'"
+        if r.check_type(kind, "str", path + (name,), what) and \
+                (is_part_call(kind) or r.check_name(kind, path + (name,), what)):
             out.append(PartInstance(name, kind, r.source.at(*path + (name,))))
     return out
+
+
+def is_part_call(kind: str) -> bool:
+    """Whether a part type is written as a call, ``printed_ring(ports=6)``: a printed part's
+    family and its arguments, which the catalogue checks (:data:`PART_CALL`)."""
+    return len(kind) <= MAX_PART_CALL and PART_CALL.fullmatch(kind) is not None
 
 
 def _read(data, source: SourceMap, r: Reader, file: str) -> Design | None:
@@ -306,10 +361,18 @@ def _expansions(r: Reader, assemblies: dict[str, SubAssembly]) -> dict[str, tupl
     return done
 
 
+KIND_OF = {int: ParameterKind.INT, float: ParameterKind.FLOAT, str: ParameterKind.STRING}
+
+
 def design_to_yaml(design: Design) -> str:
-    """A flat YAML text of ``design`` (sub-assemblies expanded) that loads back equal."""
-    data = {
-        "name": design.name,
+    """A flat YAML text of ``design`` (sub-assemblies expanded, repeats written out) that loads
+    back equal. A family's member says which one it is: each parameter declared with its value
+    as the default and the only valid one."""
+    data: dict = {"name": design.name}
+    if design.parameters:
+        data["parameters"] = {name: {"type": KIND_OF[type(value)].value, "default": value,
+                                     "values": [value]} for name, value in design.parameters}
+    data |= {
         "forward": design.forward,
         "root": design.root,
         "parts": {p.name: p.part_type for p in design.parts},

@@ -8,7 +8,7 @@ expanded when they are used, with their instance names prefixed
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from enum import Enum
 
 import networkx as nx
@@ -89,6 +89,12 @@ class Design:
     file: str = field(default="<builder>", compare=False)
     location: SourceLocation | None = field(default=None, compare=False)
 
+    @property
+    def parameters(self) -> tuple[tuple[str, object], ...]:
+        """The parameter values that picked this design out of its family, (name, value) in the
+        order declared: none for a design of no family (a :class:`FamilyMember` has them)."""
+        return ()
+
     def part(self, name: str) -> PartInstance:
         """The part instance called ``name``; raise KeyError if there is none."""
         for p in self.parts:
@@ -110,6 +116,22 @@ class Design:
         for i, c in enumerate(self.connections):
             g.add_edge(c.a.part, c.b.part, key=i, connection=c)
         return g
+
+
+@dataclass(frozen=True)
+class FamilyMember(Design):
+    """A design picked out of a family (a design file with ``parameters:``) by its parameters'
+    values, which it records, (name, value) in the order declared. They are compared, so two
+    members of one family are unequal, and have different digests (:mod:`modkit.digest`),
+    whenever their values differ, even if they are built alike; a :class:`Design` of no family
+    has no such field, and its digest is what it always was."""
+
+    parameters: tuple[tuple[str, object], ...] = ()
+
+    @classmethod
+    def of(cls, design: Design, parameters: tuple[tuple[str, object], ...]) -> FamilyMember:
+        """``design`` as the member picked by ``parameters``."""
+        return cls(**{f.name: getattr(design, f.name) for f in fields(Design)}, parameters=parameters)
 
 
 @dataclass(frozen=True)

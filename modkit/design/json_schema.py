@@ -13,11 +13,17 @@ after changing the language::
 
 Its keys are the DSL's (``TOP_KEYS``, ``ASSEMBLY_KEYS`` and those its readers of connections
 and overrides take), in the same order; the tests compare them with the keys the DSL names as
-valid when it refuses an unknown one. The schema checks the form (keys, names, port
-references, turns, roles, signs); what needs the catalogue or the geometry (part types and
-their ports, a connected tree, one lift and one swing servo per limb) is left to ``modkit
-validate``. The shipped part types are offered for completion, but any name is allowed, so that
-a design for another catalogue (``--catalogue``) validates too.
+valid when it refuses an unknown one. A family's ``${...}`` may stand wherever a name, a port
+or a part type goes, keys included, and as a repeat's count, so each of those also takes a
+string with a ``${...}`` in it (what it makes is checked when a member is read). The enumerated
+values (``forward``, ``turn``, ``role``, ``sign``) take only what they list: a family that
+computes one (``turn: ${splay}``) reads fine in modkit, but an editor flags it.
+
+The schema checks the form (keys, names, port references, turns, roles, signs); what needs the
+catalogue or the geometry (part types and their ports, a connected tree, one lift and one swing
+servo per limb) is left to ``modkit validate``. The shipped part types are offered for
+completion, but any name is allowed, so that a design for another catalogue (``--catalogue``)
+validates too.
 """
 
 from __future__ import annotations
@@ -26,7 +32,10 @@ import json
 import sys
 
 from modkit.catalogue.parts import PartKind, load_catalogue
-from modkit.design.graph import AXES, TURNS, Role
+from modkit.design.dsl import MAX_PART_CALL, PART_CALL
+from modkit.design.expansion import REPEAT_KEYS
+from modkit.design.family import PARAMETER_KEYS, ParameterKind
+from modkit.design.graph import AXES, MAX_PARTS, TURNS, Role
 from modkit.io.schema import NAME
 
 DRAFT = "http://json-schema.org/draft-07/schema#"  # the draft the YAML language server knows best
@@ -34,6 +43,9 @@ _PIECE = NAME.pattern
 NAME_PATTERN = f"^{_PIECE}$"
 DOTTED_PATTERN = f"^{_PIECE}(\\.{_PIECE})*$"  # a part inside sub-assemblies: leg_fl.hip
 PORT_PATTERN = f"^{_PIECE}(\\.{_PIECE})+$"  # part.port, the part possibly dotted
+CALL_PATTERN = f"^{PART_CALL.pattern}$"  # a printed part: family(arguments)
+INDEX_PATTERN = "^[A-Za-z][A-Za-z0-9_]{0,63}$"  # a parameter or repeat index: a name without '-'
+TEMPLATE_PATTERN = "\\$\\{[^}]*\\}"  # a string with a ${...} in it
 
 
 def _part_types() -> list[dict]:
@@ -44,41 +56,84 @@ def _part_types() -> list[dict]:
             for n in catalogue.names if catalogue[n].kind is not PartKind.CONNECTOR]
 
 
+def _ref(name: str) -> dict:
+    return {"$ref": f"#/definitions/{name}"}
+
+
+def _or_template(schema: dict, text: str | None = None) -> dict:
+    """``schema``, or a string with a ``${...}`` (a family's value), described by ``text``."""
+    return {"anyOf": [schema, _ref("template")], **({"description": text} if text else {})}
+
+
+def _family() -> tuple[dict, dict, dict]:
+    """The schemas of ``parameters``, of one parameter and of one repeat block (without its
+    ``parts``, ``connections`` and ``servos``, which are the design's)."""
+    parameters = {"type": "object", "description": "the family's parameters, by name; a member is "
+                  "picked with --set NAME=VALUE, the others take their defaults",
+                  "propertyNames": _ref("index"), "additionalProperties": _ref("parameter")}
+    value = {"type": ["integer", "number", "string"]}
+    parameter = {
+        "type": {"enum": [k.value for k in ParameterKind], "description": "the kind of its values"},
+        "default": {**value, "description": "its value unless it is set; one of its valid values"},
+        "values": {"type": "array", "minItems": 1, "items": value, "description": "its valid "
+                   "values (not with range)"},
+        "range": {"type": "array", "minItems": 2, "maxItems": 2, "items": {"type": "number"},
+                  "description": "[low, high], both valid, of a number (not with values)"},
+        "description": {"type": "string", "description": "what it changes"},
+    }
+    repeat = {
+        "for": {"allOf": [_ref("index")], "description": "the index's name, 0 .. count-1 in the "
+                "${} of the block"},
+        "count": _or_template({"type": "integer", "minimum": 0, "maximum": MAX_PARTS},
+                              "how many times the block is written"),
+    }
+    assert tuple(parameter) == PARAMETER_KEYS and tuple(repeat) == REPEAT_KEYS[:2]
+    return parameters, parameter, repeat
+
+
 def design_schema() -> dict:
     """The JSON Schema (draft 7) of a design file, as a JSON-ready dict."""
-    ref = lambda name: {"$ref": f"#/definitions/{name}"}
-    described = lambda name, text: {"allOf": [ref(name)], "description": text}  # draft 7 ignores
-    # the siblings of a $ref, so a described reference wraps it
+    ref = _ref
+    described = lambda name, text: _or_template(ref(name), text)  # draft 7 ignores the siblings
+    # of a $ref, so a described reference wraps it
     parts = {"type": "object", "description": "part instances by name: a part type of the catalogue "
              "(`modkit parts`) or the name of a sub-assembly",
-             "propertyNames": ref("dotted_name"), "additionalProperties": ref("part_type")}
+             "propertyNames": _or_template(ref("dotted_name")), "additionalProperties": ref("part_type")}
     connections = {"type": "array", "description": "each joins two ports by one connector",
                    "items": ref("connection")}
     servos = {"type": "object", "description": "overrides of the derived servo roles and signs, by "
               "servo (a dotted name inside sub-assemblies); marked as overrides in the limb map",
-              "propertyNames": ref("dotted_name"), "additionalProperties": ref("override")}
+              "propertyNames": _or_template(ref("dotted_name")), "additionalProperties": ref("override")}
+    repeat = {"type": "array", "description": "blocks, each written `count` times into the "
+              "enclosing parts, connections and servos, with its index `for` in their ${}",
+              "items": ref("repeat_block")}
+    parameters, parameter, repeat_block = _family()
     top = {
         "modkit": {"description": "reserved (not read)"},
         "name": described("name", "the robot's name; the compiled files are named after it"),
         "description": {"description": "free text (not read)"},
+        "parameters": parameters,
         "forward": {"enum": list(AXES), "default": "+x", "description": "the walking direction, "
                     "in the root part's frame"},
         "root": described("dotted_name", "the central body (a part of kind body, which carries the "
                           "IMU); one of `parts`"),
         "assemblies": {"type": "object", "description": "reusable sub-assemblies (a leg), by name; "
                        "a part whose type is one of these names is a copy of it",
-                       "propertyNames": ref("name"), "additionalProperties": ref("assembly")},
+                       "propertyNames": _or_template(ref("name")), "additionalProperties": ref("assembly")},
         "parts": parts,
         "connections": connections,
         "servos": servos,
+        "repeat": repeat,
     }
     assembly = {
         "parts": parts,
         "connections": connections,
         "ports": {"type": "object", "description": "names for the sub-assembly's outer ports, as "
                   "other connections see them: alias -> part.port inside it",
-                  "propertyNames": ref("name"), "additionalProperties": ref("port")},
+                  "propertyNames": _or_template(ref("name")), "additionalProperties": described(
+                      "port", "part.port inside it")},
         "servos": servos,
+        "repeat": repeat,
     }
     connection = {
         "from": described("port", "the parent's port, part.port"),
@@ -109,13 +164,28 @@ def design_schema() -> dict:
                             "names joined by dots for a part inside sub-assemblies (leg_fl.hip)"},
             "port": {"type": "string", "pattern": PORT_PATTERN, "description": "part.port (the part "
                      "may be dotted; a sub-assembly's port by its alias: leg_fl.mount)"},
+            "index": {"type": "string", "pattern": INDEX_PATTERN, "description": "a parameter's "
+                      "or a repeat index's name: letters, digits and '_', starting with a letter"},
+            "template": {"type": "string", "pattern": TEMPLATE_PATTERN, "description": "a value "
+                         "with ${...} in it: a parameter or an expression over parameters and "
+                         "repeat indices (+ - * / // %), substituted when a member is read"},
             "part_type": {"anyOf": [*_part_types(), described("name", "a sub-assembly, or a part type "
-                                                               "of another catalogue")]},
+                                                               "of another catalogue"),
+                                    {"type": "string", "pattern": CALL_PATTERN, "maxLength": MAX_PART_CALL,
+                                     "description": "a printed part: its family and arguments, "
+                                     "printed_ring(ports=6) (`modkit parts`)"}]},
             "connection": {"type": "object", "required": ["from", "to"],
                            "additionalProperties": False, "properties": connection},
             "override": {"type": "object", "additionalProperties": False, "properties": override},
             "assembly": {"type": "object", "required": ["parts"], "additionalProperties": False,
                          "properties": assembly},
+            "parameter": {"type": "object", "required": ["type", "default"],
+                          "additionalProperties": False, "properties": parameter,
+                          "not": {"required": ["values", "range"]}},
+            "repeat_block": {"type": "object", "required": ["for", "count"],
+                             "additionalProperties": False,
+                             "properties": {**repeat_block, "parts": parts, "connections": connections,
+                                            "servos": servos}},
         },
     }
 

@@ -104,6 +104,8 @@ class CompiledRobot:
             "format": "modkit-maps/2",
             "generator": {"modkit": __version__, "mujoco": mujoco.__version__},
             "design": self.robot.design.file,
+            **({"parameters": dict(self.robot.design.parameters)}  # a family member's values
+               if self.robot.design.parameters else {}),
             "mjcf": f"{self.name}.xml",
             "urdf": f"{self.name}.urdf",
             **self.limb_map.to_dict(),

@@ -40,7 +40,7 @@ def build_urdf(robot: Robot, mesh_dir: str = "meshes") -> yourdfpy.URDF:
         inertial = link_inertial(placed)
         visuals, collisions = [], []
         for p in placed:
-            color = p.part_type.name
+            color = p.part_type.file_stem  # a printed part's name has signs no other name has
             materials.setdefault(color, yourdfpy.Material(
                 name=color, color=yourdfpy.Color(rgba=np.array(p.part_type.color))))
             visuals.append(yourdfpy.Visual(

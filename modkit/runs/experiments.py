@@ -1,29 +1,34 @@
-"""Robustness experiments (paper IV-B, V-B), run as independent walks in a process pool.
+"""Robustness experiments (paper IV-B, V-B), run as independent walks on an executor.
 
 An experiment is a list of :class:`Case`: one walk each, fixed by its own seed,
 with its coefficients, initial phases and events. The twitching is learned once
 and its K shared by all cases. Each case reports the gait before and after its
 event, the re-convergence time, speed and curvature.
+
+A case carries its resolved design and catalogue, not their files, so that it runs alike in a
+local process or on another machine of a Ray cluster (:mod:`modkit.runs.executor`); each
+worker process compiles a design once (:func:`modkit.runs.worker.process_worker`).
 """
 
 from __future__ import annotations
 
 import json
 import math
-import multiprocessing
-import os
-import signal
 from collections.abc import Sequence
-from dataclasses import asdict, dataclass, field
-from functools import lru_cache
-from pathlib import Path
+from dataclasses import asdict, dataclass, field, fields
+from pathlib import Path, PurePath
 from typing import Any
 
 import numpy as np
 
-from modkit.export.compiler import compile_design
+from modkit.catalogue.parts import Catalogue, load_catalogue
+from modkit.design.dsl import load_design
+from modkit.design.graph import Design
 from modkit.io.outputs import OutputFolder
+from modkit.progress import Progress
 from modkit.report.tables import markdown_row, markdown_table
+from modkit.runs.executor import Executor, ProcessExecutor
+from modkit.runs.worker import process_worker
 from modkit.sim import events as ev
 from modkit.sim.learning import OMEGA, versions
 from modkit.sim.steering import followed
@@ -32,14 +37,15 @@ from modkit.sim.walking import WalkSettings, WalkSummary, summarize, walk, walk_
 
 @dataclass(frozen=True)
 class Case:
-    """One walk of an experiment: the design file, K (None: a hard-coded gait with
-    ``initial_phases`` as its offsets), sigma, the initial phases (rad, limb order), the
-    duration (s), seed, events, omega (rad/s), the coefficients' label, a report group, and
-    where it is sent: a ``heading`` (degrees) or a ``turn`` ("left", "right"), walked with the
-    swing servos' signed shares ``swing_drive`` (limb order, :mod:`modkit.sim.steering`)."""
+    """One walk of an experiment: the resolved design (a design file given is read here), K
+    (None: a hard-coded gait with ``initial_phases`` as its offsets), sigma, the initial phases
+    (rad, limb order), the duration (s), seed, events, omega (rad/s), the coefficients' label, a
+    report group, where it is sent: a ``heading`` (degrees) or a ``turn`` ("left", "right"),
+    walked with the swing servos' signed shares ``swing_drive`` (limb order,
+    :mod:`modkit.sim.steering`), and the part catalogue (None given: the shipped one, read here)."""
 
     name: str
-    design: str  # a design file
+    design: Design  # resolved: a worker needs no file
     k: tuple | None  # None: hard-coded gait
     sigma: float
     initial_phases: tuple[float, ...]
@@ -52,6 +58,13 @@ class Case:
     heading: float | None = None
     turn: str | None = None
     swing_drive: tuple[float, ...] | None = None
+    catalogue: Catalogue | None = None  # None given: the shipped catalogue, read once, here
+
+    def __post_init__(self):
+        if isinstance(self.design, (str, PurePath)):
+            object.__setattr__(self, "design", load_design(self.design))
+        if self.catalogue is None:
+            object.__setattr__(self, "catalogue", load_catalogue())
 
 
 @dataclass(frozen=True)
@@ -105,14 +118,10 @@ class Outcome:
     limbs: tuple[str, ...] = ()
 
 
-@lru_cache(maxsize=8)
-def _compiled(design: str):
-    return compile_design(design)
-
-
 def run_case(case: Case) -> Outcome:
-    """One walk, analysed before and after its first event (top level: it runs in workers)."""
-    compiled = _compiled(case.design)
+    """One walk, analysed before and after its first event (top level: it runs in workers, each
+    compiling a design once)."""
+    _, compiled = process_worker().compiled(case.design, case.catalogue)
     settings = WalkSettings(duration=case.duration, omega=case.omega, seed=case.seed)
     fixed = np.array(case.initial_phases) if case.k is None else None
     record = walk(compiled, None if case.k is None else np.array(case.k), case.sigma,
@@ -143,37 +152,36 @@ def run_case(case: Case) -> Outcome:
                    record.limbs)
 
 
-def run_cases(cases: list[Case], workers: int | None = None) -> list[Outcome]:
-    """Every case, on ``workers`` processes (default: every core), in the order given."""
-    workers = workers or os.cpu_count() or 1
-    if workers == 1 or len(cases) == 1:
-        return [run_case(c) for c in cases]
-    pool = multiprocessing.Pool(min(workers, len(cases)), initializer=_ignore_interrupts)
+def run_cases(cases: Sequence[Case], workers: int | None = None, executor: Executor | None = None,
+              progress: bool = False) -> list[Outcome]:
+    """Every case on ``executor`` (default: a process pool of ``workers``, every core by
+    default), the outcomes in the order of the cases; ``progress`` counts the walks done."""
+    own = executor is None
+    runner = ProcessExecutor(workers) if executor is None else executor
+    outcomes: list[Outcome | None] = [None] * len(cases)
+    bar = Progress(len(cases), "walks", progress)
+    results = runner.map(run_case, cases)
     try:
-        outcomes = pool.map(run_case, cases, chunksize=1)
-    except BaseException:  # Ctrl-C or SIGTERM in the parent: stop the workers, now
-        pool.terminate()
-        raise
+        for done, (i, outcome) in enumerate(results, start=1):
+            outcomes[i] = outcome
+            bar.update(done)
     finally:
-        pool.close()
-        pool.join()
-    return outcomes
-
-
-def _ignore_interrupts() -> None:
-    """Workers leave Ctrl-C and SIGTERM to the parent, which stops them (no tracebacks)."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+        results.close()
+        if own:
+            runner.close()
+    return [o for o in outcomes if o is not None]
 
 
 def case_document(case: Case) -> dict:
-    """``case`` as a JSON-ready dict, each event with its ``kind`` (its class name)."""
-    d = asdict(case)
+    """``case`` as a JSON-ready dict: its design by its file, each event with its ``kind`` (its
+    class name); the catalogue left out (a run's versions and options name it)."""
+    d = {f.name: getattr(case, f.name) for f in fields(case) if f.name not in ("design", "catalogue")}
+    d["design"] = str(case.design.file)
     d["events"] = [{"kind": type(e).__name__, **asdict(e)} for e in case.events]
-    return d
+    return {f.name: d[f.name] for f in fields(case) if f.name in d}
 
 
-def write_experiment(folder: OutputFolder, kind: str, design: str, outcomes: list[Outcome],
+def write_experiment(folder: OutputFolder, kind: str, design: str | Path, outcomes: list[Outcome],
                      extra: dict | None = None, notes: Sequence[str] = ()) -> Path:
     """``experiment.json``, the first case's gait diagram and ``report.md`` (with ``notes``
     at its end), in that order, into ``folder``."""

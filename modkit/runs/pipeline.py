@@ -692,6 +692,13 @@ def _learning_text(learning: LearningResult, places: dict[str, str]) -> tuple[li
                      + ("a lifted foot leaves the ground after a few degrees one way and its load "
                         "stops changing, while the other way presses it down."
                         if role == "lift" else "the two directions' responses differ."))
+    if learning.unmoved_twitches:
+        verb = "was" if len(learning.one_way) == 1 else "were"
+        one_way = (f" {', '.join(learning.one_way)} never moved so and {verb} learned from the other "
+                   "direction alone." if learning.one_way else "")
+        short.append(f"**{learning.unmoved_twitches} twitches did not move their servo the commanded way** "
+                     "(read back, their net motion was nil or the other way: a small ramp that a loaded "
+                     f"servo's compliance and gearbox absorb) and were left out.{one_way}")
     if drift > 1000 * SLIP:
         short.append(f"**Feet slid {drift:.1f} mm while twitching** (more than {1000 * SLIP:.0f} mm): "
                      "the weights partly measure slip.")
@@ -800,9 +807,9 @@ def _emerged(doc: dict, results: list[str] | None = None) -> list[str]:
     numbers mean."""
     s = doc["settings"]
     return ["## What emerged", "", *(results or []), *markdown_table(["", ""], summary_rows(doc)),
-            "", "Convergence time: the earliest time after which every pairwise phase difference "
-            f"stays within {s['convergence_tolerance']:g} rad of its final value (circular mean "
-            f"over the last cycle) for the rest of the walk, at least "
+            "", "Convergence time: the earliest time after which every pairwise phase difference, "
+            f"averaged over each cycle (circular mean), stays within {s['convergence_tolerance']:g} "
+            f"rad of its average over the last cycle for the rest of the walk, at least "
             f"{s['convergence_hold_cycles']} cycles. Speed and radius of curvature (least-squares "
             "circle through the body's path averaged over each stride) are measured from "
             "convergence on (or over the second half of the walk if it never converged); speed "

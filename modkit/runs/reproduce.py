@@ -1,8 +1,9 @@
 """``modkit reproduce``: the paper's experiments (sections V-A and V-B) on the shipped
 quadruped and hexapod, side by side with the paper's numbers, in ``docs/reproduction/reproduction.md``.
 
-Every walk is an independent :class:`~modkit.runs.experiments.Case` run in a process pool,
-each fixed by its seed; the report records seeds, parameters and versions.
+Every walk is an independent :class:`~modkit.runs.experiments.Case` run on an executor (a
+process pool, or Ray: :mod:`modkit.runs.executor`), each fixed by its seed; the report records
+seeds, parameters and versions.
 """
 
 from __future__ import annotations
@@ -16,9 +17,12 @@ from typing import TypedDict
 import numpy as np
 
 from modkit import controller
+from modkit.catalogue.parts import Catalogue
+from modkit.design.graph import Design
 from modkit.export.compiler import compile_design
 from modkit.io.outputs import OutputFolder
 from modkit.io.schema import name_error, quote
+from modkit.runs.executor import Executor
 from modkit.runs.experiments import Case, case_document, run_cases
 from modkit.runs.hardware import ROBOTS, agreement
 from modkit.runs.pipeline import RunError, fixed_offsets
@@ -35,7 +39,8 @@ FIGURES = "figures"  # beside the report
 class _Walk(TypedDict):
     """Case fields that many cases share: ``Case(name, ..., **walk)``."""
 
-    design: str
+    design: Design
+    catalogue: Catalogue
     k: tuple | None
     sigma: float
     duration: float
@@ -54,14 +59,14 @@ def random_start(seed: int, n: int) -> tuple[float, ...]:
 def _cases(name: str, compiled, learning, duration: float) -> list[Case]:
     labels = tuple(l.label for l in compiled.limb_map.limbs)
     n = len(labels)
-    design = str(compiled.robot.design.file)
+    design, parts = compiled.robot.design, compiled.robot.catalogue
     K = tuple(map(tuple, learning.k))
     simple = controller.simple_tegotae(n)
     s_sigma = controller.sigma_from_k(simple, OMEGA, learning.weight)
     zero = tuple([0.0] * n)
-    learned = _Walk(design=design, k=K, sigma=learning.sigma, duration=duration)
-    plain = _SimpleWalk(design=design, k=tuple(map(tuple, simple)), sigma=s_sigma, duration=duration,
-                        coefficients="simple")
+    learned = _Walk(design=design, catalogue=parts, k=K, sigma=learning.sigma, duration=duration)
+    plain = _SimpleWalk(design=design, catalogue=parts, k=tuple(map(tuple, simple)), sigma=s_sigma,
+                        duration=duration, coefficients="simple")
     rng = lambda i: random_start(i, n)
     cases = [Case(f"{name} learned zero", initial_phases=zero, group="convergence", **learned),
              Case(f"{name} simple zero", initial_phases=zero, group="convergence", **plain)]
@@ -72,7 +77,7 @@ def _cases(name: str, compiled, learning, duration: float) -> list[Case]:
     robot = ROBOTS.get(name)
     if robot is not None:  # the real robot's K on the simulated robot: the walking model's check
         rk = robot.k_in(labels)
-        walked = _Walk(design=design, k=tuple(map(tuple, rk)), duration=duration,
+        walked = _Walk(design=design, catalogue=parts, k=tuple(map(tuple, rk)), duration=duration,
                        sigma=controller.sigma_from_k(rk, OMEGA, learning.weight))
         cases.append(Case(f"{name} robot K zero", initial_phases=zero, group="robot-k",
                           coefficients="robot", **walked))
@@ -81,7 +86,7 @@ def _cases(name: str, compiled, learning, duration: float) -> list[Case]:
                   for i in range(RANDOM_STARTS)]
     gaits = ("trot",) if n == 4 else ("bipod", "tripod")
     for g in gaits:
-        cases.append(Case(f"{name} hard-coded {g}", design=design, k=None, sigma=0.0,
+        cases.append(Case(f"{name} hard-coded {g}", design=design, catalogue=parts, k=None, sigma=0.0,
                           initial_phases=tuple(fixed_offsets(g, labels)), duration=duration,
                           coefficients="fixed", group="hardcoded"))
     for keep in labels:
@@ -119,8 +124,8 @@ def _direction_cases(name: str, compiled, learning, duration: float) -> list[Cas
     from modkit.sim.steering import drive
 
     n = len(compiled.limb_map.limbs)
-    learned = _Walk(design=str(compiled.robot.design.file), k=tuple(map(tuple, learning.k)),
-                    sigma=learning.sigma, duration=duration)
+    learned = _Walk(design=compiled.robot.design, catalogue=compiled.robot.catalogue,
+                    k=tuple(map(tuple, learning.k)), sigma=learning.sigma, duration=duration)
     share = lambda heading, turn: tuple(drive(compiled, learning.jacobian, heading, turn).tolist())
     cases = [Case(f"{name} " + (f"heading {heading:g}" if turn is None else f"turn {turn}"),
                   initial_phases=tuple([0.0] * n), group="directions", heading=heading, turn=turn,
@@ -179,9 +184,10 @@ def _m(r):
 
 
 def reproduce(path: Path, workers: int | None = None, progress: bool = False,
-              force: bool = False) -> Path:
+              force: bool = False, executor: Executor | None = None) -> Path:
     """The report at ``path``, its raw results beside it (``.json``) and its figures in
-    ``figures/`` beside it: the folder is a :class:`~modkit.io.outputs.OutputFolder`."""
+    ``figures/`` beside it: the folder is a :class:`~modkit.io.outputs.OutputFolder`. The walks
+    run on ``executor`` (default: a process pool of ``workers``, every core by default)."""
     why = name_error(path.stem, "the report's name")
     if path.suffix != ".md" or why:
         raise RunError(f"{quote(str(path))}: the report must be a .md file; {why or ''}".rstrip("; "))
@@ -197,7 +203,7 @@ def reproduce(path: Path, workers: int | None = None, progress: bool = False,
         learned[name] = learning
         cases += _cases(name, compiled, learning, duration)
         cases += _direction_cases(name, compiled, learning, duration)
-    outcomes = run_cases(cases, workers)
+    outcomes = run_cases(cases, workers, executor, progress=progress)
     for o in outcomes:
         results[o.case.name] = o.result.to_dict()
     with OutputFolder.claim(path.parent, "reproduce", force=force) as folder:
@@ -375,8 +381,9 @@ def _report(results, learned, cases, wall, workers, figures: dict, reach: dict) 
         "result are in `reproduction.json` beside this file.\n")
     add("How to read it: the paper's value and modkit's side by side, with a sentence where "
         "they differ. Gaits are the groups of limbs moving in phase; convergence time is the "
-        "earliest time after which every pairwise phase difference stays within 0.3 rad of its "
-        "final value for the rest of the walk. Speeds and radii are measured after convergence.\n")
+        "earliest time after which every pairwise phase difference, averaged over each cycle, "
+        "stays within 0.3 rad of its average over the last cycle for the rest of the walk. Speeds "
+        "and radii are measured after convergence.\n")
 
     add("## Learning (section III-B)\n")
     add("| result | paper | modkit | note |\n|---|---|---|---|")

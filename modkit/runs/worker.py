@@ -2,7 +2,8 @@
 
 A :class:`Worker` compiles each design once, keyed by the digest of the resolved design and
 its catalogue (:mod:`modkit.digest`), and then learns and walks as often as asked, without
-writing files: what a sweep of many designs or seeds needs. :meth:`Worker.run_many` runs its
+writing files: what a sweep of many designs or seeds needs (:mod:`modkit.runs.sweep`; each
+process an executor starts keeps one, :func:`process_worker`). :meth:`Worker.run_many` runs its
 requests on several threads: each run steps MuJoCo models and data of its own, and MuJoCo
 lets other threads go on while it steps, so on a machine of two cores two runs go at once.
 A run's result is the same bit for bit on any thread, and the same as ``modkit run``'s.
@@ -20,23 +21,35 @@ from pathlib import Path
 import numpy as np
 
 from modkit.catalogue.parts import Catalogue, load_catalogue
+from modkit.controller.twitch import TwitchProtocol
 from modkit.design.dsl import load_design
 from modkit.design.graph import Design
 from modkit.digest import digest
 from modkit.export.compiler import CompiledRobot, compile_design
+from modkit.runs.pipeline import initial_phases
 from modkit.sim.learning import learn
 from modkit.sim.walking import WalkSettings, judged, walk
+
+START = ("zero", "random")  # a run's initial phases: all 0, or random, drawn from the seed
 
 
 @dataclass(frozen=True)
 class RunRequest:
-    """One run: a design (a file, or a design built in memory), the seed, the walk's length (s)
-    and, optionally, a catalogue folder other than the shipped one."""
+    """One run: a design (a file, or a design built in memory), the seed, the walk's length (s),
+    optionally a catalogue (a folder, or one read already) other than the shipped one, the twitch
+    cycles per direction, and where the walk starts: phases 0, or random ones drawn from the
+    seed (as ``modkit walk --init random --seed S``)."""
 
     design: str | Path | Design
     seed: int = 0
     duration: float = 60.0  # s of walking
-    catalogue: str | None = None
+    catalogue: str | Catalogue | None = None
+    cycles: int = TwitchProtocol().cycles
+    start: str = "zero"
+
+    def __post_init__(self):
+        if self.start not in START:
+            raise ValueError(f"start {self.start!r}: expected one of {', '.join(START)}")
 
 
 @dataclass(frozen=True, eq=False)
@@ -67,11 +80,13 @@ class Worker:
         self.compiles = 0  # how many designs this worker compiled
 
     def compiled(self, design: str | Path | Design,
-                 catalogue: str | None = None) -> tuple[str, CompiledRobot]:
-        """(digest, compiled robot) of ``design`` with ``catalogue``, compiled the first time."""
+                 catalogue: str | Catalogue | None = None) -> tuple[str, CompiledRobot]:
+        """(digest, compiled robot) of ``design`` with ``catalogue`` (a folder, or one read
+        already; None: the shipped one), compiled the first time."""
         resolved = design if isinstance(design, Design) else load_design(design)
-        parts: Catalogue = load_catalogue(catalogue)
-        key = digest(resolved, resolved.file, parts)
+        parts = catalogue if isinstance(catalogue, Catalogue) else load_catalogue(catalogue)
+        printed = parts.printed_parts(p.part_type for p in resolved.parts)
+        key = digest(resolved, resolved.file, parts, *((printed,) if printed else ()))
         with self._lock:
             hit = self._models.get(key)
             if hit is None:
@@ -83,13 +98,16 @@ class Worker:
         return key, hit
 
     def run(self, request: RunRequest) -> RunResult:
-        """Compile (once), learn by twitching and walk from phases 0, as ``modkit run`` does."""
+        """Compile (once), learn by twitching and walk from phases 0 (or the seed's random
+        phases), as ``modkit run`` does."""
         start = time.perf_counter()
         key, compiled = self.compiled(request.design, request.catalogue)
         compiled_at = time.perf_counter()
-        learning = learn(compiled, seed=request.seed, record_history=False)
+        learning = learn(compiled, seed=request.seed, protocol=TwitchProtocol(cycles=request.cycles),
+                         record_history=False)
         learned_at = time.perf_counter()
-        record = walk(compiled, learning.k, learning.sigma, np.zeros(len(learning.limbs)),
+        phases = initial_phases(request.start, learning.limbs, request.seed)
+        record = walk(compiled, learning.k, learning.sigma, phases,
                       WalkSettings(duration=request.duration, seed=request.seed))
         summary, failure = judged(record)
         return RunResult(compiled.name, key, request.seed, learning.k, float(learning.sigma),
@@ -107,3 +125,15 @@ class Worker:
             self.compiled(r.design, r.catalogue)
         with ThreadPoolExecutor(max_workers=threads) as pool:
             return list(pool.map(self.run, requests))
+
+
+_PROCESS_WORKER: Worker | None = None
+
+
+def process_worker() -> Worker:
+    """This process's own :class:`Worker`, made the first time: the tasks an executor runs in a
+    worker process compile each design once there, whatever task asks for it."""
+    global _PROCESS_WORKER
+    if _PROCESS_WORKER is None:
+        _PROCESS_WORKER = Worker()
+    return _PROCESS_WORKER

@@ -67,6 +67,7 @@ class LearningResult:
     jacobian: np.ndarray
     impact: np.ndarray  # eq. (7), (n_cells, n_motors)
     direction_agreement: float  # correlation of the load-cell weights of the two twitch directions
+    # (over the motors learned in both)
     direction_agreement_by_role: dict  # the same over the swing, the lift (and other) servos
     foot_drift: np.ndarray  # m per limb: the furthest each foot moved from where it stood when the
     # twitching began, seen at the neutral pose between twitches (slip)
@@ -90,6 +91,8 @@ class LearningResult:
     wall_time: float
     learning: TwitchLearning = field(repr=False)
     routine: TwitchRoutine = field(repr=False)
+    unmoved_twitches: int = 0  # twitches left out: the servo did not move the commanded way
+    one_way: tuple[str, ...] = ()  # "servo -" or "servo +": no twitch moved it so, learned from the other
 
     @property
     def agreement(self) -> tuple[bool | None, ...]:
@@ -145,6 +148,7 @@ class LearningResult:
             "direction_agreement": self.direction_agreement,
             "direction_agreement_by_role": self.direction_agreement_by_role,
             "foot_drift": self.foot_drift.tolist(),
+            "unmoved_twitches": self.unmoved_twitches, "one_way": list(self.one_way),
             "assigned_limb": list(self.assigned_limb), "structural_limb": list(self.structural_limb),
             "motor_roles": list(self.motor_roles),
             "agreement": list(self.agreement), "lift_motors": list(self.lift_motors),
@@ -225,6 +229,7 @@ def learn(compiled: CompiledRobot, seed: int = 0, protocol: TwitchProtocol = Twi
     learning = routine.learn(record_history=record_history)
     W = learning.jacobian.jacobian
     w_neg, w_pos = learning.jacobian.w_negative, learning.jacobian.w_positive
+    both_ways = [j for j in range(len(m.servos)) if all(j != i for i, _ in learning.one_way)]
     cells = m.load_cells  # each limb's own cell first, in limb order (Simulation reads them so)
     layout = SensorLayout(len(cells))
     limbs = [l.label for l in m.limbs]
@@ -250,10 +255,10 @@ def learn(compiled: CompiledRobot, seed: int = 0, protocol: TwitchProtocol = Twi
         cells=cell_labels, cell_limbs=tuple(c.limb for c in cells), own_cells=own,
         w_negative=learning.jacobian.w_negative, w_positive=learning.jacobian.w_positive,
         jacobian=W, impact=assignment.impact,
-        direction_agreement=direction_agreement(w_neg, w_pos, layout),
+        direction_agreement=direction_agreement(w_neg, w_pos, layout, both_ways),
         direction_agreement_by_role={
             role.value: direction_agreement(w_neg, w_pos, layout,
-                                            [i for i, s in enumerate(m.servos) if s.role == role])
+                                            [i for i in both_ways if m.servos[i].role == role])
             for role in Role if any(s.role == role for s in m.servos)},
         foot_drift=foot_drift,
         assigned_limb=tuple(cells[i].limb for i in assignment.load_cell_of_motor),
@@ -272,4 +277,6 @@ def learn(compiled: CompiledRobot, seed: int = 0, protocol: TwitchProtocol = Twi
                     "impratio": float(sim.model.opt.impratio),
                     "physics_timestep": float(sim.model.opt.timestep)},
         seed=seed, versions=versions(), simulated_time=sim.time,
-        wall_time=time.perf_counter() - start, learning=learning, routine=routine)
+        wall_time=time.perf_counter() - start, learning=learning, routine=routine,
+        unmoved_twitches=len(learning.unmoved),
+        one_way=tuple(f"{motors[j]} {'+' if d > 0 else '-'}" for j, d in learning.one_way))

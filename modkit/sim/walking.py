@@ -234,8 +234,8 @@ def summarize(record: WalkRecord, start: float | None = None, end: float | None 
     ``start`` to ``end`` (e.g. before and after an event).
 
     Convergence time: the earliest time after which every pairwise phase
-    difference stays within ``convergence_tolerance`` of its final value (its
-    circular mean over the last cycle of the part) until its end, which must be
+    difference, averaged over each cycle, stays within ``convergence_tolerance``
+    of its average over the last cycle of the part until its end, which must be
     at least ``convergence_hold_cycles`` cycles later
     (:func:`controller.convergence_time`); it is given in the walk's time, so
     re-convergence after an event is ``convergence_time - event time``. Speed and

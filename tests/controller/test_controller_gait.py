@@ -79,21 +79,37 @@ def test_convergence_time_of_exponential_decay():
     dt = 0.02
     times = np.arange(0.0, 60.0, dt)
     phases = trot_with_error(times, 2.0 * np.exp(-times / 3.0))
-    # the largest pairwise error, 1.5 * 2 exp(-t / 3), drops below the tolerance at t = 3 ln(3 / tolerance);
-    # the answer is the first sample at or after that instant
+    # the largest pairwise error is 3 exp(-t / 3); its mean over the cycle [s, s + 2] is
+    # 4.5 (1 - exp(-2 / 3)) exp(-s / 3), which drops below the tolerance at
+    # s = 3 ln(4.5 (1 - exp(-2 / 3)) / tolerance): the answer is the first sample at or after it
+    # (the circular mean of so small a spread of angles is their mean, to 1e-3 rad)
     for tolerance in (0.3, 0.1):
-        crossing = 3.0 * math.log(3.0 / tolerance)
+        crossing = 3.0 * math.log(4.5 * (1.0 - math.exp(-2.0 / 3.0)) / tolerance)
         assert convergence_time(times, phases, omega=math.pi, tolerance=tolerance) == pytest.approx(
-            math.ceil(crossing / dt) * dt, abs=dt / 2)
+            math.ceil(crossing / dt) * dt, abs=1.5 * dt)
 
 
 def test_convergence_needs_hold_cycles_after_it():
     dt = 0.02
-    times = np.arange(0.0, 12.2, dt)
+    times = np.arange(0.0, 12.0, dt)
     phases = trot_with_error(times, 2.0 * np.clip(1.0 - times / 8.0, 0.0, None))
-    expected = 8.0 * (1.0 - 0.3 / 3.0)  # 7.2 s, leaving 5 s = 2.5 cycles of record
+    # the largest error, 3 (1 - t / 8), ends at 8 s; over a cycle [s, s + 2] ending after 8 s its
+    # mean is 3 (8 - s)^2 / 32, which is 0.3 at s = 8 - sqrt(3.2), about 6.21 s: 5.8 s of record
+    # (2.9 cycles) are left
+    expected = 8.0 - math.sqrt(3.2)
     assert convergence_time(times, phases, omega=math.pi, hold_cycles=3) is None
     assert convergence_time(times, phases, omega=math.pi, hold_cycles=2) == pytest.approx(expected, abs=dt)
+
+
+def test_a_gait_that_swings_within_each_cycle_has_converged():
+    # a trot whose pairs swing 0.6 rad about their relation every cycle (strong feedback):
+    # no instantaneous difference stays within 0.3 rad, but every cycle's mean does
+    dt = 0.02
+    times = np.arange(0.0, 30.0, dt)
+    phases = trot_with_error(times, 0.4 * np.sin(math.pi * times))
+    assert convergence_time(times, phases, omega=math.pi) == pytest.approx(0.0)
+    drifting = trot_with_error(times, 0.4 * np.sin(math.pi * times) + 2.0 * np.exp(-times / 3.0))
+    assert convergence_time(times, drifting, omega=math.pi) > 5.0
 
 
 def test_drifting_record_never_converges():

@@ -149,3 +149,18 @@ def test_bad_inputs_raise():
     assert (0, -1) in info.value.value
     with pytest.raises(ControllerError, match="shape"):
         TwitchRecord(1, 1, ramp, np.zeros((5, 3)))
+
+
+def test_a_direction_no_twitch_moved_is_learned_from_the_other():
+    ramp = np.zeros((4, 2))
+    ramp[:, 1] = 0.3
+    sdot = np.outer(ramp[:, 1], [1.0, -2.0, 0.5])
+    records = [TwitchRecord(0, d, d * ramp[:, ::-1], d * sdot) for d in (-1, 1)]
+    records.append(TwitchRecord(1, 1, ramp, sdot))  # motor 1 never moved in -
+    jac = learn_twitch_jacobian(records, HebbianConfig(0.5), one_way=[(1, -1)])
+    np.testing.assert_array_equal(jac.w_negative[:, 1], jac.w_positive[:, 1])
+    assert np.all(jac.w_positive[:, 1] * [1.0, -2.0, 0.5] > 0)  # it learned the slope's signs
+    np.testing.assert_array_equal(jac.jacobian[:, 1], jac.w_positive[:, 1])
+    with pytest.raises(ControllerError, match="either direction") as info:
+        learn_twitch_jacobian(records[:2], HebbianConfig(0.5), one_way=[(1, -1), (1, 1)])
+    assert info.value.value == [1]

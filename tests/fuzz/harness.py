@@ -3,6 +3,9 @@
 The property: a design (or part catalogue) either compiles, or fails with located
 messages; never a traceback, a hang, a file outside the output folder, or a partial output.
 
+A mutant of a design family is compiled with its ``--set NAME=VALUE`` arguments; a message
+about one of them is located at it, ``--set NAME=VALUE: ...`` (:data:`SETTING_LOCATED`).
+
 Each case gets a fresh sandbox::
 
     SANDBOX/in/design.yaml       the mutant design
@@ -33,6 +36,7 @@ import multiprocessing.connection
 import os
 import re
 import resource
+import shlex
 import shutil
 import signal
 import stat
@@ -61,6 +65,7 @@ MAX_LINES = 20
 MAX_LINE_CHARS = 500
 LOCATED_TAIL = re.compile(r"(:\d+){0,2}: .+")
 GENERIC_LOCATED = re.compile(r"^\S[^\n]*?(:\d+){0,2}: .+")
+SETTING_LOCATED = re.compile(r"^--set .+?: .+")  # a --set NAME=VALUE of the command line, as typed
 
 
 @dataclass
@@ -118,8 +123,10 @@ def materialize(m: mutate.Mutant, sandbox: Path, source: Path) -> dict:
     else:
         args = [str(design), str(out), str(catalogue)]
     argv = ["compile", args[0], "-o", args[1], "--catalogue", args[2]]
+    for setting in m.settings:  # a family's member: --set NAME=VALUE
+        argv += ["--set", setting.replace(mutate.SANDBOX_TOKEN, str(sandbox))]
     return {"design": design, "catalogue": catalogue, "out": out, "cwd": cwd, "argv": argv,
-            "design_arg": args[0], "catalogue_arg": args[2]}
+            "design_arg": args[0], "catalogue_arg": args[2], "settings": bool(m.settings)}
 
 
 def _hash(path: str) -> str | None:
@@ -359,7 +366,8 @@ def classify(rec: dict, paths: dict, stderr: str, out: Path, changes: list[str],
             v.append(("unlocated-message", "exit 1 with nothing on stderr"))
         design_forms, cat_forms = message_prefixes(paths)
         part_names = sorted(os.listdir(paths["catalogue"])) if paths["catalogue"].is_dir() else []
-        bad = [l for l in lines if not line_is_located(l, design_forms, cat_forms, part_names)]
+        bad = [l for l in lines if not line_is_located(l, design_forms, cat_forms, part_names)
+               and not (paths.get("settings") and SETTING_LOCATED.match(l))]
         if bad:
             v.append(("unlocated-message", bad[0][:300]))
         longest = max((len(l) for l in lines), default=0)
@@ -828,7 +836,8 @@ def keep_mutant(m: mutate.Mutant, rec: dict, keep: Path, cfg: Config) -> Path:
             "ops": m.ops, "violations": rec["violations"], "argv": rec.get("argv"),
             "stderr_head": rec.get("stderr_head"),
             "reproduce": repro_command(m.seed, m.case, cfg.source),
-            "by_hand": f"modkit compile {paths['design']} -o {folder}/out --catalogue {paths['catalogue']}",
+            "by_hand": f"modkit compile {paths['design']} -o {folder}/out --catalogue {paths['catalogue']}"
+                       + "".join(f" --set {shlex.quote(a)}" for a in paths["argv"][7::2]),
             "note": "'@SANDBOX@' in the files was replaced by this case's sandbox folder"}
     if rec.get("exc"):
         info["traceback"] = rec["exc"]["traceback"]

@@ -1,11 +1,17 @@
 """Seeded mutants of the shipped designs and of the part catalogue.
 
 ``make_mutant(seed, case)`` is a pure function of its arguments (and of the shipped
-``designs/`` and ``parts/``): case ``i`` of base seed ``S`` draws everything from
-``random.Random(S * 1_000_003 + i)``. A mutant is a design file (bytes), the part files it
-changes (bytes, or None for a deleted file), hostile entries for the catalogue folder
-(a FIFO, a symlink to /dev/zero, a directory named like a part file, ...) and the list of
-operators it applied, each with what exactly it did.
+``designs/`` and ``parts/``, and the design families of ``tests/data/``): case ``i`` of base
+seed ``S`` draws everything from ``random.Random(S * 1_000_003 + i)``. A mutant is a design
+file (bytes), the ``--set NAME=VALUE`` arguments it is compiled with, the part files it changes
+(bytes, or None for a deleted file), hostile entries for the catalogue folder (a FIFO, a symlink
+to /dev/zero, a directory named like a part file, ...) and the list of operators it applied,
+each with what exactly it did.
+
+A share of the design cases (:data:`FAMILY_SHARE`) start from a design family (a file with
+``parameters:``, ``${...}`` and ``repeat:``) instead of a shipped design; the family operators
+(``set_parameter``, ``template``, ``repeat_count``, ...) mutate its declarations, its ``${}``,
+its repeats and the ``--set`` values, and try the same on the shipped designs.
 
 Operators are small named functions in :data:`REGISTRY`, of three levels applied in this
 order: structural ones on the parsed YAML (written back with ``yaml.safe_dump``), text ones
@@ -21,7 +27,7 @@ from __future__ import annotations
 import copy
 import random
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cache, lru_cache
 from pathlib import Path
 from typing import Any
@@ -34,6 +40,10 @@ REPO = Path(__file__).resolve().parents[2]
 SANDBOX_TOKEN = "@SANDBOX@"
 CASE_SEED_FACTOR = 1_000_003
 DESIGN_SHARE = 0.7  # of the cases; the rest mutate the catalogue
+FAMILY_SHARE = 0.25  # of the design cases: they start from a design family
+FAMILIES = Path(__file__).resolve().parents[1] / "data"  # tests/data: the families' files
+FAMILY_OPS = ("set_parameter", "set_form", "template", "repeat_count", "repeat_block", "parameter_decl")
+FAMILY_BOOST = 6.0  # how much likelier the family operators are on a family than on a shipped design
 
 
 def case_seed(seed: int, case: int) -> int:
@@ -44,8 +54,9 @@ def case_seed(seed: int, case: int) -> int:
 class Mutant:
     case: int
     seed: int  # the base seed
-    design: str  # stem of the shipped design it starts from
+    design: str  # stem of the shipped design (or 'family:' and the family's) it starts from
     design_bytes: bytes
+    settings: list = field(default_factory=list)  # the --set NAME=VALUE arguments, in order
     parts: dict = field(default_factory=dict)  # part file name -> bytes, or None: deleted
     special: list = field(default_factory=list)  # (kind, file name, argument) in the catalogue
     catalogue: str = "copy"  # "copy"; "missing": the folder does not exist; "file": it is a file
@@ -58,7 +69,8 @@ class Mutant:
         return [o.split("(", 1)[0] for o in self.ops]
 
     def describe(self, width: int = 300) -> str:
-        text = "; ".join(self.ops) + f" [{self.focus}, design {self.design}, {self.arg_style} paths]"
+        sets = "".join(f" --set {_short(s, 40)}" for s in self.settings)
+        text = "; ".join(self.ops) + f" [{self.focus}, design {self.design}{sets}, {self.arg_style} paths]"
         return text if len(text) <= width else text[: width - 3] + "..."
 
 
@@ -74,6 +86,18 @@ class Inputs:
     designs: dict  # stem -> text
     parts: dict  # file name -> text
     part_info: dict  # part type name -> {"file", "kind", "ports", "bodies"}
+    families: dict = field(default_factory=dict)  # 'family:' + stem -> text
+
+
+def families() -> dict:
+    """The design families of tests/data (files whose top level has ``parameters:``), by
+    'family:' and their stems."""
+    found = {}
+    for p in sorted(FAMILIES.glob("*.yaml")):
+        ok, data = _parsed_or_error(p.read_text())
+        if ok and isinstance(data, dict) and "parameters" in data:
+            found[f"family:{p.stem}"] = p.read_text()
+    return found
 
 
 @cache
@@ -90,7 +114,7 @@ def inputs(source: str = str(REPO)) -> Inputs:
                                "bodies": list((d.get("bodies") or {}).keys())}
         except Exception:  # a part file being edited right now: just not known
             continue
-    return Inputs(designs, parts, info)
+    return Inputs(designs, parts, info, families())
 
 
 # --------------------------------------------------------------------------- documents
@@ -160,11 +184,12 @@ class Doc:
 class Ctx:
     def __init__(self, rng: random.Random, inp: Inputs, design: str, focus_part: str):
         self.rng, self.inp = rng, inp
-        self.design = Doc(f"design {design}", inp.designs[design])
+        self.design = Doc(f"design {design}", inp.designs.get(design) or inp.families[design])
         self.focus_part = focus_part
         self.parts: dict[str, Doc] = {}
         self.special: list = []
         self.catalogue = "copy"
+        self.settings: list[str] = []  # --set NAME=VALUE
 
     def part(self, fname: str) -> Doc:
         if fname not in self.parts:
@@ -835,6 +860,235 @@ def identity(ctx, doc):
     return "unchanged"
 
 
+# ----------------------------------------------------------------- families: parameters, ${}, repeat
+
+
+HOSTILE_TEMPLATES: list[tuple[str, Callable[[], Any]]] = [
+    ("'${legz}'", lambda: "${legz}"), ("'${legs +}'", lambda: "${legs +}"),
+    ("'${legs // 0}'", lambda: "${legs // 0}"), ("'${1 % (legs - legs)}'", lambda: "${1 % (legs - legs)}"),
+    ("os.system", lambda: "${__import__('os').system('touch @SANDBOX@/pwned')}"),
+    ("dunders", lambda: "${().__class__.__mro__[1].__subclasses__()}"),
+    ("'${'", lambda: "${"), ("'${}'", lambda: "${}"), ("'${legs'", lambda: "${legs"),
+    ("'${{legs}}'", lambda: "${{legs}}"), ("'${${legs}}'", lambda: "${${legs}}"),
+    ("'${9**9**9}'", lambda: "${9**9**9}"),
+    ("500 parentheses", lambda: "${" + "(" * 500 + "1" + ")" * 500 + "}"),
+    ("a sum of 5000", lambda: "${" + "+".join(["1"] * 5000) + "}"),
+    ("'${1e308 * 10}'", lambda: "${1e308 * 10}"),
+    ("a product of 20-digit numbers", lambda: "${99999999999999999999 * 99999999999999999999}"),
+    ("2000 templates", lambda: "x${legs}" * 2000), ("'${legs}'", lambda: "${legs}"),
+    ("'${femur}'", lambda: "${femur}"), ("'${i}'", lambda: "${i}"), ("'${legs / 3}'", lambda: "${legs / 3}"),
+    ("'${-legs}'", lambda: "${-legs}"), ("NUL inside", lambda: "${le\x00gs}"),
+    ("a line break inside", lambda: "${legs\n+ 1}"), ("'${l\u00e9gs}'", lambda: "${l\u00e9gs}"),
+    ("'$legs'", lambda: "$legs"), ("a lambda", lambda: "${lambda: 0}"), ("a walrus", lambda: "${(x := 1)}"),
+    ("an f-string", lambda: "${f'{legs}'}"), ("'${scale * 90}'", lambda: "${scale * 90}"),
+    ("'${cells - 1}'", lambda: "${cells - 1}"), ("'@SANDBOX@/${legs}'", lambda: SANDBOX_TOKEN + "/${legs}"),
+    ("'../../${femur}'", lambda: "../../${femur}"),
+]
+
+HOSTILE_SETTING_VALUES: list[tuple[str, Callable[[], str]]] = [
+    ("''", lambda: ""), ("'six'", lambda: "six"), ("'4'", lambda: "4"), ("'8'", lambda: "8"),
+    ("'6'", lambda: "6"), ("'4.0'", lambda: "4.0"), ("' 4 '", lambda: " 4 "), ("'+4'", lambda: "+4"),
+    ("'-4'", lambda: "-4"), ("'0x10'", lambda: "0x10"), ("'1e400'", lambda: "1e400"),
+    ("'nan'", lambda: "nan"),
+    ("'inf'", lambda: "inf"), ("'-inf'", lambda: "-inf"), ("'1_000'", lambda: "1_000"),
+    ("100 nines", lambda: "9" * 100), ("'x'*50000", lambda: "x" * 50_000), ("'a\\nb'", lambda: "a\nb"),
+    ("NUL", lambda: "\x00"), ("unicode", lambda: "\u00fcn\u00ef-\u65e5"), ("'='", lambda: "="),
+    ("'${legs}'", lambda: "${legs}"), ("'beam_40'", lambda: "beam_40"), ("'beam_99'", lambda: "beam_99"),
+    ("'../../escaped'", lambda: "../../escaped"), ("'@SANDBOX@/abs'", lambda: SANDBOX_TOKEN + "/abs"),
+    ("lone surrogate", lambda: "\ud800"), ("'0.5'", lambda: "0.5"), ("'2'", lambda: "2"),
+    ("'1'", lambda: "1"),
+]
+
+HOSTILE_SETTING_NAMES = ["legs", "lges", "", " legs", "legs ", "x" * 5000, "l\u00e9gs", "-rf", "a.b",
+                         "femur", "cells", "scale", "splay", "for", "True", "${legs}"]
+
+HOSTILE_COUNTS: list[tuple[str, Callable[[], Any]]] = [
+    ("-1", lambda: -1), ("0", lambda: 0), ("1", lambda: 1), ("400", lambda: 400), ("401", lambda: 401),
+    ("10**9", lambda: 10 ** 9), ("10**400", lambda: 10 ** 400), ("1.5", lambda: 1.5), ("2.0", lambda: 2.0),
+    ("nan", lambda: NAN), ("True", lambda: True), ("None", lambda: None), ("'x'", lambda: "x"),
+    ("'6'", lambda: "6"), ("[]", lambda: []), ("{}", lambda: {}),
+    ("'${legs * 1000}'", lambda: "${legs * 1000}"),
+    ("'${legs / 2}'", lambda: "${legs / 2}"), ("'${-legs}'", lambda: "${-legs}"),
+    ("'${legs // 0}'", lambda: "${legs // 0}"), ("'${legs * 100}'", lambda: "${legs * 100}"),
+    ("'${i}'", lambda: "${i}"), ("'${legs}x'", lambda: "${legs}x"),
+]
+
+HOSTILE_INDEX_NAMES = [("'for'", lambda: "for"), ("'True'", lambda: "True"), ("'a-b'", lambda: "a-b"),
+                       ("'legs'", lambda: "legs"), ("'i'", lambda: "i"), ("'k'", lambda: "k"),
+                       ("'None'", lambda: "None"), ("'lambda'", lambda: "lambda")] + HOSTILE_NAMES[:20]
+
+
+def declared(data) -> dict:
+    """The design's ``parameters`` mapping ({} when there is none)."""
+    p = data.get("parameters")
+    return p if isinstance(p, dict) else {}
+
+
+def repeat_blocks(data) -> list[tuple[tuple, dict]]:
+    """(path, block) of every repeat block: the design's own, then each assembly's."""
+    out = []
+    for path, lst in sections(data, "repeat", list):
+        out += [(path + (j,), b) for j, b in enumerate(lst) if isinstance(b, dict)]
+    return out
+
+
+def _setting_value(ctx, spec) -> tuple[str, str]:
+    """A value for a --set of a parameter declared ``spec``: one of its own (valid or at its
+    edges) or a hostile one."""
+    if isinstance(spec, dict) and ctx.rng.random() < 0.5:
+        values = spec.get("values") if isinstance(spec.get("values"), list) else []
+        bounds = spec.get("range") if isinstance(spec.get("range"), list) else []
+        own = [v for v in values + bounds if isinstance(v, (int, float, str))]
+        if own:
+            v = ctx.rng.choice(own)
+            return f"{v!r} (its own)", str(v)
+    return draw(ctx.rng, HOSTILE_SETTING_VALUES)
+
+
+@op("set_parameter", "design", weight=3)
+def set_parameter(ctx, doc):
+    """A --set of a declared parameter (a valid or a hostile value), or of one it does not declare."""
+    params = declared(mapping(doc))
+    if params and ctx.rng.random() < 0.8:
+        name = ctx.rng.choice(list(params))
+        label, value = _setting_value(ctx, params[name])
+    else:
+        name = ctx.rng.choice(HOSTILE_SETTING_NAMES)
+        label, value = draw(ctx.rng, HOSTILE_SETTING_VALUES)
+    for _ in range(ctx.rng.choice([1, 1, 1, 2])):
+        ctx.settings.append(f"{name}={value}")
+    return f"--set {_short(str(name), 20)}={label}"
+
+
+@op("set_form", "design", weight=0.7)
+def set_form(ctx, doc):
+    """A --set that is not NAME=VALUE, or two of one name."""
+    params = list(declared(mapping(doc))) or ["legs"]
+    name = ctx.rng.choice(params)
+    form = ctx.rng.choice([name, f"={name}", f"{name}==4", "", "=", f"{name}=4", f" {name} =8"])
+    ctx.settings.append(form)
+    if ctx.rng.random() < 0.3:
+        ctx.settings.append(f"{name}=8")
+    return f"--set {form!r}"
+
+
+@op("template", "design", weight=3)
+def template(ctx, doc):
+    """A hostile ${} in a value or a key, in place of it or written into it."""
+    data = mapping(doc)
+    p, v = pick(ctx.rng, data, lambda p, v: is_leaf(p, v) and p[0] not in ("parameters", "description"))
+    label, t = draw(ctx.rng, HOSTILE_TEMPLATES)
+    where = ctx.rng.choice(["value", "value", "into", "key"])
+    if where == "key" and isinstance(get(data, p[:-1]), dict):
+        parent = get(data, p[:-1])
+        new = t if ctx.rng.random() < 0.5 else f"{p[-1]}{t}"
+        if new in parent:
+            raise Skip("taken")
+        rename_key(parent, p[-1], new)
+        return f"key {fmt_path(p)} -> {label}"
+    if where == "into" and isinstance(v, str):
+        at = ctx.rng.randrange(len(v) + 1)
+        put(data, p, v[:at] + t + v[at:])
+        return f"{fmt_path(p)}: {label} written in at {at}"
+    put(data, p, t)
+    return f"{fmt_path(p)} <- {label}"
+
+
+@op("repeat_count", "design", weight=1.5)
+def repeat_count(ctx, doc):
+    """A repeat's count made negative, fractional, huge, a string or a bad ${}."""
+    blocks = repeat_blocks(mapping(doc))
+    if not blocks:
+        raise Skip("no repeat")
+    p, b = ctx.rng.choice(blocks)
+    label, b["count"] = draw(ctx.rng, HOSTILE_COUNTS)
+    return f"{fmt_path(p)}.count <- {label}"
+
+
+@op("repeat_block", "design", weight=1.5)
+def repeat_block(ctx, doc):
+    """A repeat nested, broken, added where there was none, or of many parts."""
+    data = mapping(doc)
+    blocks = repeat_blocks(data)
+    what = ctx.rng.choice(["nest", "index", "drop_key", "contents", "value", "add", "add_assembly"])
+    if what in ("nest", "index", "drop_key", "contents") and blocks:
+        p, b = ctx.rng.choice(blocks)
+        if what == "nest":
+            b["repeat"] = [copy.deepcopy(b)]
+            return f"{fmt_path(p)}: a repeat inside it"
+        if what == "index":
+            label, b["for"] = draw(ctx.rng, HOSTILE_INDEX_NAMES)
+            return f"{fmt_path(p)}.for <- {label}"
+        if what == "drop_key":
+            key = ctx.rng.choice(["for", "count", "parts", "connections"])
+            b.pop(key, None)
+            return f"{fmt_path(p)}: no {key}"
+        key = ctx.rng.choice(["parts", "connections", "servos"])
+        label, b[key] = draw(ctx.rng, HOSTILE_VALUES)
+        return f"{fmt_path(p)}.{key} <- {label}"
+    if what == "value":
+        label, data["repeat"] = draw(ctx.rng, HOSTILE_VALUES)
+        return f"repeat <- {label}"
+    label, count = draw(ctx.rng, HOSTILE_COUNTS[:6])
+    block = {"for": "j", "count": count, "parts": {"extra_${j}": ctx.rng.choice(["hub", "beam_40"])}}
+    where, into = "", data
+    if what == "add_assembly" and assemblies(data):
+        an = ctx.rng.choice(list(assemblies(data)))
+        where, into = f"assemblies.{an}: ", assemblies(data)[an]
+    if not isinstance(into, dict) or not isinstance(into.setdefault("repeat", []), list):
+        raise Skip("odd place for a repeat")
+    into["repeat"].append(block)
+    return f"{where}a repeat of {label} unconnected parts"
+
+
+@op("parameter_decl", "design", weight=2)
+def parameter_decl(ctx, doc):
+    """A parameter's declaration made wrong, or the whole ``parameters:``."""
+    data = mapping(doc)
+    params = declared(data)
+    what = ctx.rng.choice(["type", "default", "values", "range", "both", "drop", "rename", "block",
+                           "description", "remove"])
+    if what == "block" or not params:
+        label, data["parameters"] = draw(ctx.rng, HOSTILE_VALUES[:30])
+        return f"parameters <- {label}"
+    if what == "remove":
+        del data["parameters"]
+        return "no parameters (their uses remain)"
+    name = ctx.rng.choice(list(params))
+    spec = params[name]
+    if not isinstance(spec, dict):
+        raise Skip("odd parameter")
+    if what == "rename":
+        label, new = rename_to_hostile(ctx, params, name, HOSTILE_INDEX_NAMES)
+        return f"parameters.{name} -> {label}"
+    if what == "type":
+        label, spec["type"] = draw(ctx.rng, [("'int'", lambda: "int"), ("'float'", lambda: "float"),
+                                             ("'string'", lambda: "string"), ("'str'", lambda: "str"),
+                                             ("'bool'", lambda: "bool")] + HOSTILE_VALUES[:12])
+    elif what == "default":
+        label, spec["default"] = draw(ctx.rng, HOSTILE_VALUES)
+    elif what == "values":
+        label, spec["values"] = draw(ctx.rng, [("[]", lambda: []), ("[default] * 50000", lambda: [
+            spec.get("default")] * 50_000)] + HOSTILE_VALUES)
+        spec.pop("range", None)
+    elif what == "range":
+        label, spec["range"] = draw(ctx.rng, [("[2, 1]", lambda: [2, 1]), ("[nan, 1]", lambda: [NAN, 1]),
+                                              ("[1]", lambda: [1]), ("[-inf, inf]", lambda: [-INF, INF]),
+                                              ("[10**400, 10**401]", lambda: [10 ** 400, 10 ** 401])]
+                                  + HOSTILE_VALUES)
+        spec.pop("values", None)
+    elif what == "both":
+        spec["values"], spec["range"] = [spec.get("default")], [0, 1]
+        label = "values and range"
+    elif what == "drop":
+        key = ctx.rng.choice(["type", "default", "values", "range"])
+        spec.pop(key, None)
+        label = f"no {key}"
+    else:
+        label, spec["description"] = draw(ctx.rng, HOSTILE_VALUES)
+    return f"parameters.{name}.{what} <- {label}"
+
+
 # ----------------------------------------------------------------- part semantics
 
 
@@ -1412,13 +1666,17 @@ def make_mutant(seed: int, case: int, source: str | Path = REPO) -> Mutant:
     inp = inputs(str(source))
     design = rng.choice(sorted(inp.designs))
     mode = "design" if rng.random() < DESIGN_SHARE else "catalogue"
-    used = [inp.part_info[t]["file"] for t in _design_part_types(inp.designs[design])
-            if t in inp.part_info]
+    if mode == "design" and inp.families and rng.random() < FAMILY_SHARE:
+        design = rng.choice(sorted(inp.families))
+    used = [inp.part_info[t]["file"] for t in
+            _design_part_types(inp.designs.get(design) or inp.families[design]) if t in inp.part_info]
     files = sorted(inp.parts)
     focus_part = rng.choice(used) if used and rng.random() < 0.8 else rng.choice(files)
     ctx = Ctx(rng, inp, design, focus_part)
     if mode == "design":
         pool = [o for o in REGISTRY.values() if o.target in ("design", "any", "text")]
+        if design in inp.families:
+            pool = [replace(o, weight=o.weight * FAMILY_BOOST) if o.name in FAMILY_OPS else o for o in pool]
         doc = ctx.design
         focus = "design"
     else:
@@ -1447,8 +1705,8 @@ def make_mutant(seed: int, case: int, source: str | Path = REPO) -> Mutant:
         elif pdoc.dirty or pdoc.raw is not None:
             parts[fname] = pdoc.render(rng)
     return Mutant(case=case, seed=seed, design=design, design_bytes=ctx.design.render(rng),
-                  parts=parts, special=list(ctx.special), catalogue=ctx.catalogue,
-                  arg_style=arg_style, focus=focus, ops=applied)
+                  settings=list(ctx.settings), parts=parts, special=list(ctx.special),
+                  catalogue=ctx.catalogue, arg_style=arg_style, focus=focus, ops=applied)
 
 
 def list_operators() -> str:

@@ -1,5 +1,6 @@
 #!/usr/bin/env python
-"""Fuzz ``modkit compile`` with seeded mutants of the shipped designs and the part catalogue.
+"""Fuzz ``modkit compile`` with seeded mutants of the shipped designs, a design family (and its
+``--set`` values) and the part catalogue.
 
     python tests/fuzz/run_fuzz.py --cases 2000 --seed 0 --workers 2
     python tests/fuzz/run_fuzz.py --only 17 --seed 0 -v          # one case, in full
@@ -66,6 +67,8 @@ def main(argv=None) -> int:
         for i in cases:
             m = mutate.make_mutant(args.seed, i, source)
             print(f"# case {i}: {m.describe(10_000)}")
+            for setting in m.settings:
+                print(f"# --set {setting[:200]!r}")
             print(m.design_bytes[:4000].decode("utf-8", "backslashreplace"))
             for name, data in m.parts.items():
                 print(f"# part file {name}:", "(deleted)" if data is None else "")

@@ -1,0 +1,194 @@
+"""modkit sweep: a family over a grid of settings and seeds, run on local processes and on a real
+local Ray instance, gives one table, byte for byte; a sweep run again runs only what is missing,
+an interrupted one goes on where it stopped, and a changed design runs again."""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import pickle
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from conftest import REPO
+
+from modkit.cli import main
+from modkit.digest import digest
+from modkit.runs.executor import ExecutorError, ProcessExecutor, RayExecutor
+from modkit.runs.sweep import COLUMNS, RunSettings, Sweep, plan, run_record, run_sweep, saved_runs
+
+SETTINGS = RunSettings(duration=3.0, cycles=1)  # a twitch cycle per direction, a 3 s walk: ~1 s a run
+GRID = (("femur", ("beam_80", "beam_40")),)  # given out of order: the table sorts them
+
+
+def family_text(name: str = "quad_${femur}") -> str:
+    """The shipped quadruped as a family of one parameter, its femur."""
+    text = (REPO / "designs" / "quadruped.yaml").read_text()
+    text = text.replace("name: quadruped\n", f"name: {name}\nparameters:\n  femur: {{type: string, "
+                        "default: beam_40, values: [beam_40, beam_80]}\n", 1)
+    return text.replace("femur: beam_40", "femur: ${femur}")
+
+
+@pytest.fixture(scope="module")
+def family(tmp_path_factory) -> Path:
+    path = tmp_path_factory.mktemp("family") / "quadfam.yaml"
+    path.write_text(family_text())
+    return path
+
+
+@pytest.fixture(scope="module")
+def pooled(family, tmp_path_factory):
+    """The sweep of 2 femurs x 2 seeds on a pool of 2 processes."""
+    folder = tmp_path_factory.mktemp("pool") / "out"
+    return run_sweep(Sweep(family, GRID, 2, SETTINGS), folder, ProcessExecutor(2))
+
+
+@pytest.fixture(scope="module")
+def ray_session():
+    """One local Ray instance of 2 CPUs for the module's tests (it takes seconds to start)."""
+    ray = pytest.importorskip("ray", reason="Ray is not installed: pip install 'modkit[cluster]'")
+    ray.init(address="local", num_cpus=2, include_dashboard=False, log_to_driver=False)
+    yield ray
+    ray.shutdown()
+
+
+def test_a_sweep_gives_its_table_in_order_with_every_column(pooled):
+    folder = pooled.folder
+    assert (pooled.runs, pooled.done_before, pooled.ran) == (4, 0, 4)
+    with open(folder / "sweep.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert list(rows[0]) == ["femur", *COLUMNS]
+    assert [(r["femur"], r["seed"]) for r in rows] == [("beam_40", "0"), ("beam_40", "1"),
+                                                      ("beam_80", "0"), ("beam_80", "1")]
+    lines = [json.loads(line) for line in (folder / "sweep.jsonl").read_text().splitlines()]
+    assert [list(line) for line in lines] == [["femur", *COLUMNS]] * 4
+    for row in lines:
+        assert row["failure"] is None and row["fell"] is False and row["gait"].startswith("(")
+        assert row["design"] == f"quad_{row['femur']}" and row["python"] and row["mujoco"]
+        assert 0 < row["forward_speed"] < 0.2 and math.isfinite(row["crab_angle"])
+        assert abs(row["walked"] - SETTINGS.duration) < 1e-6
+    assert lines[0]["forward_speed"] != lines[1]["forward_speed"]  # the seed reaches the noise
+    assert len({row["key"] for row in lines}) == 4
+    assert set(saved_runs(folder)) == {row["key"] for row in lines}
+    report = (folder / "sweep.md").read_text()
+    assert "| femur | seed | gait |" in report and report.count("](runs/") == 4
+    for name in ("sweep_forward_speed.png", "sweep_gait_map.png"):
+        assert (folder / name).stat().st_size > 10_000 and f"]({name})" in report
+    assert "compile" in (folder / "timing.csv").read_text().splitlines()[0]
+
+
+def test_the_pool_yields_every_result_with_its_index_and_raises_a_tasks_error():
+    tasks = [4.0, 9.0, 16.0, 25.0]
+    for executor in (ProcessExecutor(1), ProcessExecutor(2)):
+        assert dict(executor.map(math.sqrt, tasks)) == {0: 2.0, 1: 3.0, 2: 4.0, 3: 5.0}
+        with pytest.raises(ValueError, match="math domain error"):
+            list(executor.map(math.sqrt, [1.0, -1.0, 4.0]))
+
+
+def test_a_run_travels_with_its_design_and_catalogue(family):
+    run = plan(Sweep(family, GRID, 1, SETTINGS))[0]
+    copy = pickle.loads(pickle.dumps(run))
+    assert copy.key == run.key and copy.request.design == run.request.design
+    assert digest(copy.request.catalogue) == digest(run.request.catalogue)
+    assert copy.request.design.parameters == (("femur", "beam_40"),)
+
+
+def test_a_random_start_is_drawn_from_the_seed(family):
+    random = plan(Sweep(family, (), 1, RunSettings(duration=3.0, cycles=1, kind="random")))[0]
+    zero = plan(Sweep(family, (), 1, SETTINGS))[0]
+    assert random.request.start == "random" and zero.request.start == "zero" and random.key != zero.key
+    a, b = run_record(random)["row"], run_record(zero)["row"]
+    assert a["sigma"] == b["sigma"]  # the same twitches
+    assert a["forward_speed"] != b["forward_speed"]  # another walk
+
+
+def test_a_rerun_runs_only_what_is_missing_and_a_changed_design_runs_again(pooled, family, tmp_path):
+    folder = tmp_path / "again"
+    shutil.copytree(pooled.folder, folder)
+    again = run_sweep(Sweep(family, GRID, 2, SETTINGS), folder, ProcessExecutor(2))
+    assert (again.done_before, again.ran) == (4, 0)
+    assert (folder / "sweep.csv").read_bytes() == (pooled.folder / "sweep.csv").read_bytes()
+    changed = folder.parent / "changed.yaml"
+    changed.write_text(family_text("quad2_${femur}"))
+    only_40 = (("femur", ("beam_40",)),)
+    redone = run_sweep(Sweep(changed, only_40, 2, SETTINGS), folder, ProcessExecutor(2))
+    assert (redone.runs, redone.done_before, redone.ran) == (2, 0, 2)
+    assert {r["design"] for r in redone.rows} == {"quad2_beam_40"}
+    assert len(saved_runs(folder)) == 6  # the first sweep's records are kept
+
+
+def test_an_interrupted_sweep_goes_on_where_it_stopped(family, tmp_path, capsys):
+    out = tmp_path / "stopped"
+    command = ["sweep", str(family), "--seeds", "4", "--duration", "3", "--cycles", "1", "-o", str(out),
+               "--workers", "2"]
+    child = subprocess.Popen([sys.executable, "-m", "modkit", *command], stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 60
+    while not saved_runs(out) and time.monotonic() < deadline and child.poll() is None:  # a whole record
+        time.sleep(0.02)
+    child.send_signal(signal.SIGINT)
+    _, err = child.communicate(timeout=30)
+    saved = len(saved_runs(out))
+    assert child.returncode == 130, err
+    assert 1 <= saved < 4
+    assert f"{saved} of 4 runs are saved in {out}; the same command again runs the other {4 - saved}" in err
+    assert json.loads((out / "modkit-manifest.json").read_text())["status"] == "interrupted"
+    assert main([*command, "--json"]) == 0
+    done = json.loads(capsys.readouterr().out)
+    assert (done["runs"], done["done_before"], done["ran"]) == (4, saved, 4 - saved)
+    assert len((out / "sweep.jsonl").read_text().splitlines()) == 4
+
+
+@pytest.mark.parametrize("options, message", [
+    (["--set", "femur"], "expected NAME=VALUE[,VALUE...], as in --set legs=4,6,8, not 'femur'"),
+    (["--set", "femur=beam_40,,beam_80"], "expected NAME=VALUE[,VALUE...]"),
+    (["--set", "femur=beam_40", "--set", "femur=beam_80"], "parameter 'femur' is set twice"),
+    (["--set", "femur=beam_40,beam_40"], "gives 'beam_40' more than once"),
+    (["--set", "seed=1,2"], "is the name of one of the table's own columns"),
+    (["--set", "femur=beam_99"], "beam_99"),
+    (["--metric", "speed"], "--metric 'speed': not a metric of the table; one of forward_speed"),
+])
+def test_bad_sweep_options_are_one_message(family, tmp_path, capsys, options, message):
+    assert main(["sweep", str(family), "-o", str(tmp_path / "bad"), "-q", *options]) == 1
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err
+    assert not (tmp_path / "bad").exists()  # refused before anything is written
+
+
+def test_ray_missing_is_one_line_with_the_install_command(monkeypatch):
+    monkeypatch.setitem(sys.modules, "ray", None)  # import ray raises ImportError
+    with pytest.raises(ExecutorError, match=r"pip install 'modkit\[cluster\]'"):
+        RayExecutor(2)
+
+
+def test_a_ray_address_where_no_cluster_answers_is_refused_before_anything(family, tmp_path, capsys):
+    pytest.importorskip("ray", reason="Ray is not installed: pip install 'modkit[cluster]'")
+    out = tmp_path / "out"
+    assert main(["sweep", str(family), "-o", str(out), "-q", "--ray-address", "127.0.0.1:1"]) == 1
+    assert "--ray-address 127.0.0.1:1: no Ray cluster answers there" in capsys.readouterr().err
+    assert not out.exists()
+
+
+# Ray last: a pool forked from a process that holds a Ray session could inherit its threads
+
+
+def test_the_pool_and_a_real_local_ray_give_identical_tables(pooled, family, ray_session, tmp_path):
+    executor = RayExecutor(2)
+    outcome = run_sweep(Sweep(family, GRID, 2, SETTINGS), tmp_path / "ray", executor)
+    assert ray_session.is_initialized()  # a Ray started by the caller is left running
+    assert outcome.ran == 4 and executor.name.startswith("Ray (local")
+    for table in ("sweep.csv", "sweep.jsonl"):
+        assert (tmp_path / "ray" / table).read_bytes() == (pooled.folder / table).read_bytes()
+
+
+def test_ray_yields_every_result_with_its_index_and_raises_a_tasks_error(ray_session):
+    executor = RayExecutor(2)
+    assert dict(executor.map(math.sqrt, [4.0, 9.0, 16.0, 25.0])) == {0: 2.0, 1: 3.0, 2: 4.0, 3: 5.0}
+    with pytest.raises(ValueError, match="math domain error"):  # the task's own error, not Ray's
+        list(executor.map(math.sqrt, [1.0, -1.0, 4.0]))
