@@ -49,7 +49,9 @@ def convergence_time(times: np.ndarray, phases: np.ndarray, *, omega: float = ma
     differences swing within each cycle (eq. (2) speeds each oscillator up in stance and
     slows it down in swing), by more than ``tolerance`` on many designs, and that swing is no
     departure from the gait. The paper estimates convergence "using the phase differences
-    between the limbs" (section IV-A) and does not say more.
+    between the limbs" (section IV-A) and does not say more. The time is a cycle's start: after
+    a jump of size E in a relation, the first cycle within tolerance may begin up to
+    ``tolerance`` / E of a cycle before the jump ends (0.14 of a cycle for a jump of 2 rad).
     """
     t = checked_array("times", times, (None,))
     phi = checked_array("phases", phases, (len(t), None))

@@ -459,3 +459,25 @@ def test_the_guide_shows_the_cli_the_family_section_names(capsys, tmp_path):
     assert main(["show", str(path), "--set", "legs=8"]) == 0
     assert "parameters: legs=8, femur=beam_80" in capsys.readouterr().out
     assert "parameters: legs=8, femur=beam_80" in GUIDE
+
+
+def test_hostile_substitutions_are_refused_quickly_and_located():
+    # a long string of ${} that make nothing: refused by its own length, before any is evaluated
+    base = (REPO / "designs" / "quadruped.yaml").read_text()
+    declared = "name: quadruped\nparameters:\n  s: {type: string, default: ''}"
+    family = base.replace("name: quadruped", declared, 1)
+    long = family.replace("  body: spine\n", '  body: "spine' + "${s}" * 30000 + '"\n', 1)
+    with pytest.raises(DesignError) as info:
+        parse_design(long, "long.yaml")
+    (problem,) = info.value.problems
+    assert problem.code == "expression-too-large" and "longer than 1000 characters" in problem.message
+    assert problem.location.line == long.splitlines().index(next(
+        line for line in long.splitlines() if line.startswith('  body: "spine'))) + 1
+    # an anchor of many ${} written out again by hundreds of aliases: a budget of evaluations
+    anchor = "x${s}" * 200
+    lines = ["name: q", "parameters:", "  s: {type: string, default: ''}", "root: body",
+             f'parts: {{body: &a "{anchor}"}}', "connections:"] + ["  - {from: *a, to: *a}"] * 500
+    with pytest.raises(DesignError) as info:
+        parse_design("\n".join(lines), "aliases.yaml")
+    (problem,) = info.value.problems
+    assert problem.code == "too-large" and "200,000 to evaluate" in problem.message

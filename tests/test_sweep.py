@@ -21,7 +21,16 @@ from conftest import REPO
 from modkit.cli import main
 from modkit.digest import digest
 from modkit.runs.executor import ExecutorError, ProcessExecutor, RayExecutor
-from modkit.runs.sweep import COLUMNS, RunSettings, Sweep, plan, run_record, run_sweep, saved_runs
+from modkit.runs.sweep import (
+    COLUMNS,
+    RunSettings,
+    Sweep,
+    plan,
+    run_record,
+    run_sweep,
+    saved_runs,
+    table_jsonl,
+)
 
 SETTINGS = RunSettings(duration=3.0, cycles=1)  # a twitch cycle per direction, a 3 s walk: ~1 s a run
 GRID = (("femur", ("beam_80", "beam_40")),)  # given out of order: the table sorts them
@@ -192,3 +201,9 @@ def test_ray_yields_every_result_with_its_index_and_raises_a_tasks_error(ray_ses
     assert dict(executor.map(math.sqrt, [4.0, 9.0, 16.0, 25.0])) == {0: 2.0, 1: 3.0, 2: 4.0, 3: 5.0}
     with pytest.raises(ValueError, match="math domain error"):  # the task's own error, not Ray's
         list(executor.map(math.sqrt, [1.0, -1.0, 4.0]))
+
+
+def test_json_lines_keep_the_table_s_column_order_whatever_order_a_record_was_saved_in():
+    rows = [{"b": 2, "a": 1, "seed": 0}, {"a": 3, "seed": 1, "b": 4}]
+    lines = table_jsonl(rows, ("a", "b", "seed")).splitlines()
+    assert lines == ['{"a": 1, "b": 2, "seed": 0}', '{"a": 3, "b": 4, "seed": 1}']

@@ -34,12 +34,13 @@ pick a member, which records its parameters' values (:class:`~modkit.design.grap
 
 from __future__ import annotations
 
-import re
 from collections.abc import Mapping
 from pathlib import Path
 
 import yaml
 
+from modkit.catalogue.printed import MAX_NAME as MAX_PART_CALL
+from modkit.catalogue.printed import PART_CALL
 from modkit.design.family import Parameter, ParameterKind, member, read_parameters
 from modkit.design.graph import (
     AXES,
@@ -55,7 +56,7 @@ from modkit.design.graph import (
     SubAssembly,
 )
 from modkit.errors import DesignError, Problem, raise_if_errors
-from modkit.io.schema import NAME, NAME_RULE, Reader, choices_text, name_error, quote
+from modkit.io.schema import NAME_RULE, Reader, choices_text, name_error, quote
 from modkit.io.userfiles import MAX_YAML_BYTES, UserFileError, read_text
 from modkit.io.yamlsource import SourceMap, YamlSyntaxError, load_yaml
 
@@ -64,8 +65,6 @@ TOP_KEYS = ("modkit", "name", "description", "parameters", "forward", "root", "a
 ASSEMBLY_KEYS = ("parts", "connections", "ports", "servos", "repeat")
 # A part type written as a call, family(arguments): let through to the catalogue, which builds
 # printed parts from it and says what is wrong with the arguments, if anything
-PART_CALL = re.compile(rf"\s*{NAME.pattern}\s*\([^()\x00-\x1f\x7f]*\)\s*")
-MAX_PART_CALL = 200  # characters of a part type written as a call
 
 
 def load_design(path: str | Path, settings: Mapping[str, str] | None = None) -> Design:

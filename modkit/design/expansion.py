@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from modkit.design.expressions import (
+    OPEN,
     ExpressionError,
     Value,
     has_template,
@@ -55,8 +56,7 @@ def written_out(data: dict, source: SourceMap, parameters: dict[str, Value],
     try:
         expanded = expander.design(data)
     except _TooLarge as exc:
-        problems.append(Problem("too-large", f"the repeats expand the design to more than "
-                                f"{MAX_VALUES:,} values", exc.location))
+        problems.append(Problem("too-large", exc.what, exc.location))
         return None
     if len(problems) > before:
         return None
@@ -84,12 +84,16 @@ def has_family_syntax(data: dict) -> bool:
     return False
 
 
-class _TooLarge(Exception):
-    """The expansion passed MAX_VALUES values."""
+MAX_EVALUATIONS = 200_000  # ${} a design's expansion may evaluate in all (aliases count each time)
 
-    def __init__(self, location: SourceLocation):
-        super().__init__(str(location))
-        self.location = location
+
+class _TooLarge(Exception):
+    """The expansion passed MAX_VALUES values, or MAX_EVALUATIONS ${}."""
+
+    def __init__(self, location: SourceLocation,
+                 what: str = f"the repeats expand the design to more than {MAX_VALUES:,} values"):
+        super().__init__(f"{location}: {what}")
+        self.location, self.what = location, what
 
 
 _FAILED = object()  # a key whose ${} could not be evaluated
@@ -106,6 +110,7 @@ class _Expander:
         self.notes: dict = {}
         self.counts: dict[str, int] = {}  # repeat index -> count, while in its block
         self.size = 0
+        self.evaluations = 0  # ${} evaluated so far
 
     # -- places
 
@@ -132,6 +137,10 @@ class _Expander:
 
     def _substituted(self, text: str, names: dict[str, Value], where: SourceLocation) -> Any:
         """``text`` with its ``${}`` evaluated, or _FAILED with the problem recorded at ``where``."""
+        self.evaluations += text.count(OPEN)
+        if self.evaluations > MAX_EVALUATIONS:
+            raise _TooLarge(where, f"the design's ${{}} are more than {MAX_EVALUATIONS:,} to evaluate "
+                            "(anchors and repeats count each time they are written out)")
         try:
             value = substitute(text, names)
         except ExpressionError as exc:

@@ -111,15 +111,19 @@ def substitute(text: str, names: Mapping[str, Value]) -> Value:
     """``text`` with each ``${expression}`` evaluated over ``names``: the value itself (its
     type kept) when the text is exactly one ``${expression}``, else the string with the values
     written in. ExpressionError for the first expression that cannot be evaluated."""
+    if len(text) > MAX_TEXT:  # before any is evaluated: ${} that make nothing would not show it
+        raise ExpressionError("expression-too-large", f"{quote(text)} is longer than {MAX_TEXT} "
+                              "characters")
     found = pieces(text)
     if len(found) == 1 and found[0].start == 0 and text.endswith(CLOSE) and \
             len(found[0].expression) + len(OPEN) + len(CLOSE) == len(text):
         return evaluate(found[0].expression, names)
-    out, last = [], 0
+    out, last, length = [], 0, 0
     for piece in found:
         out += [text[last:piece.start], _written(evaluate(piece.expression, names))]
+        length += len(out[-2]) + len(out[-1])
         last = piece.start + len(OPEN) + len(piece.expression) + len(CLOSE)
-        if sum(map(len, out)) > MAX_TEXT:
+        if length > MAX_TEXT:
             break
     out.append(text[last:])
     result = "".join(out)

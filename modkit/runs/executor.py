@@ -99,15 +99,18 @@ class ProcessExecutor(Executor):
             for i, task in enumerate(tasks):
                 yield i, function(task)
             return
-        pool = multiprocessing.Pool(min(self.workers, len(tasks)), initializer=_ignore_interrupts)
+        pool = None
         try:
+            pool = multiprocessing.Pool(min(self.workers, len(tasks)), initializer=_ignore_interrupts)
             yield from pool.imap_unordered(partial(_indexed, function), enumerate(tasks), chunksize=1)
         except BaseException:  # a task's error, Ctrl-C, SIGTERM or the caller stopping: stop now
-            pool.terminate()
+            if pool is not None:
+                pool.terminate()
             raise
         finally:
-            pool.close()
-            pool.join()
+            if pool is not None:
+                pool.close()
+                pool.join()
 
 
 def _call(function: Callable[[T], R], task: T) -> R:
@@ -168,9 +171,11 @@ class RayExecutor(Executor):
                 ray.init(address="local" if local else self.address,  # local: a new instance, always
                          num_cpus=(self.workers or os.cpu_count() or 1) if local else None,
                          include_dashboard=False, log_to_driver=False, logging_level=logging.ERROR)
-            except ConnectionError as exc:
-                raise ExecutorError(f"--ray-address {self.address}: cannot join the Ray cluster: "
-                                    f"{exc}", address=self.address) from None
+            except (ConnectionError, RuntimeError, ValueError) as exc:  # unreachable, a version
+                # mismatch, a bad address: Ray's own words
+                where = f"--ray-address {self.address}: cannot join the Ray cluster" if not local \
+                    else "--ray: cannot start a local Ray"
+                raise ExecutorError(f"{where}: {exc}", address=self.address) from None
             self._started = True
         cpus = int(ray.cluster_resources().get("CPU", 1))
         self.workers = min(self.workers, cpus) if self.workers else max(1, cpus)
@@ -206,6 +211,9 @@ class RayExecutor(Executor):
                 except ray.exceptions.RayTaskError as exc:  # the task's own exception, as it was
                     cause = getattr(exc, "cause", None)
                     raise (cause if isinstance(cause, BaseException) else exc) from None
+                except ray.exceptions.RayError as exc:  # a worker or node lost, out of memory
+                    raise ExecutorError(f"Ray lost a run: {type(exc).__name__}: "
+                                        f"{str(exc).splitlines()[0] if str(exc) else ''}") from None
                 submit()
                 yield i, result
         except BaseException:

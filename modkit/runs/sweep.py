@@ -369,17 +369,19 @@ def _claim(output: Path, force: bool) -> tuple[OutputFolder, dict[str, SavedRun]
     left in place was not modkit's, and is no record)."""
     OutputFolder.check(output, KIND, force=force)
     saved = saved_runs(output)
-    with _interrupts_held():
-        folder = OutputFolder.claim(output, KIND, force=force)
-        kept = {}
-        try:
+    folder: OutputFolder | None = None
+    try:
+        with _interrupts_held():  # a Ctrl-C held here is delivered as the block ends
+            folder = OutputFolder.claim(output, KIND, force=force)
+            kept = {}
             for key, run in saved.items():
                 if not (folder.path / run.name).exists():  # the claim removed it: modkit's own
                     folder.write_bytes(run.name, run.data)
                     kept[key] = run
-        except BaseException:
-            folder.finish(Status.FAILED)
-            raise
+    except BaseException as exc:
+        if folder is not None and folder.status is Status.RUNNING:
+            folder.finish(Status.INTERRUPTED if isinstance(exc, KeyboardInterrupt) else Status.FAILED)
+        raise
     return folder, kept
 
 
@@ -405,9 +407,10 @@ def table_csv(rows: Sequence[dict], columns: Sequence[str]) -> str:
     return text.getvalue()
 
 
-def table_jsonl(rows: Sequence[dict]) -> str:
-    """``rows`` as JSON Lines, one object a run, keys in the table's order."""
-    return "".join(json.dumps(row, allow_nan=False) + "\n" for row in rows)
+def table_jsonl(rows: Sequence[dict], columns: Sequence[str]) -> str:
+    """``rows`` as JSON Lines, one object a run, keys in the order of ``columns`` (a record
+    saved by a sweep that named its parameters in another order reads the same)."""
+    return "".join(json.dumps({c: row.get(c) for c in columns}, allow_nan=False) + "\n" for row in rows)
 
 
 def check_metric(metric: str) -> None:
@@ -451,7 +454,7 @@ def run_sweep(sweep: Sweep, output: str | Path, executor: Executor | None = None
         rows = tuple(records[r.key]["row"] for r in runs)
         columns = (*sweep.names, *COLUMNS)
         files = {"csv": folder.write_text("sweep.csv", table_csv(rows, columns)),
-                 "jsonl": folder.write_text("sweep.jsonl", table_jsonl(rows))}
+                 "jsonl": folder.write_text("sweep.jsonl", table_jsonl(rows, columns))}
         timing = [{**dict(r.parameters), "seed": r.seed, "key": r.key, **records[r.key].get("wall", {})}
                   for r in runs]
         files["timing"] = folder.write_text("timing.csv", table_csv(timing, (*sweep.names, *TIMING_COLUMNS)))
