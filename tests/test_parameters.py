@@ -242,7 +242,6 @@ def test_a_printed_part_type_takes_its_arguments_from_the_parameters():
 
 
 def test_every_member_of_a_family_on_a_printed_ring_compiles():
-    pytest.importorskip("modkit.catalogue.printed")  # the catalogue's printed bodies
     for legs in (5, 6):
         c = compile_design(parse_design(RING, "ring.yaml", {"legs": str(legs)}))
         assert c.name == f"ring_{legs}" and len(c.limb_map.limbs) == legs
@@ -481,3 +480,16 @@ def test_hostile_substitutions_are_refused_quickly_and_located():
         parse_design("\n".join(lines), "aliases.yaml")
     (problem,) = info.value.problems
     assert problem.code == "too-large" and "200,000 to evaluate" in problem.message
+
+
+@pytest.mark.parametrize("pairs", [2, 3, 4, 5])
+def test_every_member_of_the_shipped_legged_family_compiles_mirror_symmetric(pairs):
+    family = REPO / "designs" / "families" / "legged.yaml"
+    assert [p.name for p in design_parameters(family)] == ["pairs", "femur"]
+    for femur in ("beam_40", "beam_80"):
+        c = compile_design(load_design(family, {"pairs": str(pairs), "femur": femur}))
+        assert c.name == f"legged_{2 * pairs}_{femur}" and c.warnings == ()
+        assert c.limb_map.labelling == "sides"
+        assert sorted(l.label for l in c.limb_map.limbs) == sorted(
+            f"{side}{i}" for side in "RL" for i in range(1, pairs + 1))
+        assert c.robot.design.parameters == (("pairs", pairs), ("femur", femur))
