@@ -207,3 +207,19 @@ def test_json_lines_keep_the_table_s_column_order_whatever_order_a_record_was_sa
     rows = [{"b": 2, "a": 1, "seed": 0}, {"a": 3, "seed": 1, "b": 4}]
     lines = table_jsonl(rows, ("a", "b", "seed")).splitlines()
     assert lines == ['{"a": 1, "b": 2, "seed": 0}', '{"a": 3, "b": 4, "seed": 1}']
+
+
+def test_a_run_s_folder_is_one_command_away():
+    from modkit.report.sweep_report import run_commands
+
+    row = {"pairs": 5, "femur": "beam_80", "seed": 2}
+    doc = {"family": "designs/families/legged.yaml",
+           "settings": {"kind": "run", "cycles": 5, "duration": 60.0}}
+    assert run_commands(doc, row, ("pairs", "femur")) == [
+        "modkit run designs/families/legged.yaml --set pairs=5 --set femur=beam_80 --seed 2 --duration 60 "
+        "-o runs/legged_pairs-5_femur-beam_80_seed-2"]
+    doc["settings"].update(kind="random", cycles=1)
+    learn_cmd, walk_cmd = run_commands(doc, row, ("pairs", "femur"))
+    assert learn_cmd.startswith("modkit learn ") and "--cycles 1 " in learn_cmd
+    assert "--init random" in walk_cmd
+    assert "--coefficients runs/legged_pairs-5_femur-beam_80_seed-2/learned/learning.json" in walk_cmd

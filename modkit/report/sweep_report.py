@@ -14,6 +14,7 @@ The rows are the table's (:mod:`modkit.runs.sweep`): plain JSON data, one a run.
 from __future__ import annotations
 
 import math
+import shlex
 from collections import Counter
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -318,6 +319,24 @@ def _settings_text(doc: Mapping) -> list[str]:
             f"from {start} with the learned K: {doc.get('runs')} runs.", ""]
 
 
+def run_commands(doc: Mapping, row: Mapping, names: Sequence[str]) -> list[str]:
+    """The commands that make ``row``'s run again as a run folder (report, figures, learning.json,
+    video): the same run to the last bit, as ``modkit run`` (or ``learn`` then ``walk`` where
+    the sweep's twitch cycles or start are not ``run``'s)."""
+    s = doc.get("settings", {})
+    family = shlex.quote(str(doc.get("family")))
+    sets = "".join(f" --set {shlex.quote(f'{n}={row[n]}')}" for n in names)
+    seed, duration = row["seed"], s.get("duration")
+    member = "".join(f"_{n}-{row[n]}" for n in names)
+    folder = shlex.quote(f"runs/{Path(str(doc.get('family'))).stem}{member}_seed-{seed}")
+    if s.get("kind") == "run" and s.get("cycles") == 5:
+        return [f"modkit run {family}{sets} --seed {seed} --duration {duration:g} -o {folder}"]
+    start = "zero" if s.get("kind") == "run" else "random"
+    return [f"modkit learn {family}{sets} --seed {seed} --cycles {s.get('cycles')} -o {folder}/learned",
+            f"modkit walk {family}{sets} --seed {seed} --duration {duration:g} --init {start} "
+            f"--coefficients {folder}/learned/learning.json -o {folder}"]
+
+
 def _row_cells(row: Mapping, names: Sequence[str], link: str | None) -> list[str]:
     radius = row.get("radius")
     gait = row.get("gait") or "-"
@@ -356,6 +375,13 @@ def sweep_markdown(doc: Mapping, names: Sequence[str], rows: Sequence[Mapping], 
         values = [v for r in ok for v in [value(r, metric)] if v is not None]
         summary.append([combo or "(the design)", f"{len(ok)}/{len(mine)}", gaits, _spread(values)])
     L += markdown_table(["settings", "walked", "gaits", f"{m.label} {m.unit} (mean +- sd)"], summary)
+    best = next((r for r in sorted_rows(rows, metric) if walked(r)), None)
+    if best is not None:
+        L += ["", "## A run's folder", "",
+              "The sweep keeps each run's record, not its folder. Any run's folder, with its report, "
+              "figures, `learning.json` and video, is this for the run at the top of the table (put "
+              "another row's settings and seed in for that one): the same run, to the last bit.", "",
+              "```sh", *run_commands(doc, best, names), "```"]
     L += ["", "## Figures", ""]
     L += [f"![{what}]({path.name})\n" for what, path in figures.items()]
     L += ["## Files", "",
