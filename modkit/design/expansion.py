@@ -181,9 +181,10 @@ class _Expander:
         return self._mapping(data, (), (), self.parameters, top=True)
 
     def _mapping(self, m: dict, old: tuple, new: tuple, names: dict[str, Value], *,
-                 top: bool = False, body: bool = False) -> dict:
+                 top: bool = False, body: bool = False, bodies: bool = False) -> dict:
         """A mapping written out; ``top`` for the design's own, ``body`` for one that may have a
-        ``repeat`` (the design's own or an assembly's)."""
+        ``repeat`` (the design's own or an assembly's), ``bodies`` for one whose mappings each
+        are such a body (``assemblies``)."""
         self._place(old, new)
         out: dict = {}
         for key, value in m.items():
@@ -199,28 +200,13 @@ class _Expander:
                 self._twice(written, old + (key,), new + (written,))
                 continue
             if top and key == "assemblies" and isinstance(value, dict):
-                out[written] = self._assemblies(value, old + (key,), new + (written,), names)
+                out[written] = self._mapping(value, old + (key,), new + (written,), names, bodies=True)
+            elif bodies and isinstance(value, dict):
+                out[written] = self._mapping(value, old + (key,), new + (written,), names, body=True)
             else:
                 out[written] = self._value(value, old + (key,), new + (written,), names)
         if (top or body) and "repeat" in m:
             self._repeats(m["repeat"], old + ("repeat",), out, new, names)
-        return out
-
-    def _assemblies(self, m: dict, old: tuple, new: tuple, names: dict[str, Value]) -> dict:
-        """The ``assemblies`` mapping: each assembly may repeat."""
-        self._place(old, new)
-        out: dict = {}
-        for key, value in m.items():
-            written = self._key(key, old + (key,), names)
-            if written is _FAILED:
-                continue
-            if written in out:
-                self._twice(written, old + (key,), new + (written,))
-                continue
-            if isinstance(value, dict):
-                out[written] = self._mapping(value, old + (key,), new + (written,), names, body=True)
-            else:
-                out[written] = self._value(value, old + (key,), new + (written,), names)
         return out
 
     def _value(self, value: Any, old: tuple, new: tuple, names: dict[str, Value]) -> Any:

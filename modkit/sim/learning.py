@@ -229,7 +229,8 @@ def learn(compiled: CompiledRobot, seed: int = 0, protocol: TwitchProtocol = Twi
     learning = routine.learn(record_history=record_history)
     W = learning.jacobian.jacobian
     w_neg, w_pos = learning.jacobian.w_negative, learning.jacobian.w_positive
-    both_ways = [j for j in range(len(m.servos)) if all(j != i for i, _ in learning.one_way)]
+    one_way = {j for j, _ in learning.one_way}
+    both_ways = [j for j in range(len(m.servos)) if j not in one_way]
     cells = m.load_cells  # each limb's own cell first, in limb order (Simulation reads them so)
     layout = SensorLayout(len(cells))
     limbs = [l.label for l in m.limbs]
