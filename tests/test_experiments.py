@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -129,14 +130,17 @@ def test_experiment_errors_are_one_message(capsys):
     assert "no limb R3" in capsys.readouterr().err
 
 
-def test_reproduce_covers_every_result_of_the_paper(tmp_path, monkeypatch):
+def test_reproduce_covers_every_result_of_the_paper(tmp_path, monkeypatch, capfd):
     import modkit.runs.reproduce as rep
 
     monkeypatch.setattr(rep, "RANDOM_STARTS", 1)
     monkeypatch.setattr(rep, "QUAD_S", 10.0)
     monkeypatch.setattr(rep, "HEX_S", 10.0)
     monkeypatch.setattr(rep, "AMPUTATION_AT", 5.0)
-    path = rep.reproduce(tmp_path / "reproduction.md", workers=2)
+    assert main(["reproduce", "-o", str(tmp_path / "reproduction.md"), "--workers", "2", "--json"]) == 0
+    written = json.loads(capfd.readouterr().out)  # one document on stdout, nothing else
+    path = Path(written["report"])
+    assert path == tmp_path / "reproduction.md" and Path(written["results"]).is_file()
     text = path.read_text()
     for heading in ("## Learning", "## Gait convergence (section V-A)", "## Table I",
                     "## Robustness (section V-B)", "### Table II", "### Amputation",

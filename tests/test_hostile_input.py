@@ -263,3 +263,39 @@ def test_a_foot_off_the_floor_at_the_neutral_pose_is_a_warning(tmp_path, capsys)
     out = capsys.readouterr()
     assert code == 0, out.err
     assert "warning: foot 'foot2' is 56.0 mm above the floor at the neutral pose" in out.out + out.err
+
+
+def near_miss_design(names: int, connections: int, seed: int = 0) -> str:
+    """A design of ``names`` hubs with 60-character names and ``connections`` connections
+    between parts that are not there, each a letter away from a real one (issue 32, item 1)."""
+    import random
+    import string
+
+    rng = random.Random(seed)
+    made = ["p" + "".join(rng.choice(string.ascii_lowercase) for _ in range(59)) for _ in range(names)]
+    lines = ["name: near_miss", "root: body", "parts:", "  body: spine",
+             *(f"  {n}: hub" for n in made), "connections:"]
+    for i in range(connections):
+        a, b = made[i % names], made[(7 * i + 3) % names]
+        lines.append(f"  - {{from: {a[:-1]}X.px, to: {b[:-2]}Y.nx}}")
+    return "\n".join(lines) + "\n"
+
+
+def test_near_miss_names_cost_a_bounded_number_of_comparisons(tmp_path, capsys, monkeypatch):
+    """400 long names and 500 references to names that are not there: the hints compare at most
+    a shortlist of names for each printed problem (difflib's ratio was called 160,000 times, a
+    minute of work, for a 63 kB file), and the first problems still get their hint."""
+    import difflib
+
+    from modkit.errors import MAX_REPORTED
+    from modkit.io.schema import SHORTLIST
+
+    calls = []
+    ratio = difflib.SequenceMatcher.ratio
+    monkeypatch.setattr(difflib.SequenceMatcher, "ratio", lambda self: calls.append(1) or ratio(self))
+    design = tmp_path / "near_miss.yaml"
+    design.write_text(near_miss_design(399, 250))
+    code, err = run(capsys, "validate", str(design))
+    assert code == 1 and "... and 4" in err  # 500 unknown references, 15 printed
+    assert err.count("did you mean 'p") >= MAX_REPORTED - 1
+    assert len(calls) <= 2 * MAX_REPORTED * SHORTLIST  # and a few for the other checks

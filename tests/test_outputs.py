@@ -154,7 +154,7 @@ def test_a_manifest_from_a_stranger_cannot_delete_outside_the_folder(tmp_path):
     victim.write_text("mine")
     out = tmp_path / "out"
     out.mkdir()
-    (out / MANIFEST).write_text(json.dumps({"format": "modkit-manifest/1", "kind": "run",
+    (out / MANIFEST).write_text(json.dumps({"format": "modkit-manifest/2", "kind": "run",
                                             "files": [{"path": "../victim.txt"}]}))
     for force in (False, True):  # an invalid manifest is not modkit's, and never replaced
         with pytest.raises(OutputRefused, match="holds a modkit-manifest.json that modkit did not"):
@@ -302,8 +302,10 @@ def test_a_listed_file_behind_a_link_is_never_deleted(tmp_path, capsys):
     out = tmp_path / "out"
     out.mkdir()
     os.symlink(outside, out / "link")
-    entry = {"path": "link/secret.txt", "bytes": 4, "sha256": hashlib.sha256(b"mine").hexdigest()}
-    (out / MANIFEST).write_text(json.dumps({"format": "modkit-manifest/1", "kind": "compile",
+    st = secret.stat()
+    entry = {"path": "link/secret.txt", "bytes": 4, "sha256": hashlib.sha256(b"mine").hexdigest(),
+             "inode": st.st_ino, "mtime_ns": st.st_mtime_ns}
+    (out / MANIFEST).write_text(json.dumps({"format": "modkit-manifest/2", "kind": "compile",
                                             "status": "complete", "files": [entry]}))
     assert main(["compile", "quadruped", "-o", str(out), "--force"]) == 1
     assert "changed since: link/secret.txt" in capsys.readouterr().err
@@ -374,3 +376,54 @@ def test_another_commands_folder_is_replaced_only_with_force(tmp_path, capsys):
     assert "holds the output of `modkit walk`" in capsys.readouterr().err
     assert main(["compile", "quadruped", "-o", str(out), "--force"]) == 0
     assert manifest(out)["kind"] == "compile" and not (out / "summary.json").exists()
+
+
+def _forged(folder: Path, kind: str, files: list[Path], identity: bool = False) -> None:
+    """A manifest written by hand, listing ``files`` with their true size and SHA-256 (and, with
+    ``identity``, an inode and time that are not theirs)."""
+    import hashlib
+
+    entries = [{"path": f.name, "bytes": f.stat().st_size,
+                "sha256": hashlib.sha256(f.read_bytes()).hexdigest(),
+                **({"inode": f.stat().st_ino + 1, "mtime_ns": 0} if identity else {})} for f in files]
+    (folder / MANIFEST).write_text(json.dumps({"format": "modkit-manifest/2" if identity else
+                                               "modkit-manifest/1", "kind": kind, "status": "complete",
+                                               "files": entries}))
+
+
+WALK_1S = ["walk", "quadruped", "--coefficients", "simple", "--duration", "1", "--no-video", "-q"]
+
+
+@pytest.mark.parametrize("kind, command", [
+    ("walk", WALK_1S), ("walk", [*WALK_1S, "--force"]),
+    ("compile", ["compile", "quadruped", "--no-picture", "-q", "--force"])])
+@pytest.mark.parametrize("identity", [False, True], ids=["format-1", "format-2"])
+def test_a_forged_manifest_deletes_nothing(tmp_path, capsys, kind, command, identity):
+    """A folder holding the user's thesis.tex and a manifest that lists it with its true size and
+    hash (as an older modkit's did, or the current format with an inode and time made up): the
+    command is refused before any work, and the thesis is kept."""
+    out = tmp_path / "o"
+    out.mkdir()
+    thesis = out / "thesis.tex"
+    thesis.write_text("\\documentclass{article} years of work")
+    _forged(out, kind, [thesis], identity)
+    assert main([*command, "-o", str(out)]) == 1
+    err = capsys.readouterr().err
+    assert ("not the ones modkit wrote here" if identity else "an older modkit wrote") in err
+    assert thesis.read_text() == "\\documentclass{article} years of work"
+    assert sorted(p.name for p in out.iterdir()) == [MANIFEST, "thesis.tex"]
+
+
+def test_a_copied_run_folder_is_not_modkits_to_replace(tmp_path, capsys):
+    """A run folder copied elsewhere (``cp -r``: the same content, other files) is refused, its
+    files kept; the folder modkit wrote is replaced as always."""
+    import shutil
+
+    out = tmp_path / "run"
+    assert main([*WALK_1S, "-o", str(out)]) == 0
+    copy = tmp_path / "copy"
+    shutil.copytree(out, copy)
+    assert main([*WALK_1S, "-o", str(copy)]) == 1
+    assert "copied from elsewhere" in capsys.readouterr().err
+    assert (copy / "summary.json").read_bytes() == (out / "summary.json").read_bytes()
+    assert main([*WALK_1S, "-o", str(out)]) == 0

@@ -3,6 +3,7 @@ the propelling servos' signed shares for a heading or a turn, and the walks they
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -113,6 +114,28 @@ def test_bad_waypoints_are_one_message(capsys):
         assert main(["run", "quadruped", "--waypoints", bad, "--no-video", "-q"]) != 0
     err = capsys.readouterr().err
     assert "--waypoints" in err and "metres forward and to the left" in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize("route", ["0,0", "0.05,0;0,0.05"])
+def test_waypoints_reached_where_the_walk_starts_are_refused_before_any_work(route, tmp_path, capsys):
+    """Every point within reach of the start: the walk would end at its first tick (it was an
+    internal error, exit 70, after twitching)."""
+    out = tmp_path / "o"
+    assert main(["walk", "quadruped", "--waypoints", route, "--no-video", "-q", "-o", str(out)]) == 1
+    err = capsys.readouterr().err
+    assert f"--waypoints '{route}': every point is within 8 cm of the start" in err
+    assert not out.exists()
+
+
+def test_a_walk_of_no_ticks_is_judged_a_failure_not_an_error(quadruped):
+    """What would have raised 'too short to summarize' is a failure the report can state."""
+    from modkit.sim.walking import judged
+
+    robot, learning = quadruped
+    record = walk(robot, learning.k, learning.sigma, np.zeros(4), WalkSettings(duration=1.0))
+    empty = dataclasses.replace(record, times=record.times[:1])
+    summary, failure = judged(empty)
+    assert summary is None and "too short to judge" in failure
 
 
 def test_the_starfish_walks_along_each_of_its_four_axes():

@@ -8,7 +8,6 @@ import csv
 import json
 import math
 import pickle
-import shutil
 import signal
 import subprocess
 import sys
@@ -118,8 +117,8 @@ def test_a_random_start_is_drawn_from_the_seed(family):
 
 
 def test_a_rerun_runs_only_what_is_missing_and_a_changed_design_runs_again(pooled, family, tmp_path):
-    folder = tmp_path / "again"
-    shutil.copytree(pooled.folder, folder)
+    folder = tmp_path / "again"  # its own folder (a copy of pooled's is not modkit's to resume)
+    run_sweep(Sweep(family, GRID, 2, SETTINGS), folder, ProcessExecutor(2))
     again = run_sweep(Sweep(family, GRID, 2, SETTINGS), folder, ProcessExecutor(2))
     assert (again.done_before, again.ran) == (4, 0)
     assert (folder / "sweep.csv").read_bytes() == (pooled.folder / "sweep.csv").read_bytes()

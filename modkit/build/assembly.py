@@ -23,8 +23,8 @@ from modkit import geometry as geo
 from modkit.catalogue.parts import Catalogue, PartBody, PartKind, PartType, ServoSpec
 from modkit.catalogue.printed import part_type_name_error
 from modkit.design.graph import MAX_PARTS, TURNS, Connection, Design
-from modkit.errors import Problem, Severity, SourceLocation, raise_if_errors
-from modkit.io.schema import NAME_RULE, choices_text, did_you_mean, name_error, quote
+from modkit.errors import MAX_REPORTED, Problem, Severity, SourceLocation, raise_if_errors
+from modkit.io.schema import NAME_RULE, choices_text, did_you_mean, excerpt, name_error, quote
 
 GROUND_TOLERANCE = 1e-4  # m: how far below the lowest foot another part may reach
 FOOT_GAP = 2e-3  # m: a foot higher than this above the floor at the neutral pose is reported
@@ -202,6 +202,7 @@ def check_references(design: Design, catalogue: Catalogue) -> list[Problem]:
                                 f"{choices_text(bodies)}", design.part(design.root).location,
                                 subject=design.root, valid=tuple(bodies)))
     used: dict[tuple[str, str], Connection] = {}
+    parts_text, parts_valid, unknown = choices_text(seen), tuple(sorted(seen)), 0
     for c in design.connections:
         if isinstance(c.turn, bool) or c.turn not in TURNS:
             problems.append(Problem("bad-turn", f"the turn of {c.a} - {c.b} is {quote(c.turn)}, not "
@@ -213,10 +214,11 @@ def check_references(design: Design, catalogue: Catalogue) -> list[Problem]:
                                     c.location, subject=c.a.part))
         for ref in (c.a, c.b):
             if ref.part not in seen:
-                problems.append(Problem("unknown-part", f"connection names part '{ref.part}', "
-                                        f"which is not in the design{did_you_mean(ref.part, seen)}"
-                                        f"; parts: {choices_text(seen)}", c.location,
-                                        subject=ref.part, valid=tuple(sorted(seen))))
+                unknown += 1  # a hint for the first ones (those printed), the rest named only
+                hint = did_you_mean(ref.part, seen) if unknown <= MAX_REPORTED else ""
+                problems.append(Problem("unknown-part", f"connection names part '{excerpt(ref.part)}', "
+                                        f"which is not in the design{hint}; parts: {parts_text}",
+                                        c.location, subject=ref.part, valid=parts_valid))
                 continue
             if ref.part not in types:
                 continue

@@ -27,7 +27,7 @@ def link_inertial(bodies: tuple[PlacedBody, ...]) -> LinkInertial:
         mp = b.body.mass_properties
         R, p = b.in_link[:3, :3], b.in_link[:3, 3]
         items.append((mp.mass, R @ np.array(mp.com) + p, geo.rotate_inertia(mp.inertia_matrix, R)))
-    mass = sum(m for m, _, _ in items)
-    com = sum(m * c for m, c, _ in items) / mass
+    mass = float(sum(m for m, _, _ in items))
+    com = np.sum([m * c for m, c, _ in items], axis=0) / mass
     inertia = sum((geo.parallel_axis(I, m, c - com) for m, c, I in items), np.zeros((3, 3)))
     return LinkInertial(mass, com, (inertia + inertia.T) / 2)

@@ -12,6 +12,7 @@ import argparse
 import dataclasses
 import json
 import math
+import os
 import signal
 import sys
 import threading
@@ -32,25 +33,47 @@ from modkit.shipped import resolve_design, shipped_designs
 
 class Console:
     """What the command line prints, by verbosity: -1 (``--quiet``) errors only, 0 the results,
-    1 or more (``-v``) the details too."""
+    1 or more (``-v``) the details too. With ``--json`` (``document_mode``) stdout carries one
+    JSON document and nothing else (:meth:`document`); the lines for people go to stderr."""
 
-    def __init__(self, verbosity: int):
+    def __init__(self, verbosity: int, document_mode: bool = False):
         self.verbosity = verbosity
+        self.document_mode = document_mode
+        self.documents = 0  # JSON documents printed on stdout
+        self.errors: list[str] = []  # what error() printed, for the document of a failure
+
+    def _text(self, text: str) -> None:
+        print(text, file=sys.stderr if self.document_mode else sys.stdout)
 
     def info(self, text: str = "") -> None:
-        """Print ``text`` to stdout unless ``--quiet`` was given."""
+        """Print ``text`` for people unless ``--quiet`` was given (stdout; stderr under ``--json``)."""
         if self.verbosity >= 0:
-            print(text)
+            self._text(text)
 
     def detail(self, text: str) -> None:
-        """Print ``text`` to stdout only with ``-v``."""
+        """Print ``text`` for people only with ``-v`` (stdout; stderr under ``--json``)."""
         if self.verbosity > 0:
-            print(text)
+            self._text(text)
 
-    @staticmethod
-    def error(text: str) -> None:
+    def document(self, doc, indent: int = 2) -> None:
+        """Print ``doc`` as the command's one JSON document on stdout (``--json``; ``--quiet``
+        does not silence it). A second document in one command is a bug."""
+        if self.documents:
+            raise RuntimeError("a command printed a second JSON document")
+        self.documents += 1
+        print(json.dumps(doc, indent=indent))
+
+    def error(self, text: str) -> None:
         """Print ``text`` to stderr, whatever the verbosity."""
+        self.errors.append(text)
         print(text, file=sys.stderr)
+
+    def failed(self, command: str, code: int) -> int:
+        """Under ``--json``, a command that ends with ``code`` before printing its document prints
+        one saying so (its exit code and error lines), so that stdout is always one document."""
+        if self.document_mode and self.documents == 0 and code != 0:
+            self.document({"command": command, "exit": code, "errors": self.errors})
+        return code
 
 
 def _settings(args) -> dict[str, str]:
@@ -98,11 +121,11 @@ def cmd_parts(args, out: Console) -> int:
         out.error(catalogue.unknown_type_message(args.name))
         return 1
     if args.json:
-        print(json.dumps({n: {"kind": catalogue[n].kind.value, "mass": catalogue[n].mass,
-                              "description": catalogue[n].description,
-                              "ports": {p.name: {"body": p.body, "pos": p.pos, "normal": p.normal,
-                                                 "ref": p.ref} for p in catalogue[n].ports}}
-                          for n in names}, indent=2))
+        out.document({n: {"kind": catalogue[n].kind.value, "mass": catalogue[n].mass,
+                          "description": catalogue[n].description,
+                          "ports": {p.name: {"body": p.body, "pos": p.pos, "normal": p.normal,
+                                             "ref": p.ref} for p in catalogue[n].ports}}
+                      for n in names})
         return 0
     if args.name is None:
         out.info(text_table([[n, catalogue[n].kind.value, f"{catalogue[n].mass * 1000:.1f}",
@@ -133,7 +156,7 @@ def cmd_designs(args, out: Console) -> int:
     """List the shipped designs and their files; writes no files."""
     designs = shipped_designs()
     if args.json:
-        print(json.dumps({k: str(v) for k, v in designs.items()}, indent=2))
+        out.document({k: str(v) for k, v in designs.items()})
     else:
         out.info(text_table([[k, str(v)] for k, v in designs.items()], ["design", "file"]))
     return 0
@@ -164,17 +187,16 @@ def cmd_validate(args, out: Console) -> int:
         errors = [p for p in problems if p.is_error]
         if errors:
             status = 1
-        if not args.json:
-            for line in summarised(errors):
-                out.error(line)
-            for line in summarised([p for p in problems if not p.is_error]):
-                out.info(line)
-            if not problems:
-                out.info(f"{path}: ok")
-            elif errors:
-                out.error(f"{path}: {len(errors)} error(s), {len(problems) - len(errors)} warning(s)")
+        for line in summarised(errors):  # for people: on stderr under --json
+            out.error(line)
+        for line in summarised([p for p in problems if not p.is_error]):
+            out.info(line)
+        if not problems:
+            out.info(f"{path}: ok")
+        elif errors:
+            out.error(f"{path}: {len(errors)} error(s), {len(problems) - len(errors)} warning(s)")
     if args.json:
-        print(json.dumps(report, indent=2))
+        out.document(report)
     return status
 
 
@@ -191,7 +213,7 @@ def limb_rows(limb_map) -> list[list[str]]:
             rows.append([limb.label, str(limb.ccw_index), s, r.role.value, f"{r.sign:+d}",
                          "yes" if r.overridden else "",
                          _vec(r.foot_velocity, 1000),
-                         sensor if cell else "-",
+                         sensor if cell and sensor else "-",
                          str(limb_map.addresses.sensors.get(sensor, ("-",))[0]) if cell else "-"])
     return rows
 
@@ -213,8 +235,8 @@ def cmd_show(args, out: Console) -> int:
     design = compiled.robot.design
     if args.json:
         member = {"parameters": dict(design.parameters)} if design.parameters else {}
-        print(json.dumps({**compiled.maps_document(), **member, "stability": stability.to_dict()},
-                         indent=2))
+        shown = {"picture": str(picture)} if picture else {}
+        out.document({**compiled.maps_document(), **member, "stability": stability.to_dict(), **shown})
         return 0
     for w in deduplicated(compiled.warnings) + stability_problems(stability, design.location):
         out.error(str(w))
@@ -262,7 +284,7 @@ def cmd_compile(args, out: Console) -> int:
     if no_picture:
         out.error(no_picture)
     if args.json:
-        print(json.dumps({k: str(v) for k, v in paths.items()}, indent=2))
+        out.document({k: str(v) for k, v in paths.items()})
         return 0
     m = compiled.limb_map
     out.info(f"compiled {path} -> {out_dir}/: {compiled.model.nbody - 1} bodies, "
@@ -320,12 +342,11 @@ def cmd_render(args, out: Console) -> int:
         for w in deduplicated(c.warnings):
             out.error(str(w))
         written[str(c.robot.design.file)] = write_picture(picture, target)
-        if not args.json:
-            limbs = len(picture.drawn(picture.panels[1], "limb"))
-            out.info(f"rendered {c.robot.design.file} -> {target} ({picture.width}x{picture.height}"
-                     f", {limbs} limb{'' if limbs == 1 else 's'} labelled, {picture.render_time:.1f} s)")
+        limbs = len(picture.drawn(picture.panels[1], "limb"))
+        out.info(f"rendered {c.robot.design.file} -> {target} ({picture.width}x{picture.height}"
+                 f", {limbs} limb{'' if limbs == 1 else 's'} labelled, {picture.render_time:.1f} s)")
     if args.json:
-        print(json.dumps({k: str(v) for k, v in written.items()}, indent=2))
+        out.document({k: str(v) for k, v in written.items()})
     return 0
 
 
@@ -378,8 +399,7 @@ def cmd_learn(args, out: Console) -> int:
 
             paths.append(directions_figure(directions(compiled, result), folder.path_for("directions.png")))
     if args.json:
-        print(json.dumps(result.to_dict(), indent=1))
-        return 0
+        out.document(result.to_dict(), indent=1)
     out.info(f"{compiled.name}: twitched {len(result.motors)} servos for {result.simulated_time:.0f} s "
              f"simulated in {result.wall_time:.1f} s; eta {result.eta:.3g}, sigma {result.sigma:.3g}")
     out.info(_limb_table(result))
@@ -460,7 +480,7 @@ def _walk_and_report(args, out: Console, compiled, coefficients, phases, learnin
                                    picture_lines)
     folder.finish(Status.FAILED if failure else Status.COMPLETE)
     if args.json:
-        print(json.dumps(doc, indent=1))
+        out.document(doc, indent=1)
     elif failure is None:
         out.info(text_table([[k, v] for k, v in pipeline.summary_rows(doc)], [compiled.name, ""]))
         if video is None:
@@ -584,6 +604,9 @@ def cmd_reproduce(args, out: Console) -> int:
     with executor_for(args) as executor:
         path = reproduce(Path(args.output), args.workers, progress=not args.quiet, force=args.force,
                          executor=executor)
+    if args.json:
+        out.document({"report": str(path), "results": str(path.with_suffix(".json")),
+                      "figures": str(path.parent / "figures")})
     out.info(f"written: {path}")
     return 0
 
@@ -775,16 +798,41 @@ def main(argv: list[str] | None = None) -> int:
     """Run the command line on ``argv`` (default ``sys.argv[1:]``) and return its exit code (see the
     module docstring); bad usage exits 2 through argparse's SystemExit instead."""
     args = parser().parse_args(argv)
-    out = Console(-1 if args.quiet else args.verbose)
+    out = Console(-1 if args.quiet else args.verbose, document_mode=getattr(args, "json", False))
     previous = signal.getsignal(signal.SIGTERM)
     in_main_thread = threading.current_thread() is threading.main_thread()
     if in_main_thread:
         signal.signal(signal.SIGTERM, _stop_on)
+    try:
+        code = out.failed(args.command, _dispatch(args, out))
+        sys.stdout.flush()  # here, where a reader that has gone is still seen
+        return code
+    except BrokenPipeError:  # the reader of our output went away (e.g. `| head`)
+        return _closed_pipe()
+    finally:
+        if in_main_thread:
+            signal.signal(signal.SIGTERM, previous)
+
+
+EXIT_CLOSED_PIPE = 128 + 13  # as a program that SIGPIPE ended: never 0, whatever the command did
+
+
+def _closed_pipe() -> int:
+    """The exit code once stdout's reader has gone; what is still buffered is dropped quietly."""
+    try:
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # no error at exit's flush
+    except (OSError, ValueError):
+        pass
+    return EXIT_CLOSED_PIPE
+
+
+def _dispatch(args, out: Console) -> int:
+    """The command ``args`` names, its errors turned into messages and exit codes."""
     start = time.perf_counter()
     clear_stage_times()
     try:
         code = args.func(args, out)
-        if args.command in TIMED and not args.json:
+        if args.command in TIMED:  # on stderr under --json
             out.info(wall_time_line(args.command, time.perf_counter() - start, stage_times()))
         return code
     except ProblemsFound as exc:
@@ -799,9 +847,8 @@ def main(argv: list[str] | None = None) -> int:
         out.error(f"modkit {args.command}: interrupted ({signal.Signals(signum).name})"
                   + WHAT_AN_INTERRUPT_LEAVES.get(args.command, ""))
         return EXIT_INTERRUPTED[signum]
-    except BrokenPipeError:  # the reader of our output went away (e.g. `| head`)
-        sys.stderr.close()
-        return 0
+    except BrokenPipeError:
+        raise
     except OSError as exc:
         where = str(exc.filename or "")
         out.error(f"{where if len(where) <= 200 else where[:197] + '...'}: {exc.strerror or exc}")
@@ -812,9 +859,6 @@ def main(argv: list[str] | None = None) -> int:
         out.error(f"modkit {args.command}: internal error ({type(exc).__name__}: "
                   f"{quote(str(exc), 200)}); please report it, with the input and -v output")
         return EXIT_INTERNAL
-    finally:
-        if in_main_thread:
-            signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":  # pragma: no cover

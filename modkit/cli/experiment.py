@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import json
 from pathlib import Path
 
 from modkit.cli.sweep import add_executor_options, executor_for
@@ -162,6 +163,8 @@ def cmd_experiment(args, out, compiled) -> int:
     with OutputFolder.claim(folder_path, f"experiment {args.kind}", force=args.force) as folder:
         report = write_experiment(folder, args.kind, compiled.robot.design.file, outcomes, extra,
                                   notes)
+    if args.json:  # the document experiment.json holds
+        out.document(json.loads((report.parent / "experiment.json").read_text()), indent=1)
     for o in outcomes:
         r = o.result
         before = r.before.gait if r.before else "-"

@@ -122,12 +122,9 @@ def cmd_sweep(args, out) -> int:
                   f"again runs the other {len(runs) - saved}")
         raise
     if args.json:
-        import json
-
-        print(json.dumps({"folder": str(outcome.folder), "runs": outcome.runs,
-                          "done_before": outcome.done_before, "ran": outcome.ran,
-                          "files": {k: str(v) for k, v in outcome.files.items()}}, indent=2))
-        return 0
+        out.document({"folder": str(outcome.folder), "runs": outcome.runs,
+                      "done_before": outcome.done_before, "ran": outcome.ran,
+                      "files": {k: str(v) for k, v in outcome.files.items()}})
     _print_summary(out, outcome, sweep.names)
     return 0
 

@@ -1,7 +1,9 @@
 """Output folders that modkit owns: nothing written outside them, nothing of the user's deleted.
 
 A folder is modkit's when it holds a manifest, ``modkit-manifest.json``, listing every file
-modkit put there with its size and SHA-256. modkit
+modkit put there with its size, SHA-256, inode and modification time. The last two are what a
+manifest from elsewhere cannot know of a file put here (a stranger's archive or repository,
+copied files): a listed file counts as modkit's only while all four match. modkit
 
 * writes only into a folder that is new, empty, or its own (:meth:`OutputFolder.claim`), and
   one at a time (a lock, ``.modkit-lock``, while it writes);
@@ -40,7 +42,7 @@ from modkit._version import __version__
 from modkit.errors import ModkitError
 
 MANIFEST = "modkit-manifest.json"
-MANIFEST_FORMAT = "modkit-manifest/1"
+MANIFEST_FORMAT = "modkit-manifest/2"  # /1 listed no inode and time: its files are not provably ours
 LOCK = ".modkit-lock"
 TMP_PREFIX = ".modkit-tmp-"
 PIECE = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]{0,254}")  # one piece of a relative output name
@@ -98,15 +100,32 @@ def _sha256(path: Path) -> str:
 
 @dataclass(frozen=True)
 class Entry:
-    """One file modkit put in a folder, as it was when written."""
+    """One file modkit put in a folder, as it was when written: its content (size and hash) and
+    the file itself (inode and modification time, which a copy or a forged manifest lacks)."""
 
     path: str
     bytes: int
     sha256: str
+    inode: int
+    mtime_ns: int
+
+    @classmethod
+    def of(cls, rel: str, path: Path) -> Entry:
+        """The entry of the file at ``path``, to be output ``rel`` (a rename keeps all four)."""
+        st = path.stat()
+        return cls(rel, st.st_size, _sha256(path), st.st_ino, st.st_mtime_ns)
 
     def to_dict(self) -> dict:
-        """The entry as its manifest lists it: ``path``, ``bytes`` and ``sha256``."""
-        return {"path": self.path, "bytes": self.bytes, "sha256": self.sha256}
+        """The entry as its manifest lists it: ``path``, ``bytes``, ``sha256``, ``inode``, ``mtime_ns``."""
+        return {"path": self.path, "bytes": self.bytes, "sha256": self.sha256, "inode": self.inode,
+                "mtime_ns": self.mtime_ns}
+
+
+def _count(value) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool) and value >= 0
+
+
+OLD_FORMATS = ("modkit-manifest/1",)
 
 
 def _read_manifest(folder: Path) -> tuple[str, tuple[Entry, ...]] | None:
@@ -120,14 +139,24 @@ def _read_manifest(folder: Path) -> tuple[str, tuple[Entry, ...]] | None:
             return None
         entries = []
         for e in doc["files"]:
-            size, digest = e["bytes"], e["sha256"]
-            if isinstance(size, bool) or not isinstance(size, int) or size < 0 or \
-                    not isinstance(digest, str) or not SHA256.fullmatch(digest):
+            if not all(_count(e[k]) for k in ("bytes", "inode", "mtime_ns")) or \
+                    not isinstance(e["sha256"], str) or not SHA256.fullmatch(e["sha256"]):
                 return None
-            entries.append(Entry(check_relative(e["path"]), size, digest))
-        return str(doc["kind"]), tuple(entries)
+            entries.append(Entry(check_relative(e["path"]), e["bytes"], e["sha256"], e["inode"],
+                                 e["mtime_ns"]))
+        kind = doc["kind"]
+        return (kind, tuple(entries)) if isinstance(kind, str) else None
     except (OSError, ValueError, KeyError, TypeError, AttributeError, RecursionError):
         return None
+
+
+def _old_format(folder: Path) -> bool:
+    """``folder``'s manifest is one an older modkit wrote (it cannot prove its files are ours)."""
+    try:
+        doc = json.loads((folder / MANIFEST).read_text(encoding="utf-8"))
+        return isinstance(doc, dict) and doc.get("format") in OLD_FORMATS
+    except (OSError, ValueError, RecursionError):
+        return False
 
 
 def _no_link_on_the_way(folder: Path, rel: str) -> bool:
@@ -140,12 +169,20 @@ def _no_link_on_the_way(folder: Path, rel: str) -> bool:
     return True
 
 
-def _is_ours(folder: Path, entry: Entry) -> bool:
-    """A listed file still as modkit wrote it: reached without a link, a regular file, of the
-    same size and hash."""
+def _same_content(folder: Path, entry: Entry) -> bool:
+    """A listed file reached without a link, a regular file, of the listed size and hash."""
     path = folder / entry.path
     return (_no_link_on_the_way(folder, entry.path) and not path.is_symlink() and path.is_file()
             and path.stat().st_size == entry.bytes and _sha256(path) == entry.sha256)
+
+
+def _is_ours(folder: Path, entry: Entry) -> bool:
+    """A listed file still as modkit wrote it: the same content, and the same file (inode and
+    modification time), not a copy of it nor somebody's file a forged manifest names."""
+    if not _same_content(folder, entry):
+        return False
+    st = (folder / entry.path).stat()
+    return st.st_ino == entry.inode and st.st_mtime_ns == entry.mtime_ns
 
 
 def _present(folder: Path, rel: str) -> bool:
@@ -192,17 +229,27 @@ class _Inspection:
             return cls(True, (), (), ())
         manifest = _read_manifest(folder)
         if manifest is None and _present(folder, MANIFEST):
-            raise OutputRefused(folder, f"holds a {MANIFEST} that modkit did not write; move it "
-                                "elsewhere, or choose another folder", (MANIFEST,))
+            older = "an older modkit wrote, which cannot tell its files from copies" \
+                if _old_format(folder) else "modkit did not write"
+            raise OutputRefused(folder, f"holds a {MANIFEST} that {older}; move it and the files it "
+                                "lists elsewhere (or delete the folder if it is modkit's output), or "
+                                "choose another folder", (MANIFEST,))
         entries = manifest[1] if manifest else ()
         foreign, temps = _scan(folder, {e.path for e in entries})
         if not manifest:  # leftovers of a modkit stopped hard count as modkit's only in its folders
             foreign, temps = foreign + temps, []
-        changed = [e.path for e in entries if _present(folder, e.path) and not _is_ours(folder, e)]
+        present = [e for e in entries if _present(folder, e.path)]
+        changed = [e.path for e in present if not _same_content(folder, e)]
         if changed:
             raise OutputRefused(folder, f"files modkit wrote here were changed since: "
                                 f"{_listing(changed)}; move them elsewhere to keep them, or choose "
                                 "another folder", tuple(sorted(changed)))
+        copies = [e.path for e in present if not _is_ours(folder, e)]
+        if copies:  # the content listed, but not the file modkit wrote: copied here, or forged
+            raise OutputRefused(folder, f"its {MANIFEST} lists files that are not the ones modkit "
+                                f"wrote here (copied from elsewhere, or the manifest is not "
+                                f"modkit's): {_listing(copies)}; move them elsewhere to keep them, "
+                                "or choose another folder", tuple(sorted(copies)))
         if manifest and _family(manifest[0]) != _family(kind) and not force:
             raise OutputRefused(folder, f"holds the output of `modkit {manifest[0]}`; choose another "
                                 "folder, or give --force to replace it")
@@ -319,7 +366,7 @@ class OutputFolder:
 
     def _place(self, rel: str, tmp: Path, target: Path) -> None:
         """Note a written file, then put it in place (a transaction: when it finishes)."""
-        self._entries[rel] = Entry(rel, tmp.stat().st_size, _sha256(tmp))
+        self._entries[rel] = Entry.of(rel, tmp)
         if self._transactional:
             self._staged.append((tmp, target))
             return

@@ -8,6 +8,7 @@ wrong, and what would be valid.
 from __future__ import annotations
 
 import difflib
+import functools
 import math
 import re
 from collections.abc import Iterable
@@ -66,13 +67,36 @@ def name_error(value: Any, what: str) -> str | None:
     return f"{what} {quote(value)} is not {NAME_RULE}"
 
 
+SHORTLIST = 16  # of many choices, those sharing the most letter pairs with the word are compared
+
+
 def did_you_mean(word: str, choices: Iterable[str]) -> str:
     """A hint for a message, `` (did you mean 'x'?)``, naming the closest of ``choices`` to
-    ``word``; "" if none is close or ``word`` is longer than 100 characters."""
-    if len(str(word)) > 100:
+    ``word``; "" if none is close or ``word`` is longer than 100 characters. Of more than
+    :data:`SHORTLIST` choices only the shortlist that shares the most letter pairs with ``word``
+    is compared (difflib's comparison costs ~50 us a pair of long names: 400 names made a
+    hostile design's check take a minute)."""
+    word = str(word)
+    if len(word) > 100:
         return ""
-    close = difflib.get_close_matches(str(word), [str(c) for c in choices], n=1)
+    names = tuple(str(c) for c in choices)
+    if len(names) > SHORTLIST:
+        mine = _pairs(word)
+        index = _pair_index(names)
+        names = tuple(n for _, n in sorted(((-len(mine & pairs), n) for n, pairs in index),
+                                           key=lambda t: t[0])[:SHORTLIST])
+    close = difflib.get_close_matches(word, names, n=1)
     return f" (did you mean '{close[0]}'?)" if close else ""
+
+
+def _pairs(word: str) -> frozenset[str]:
+    return frozenset(word[i:i + 2] for i in range(len(word) - 1)) or frozenset((word,))
+
+
+@functools.lru_cache(maxsize=8)
+def _pair_index(names: tuple[str, ...]) -> tuple[tuple[str, frozenset[str]], ...]:
+    """Each name with its letter pairs, kept for the next problem that names the same choices."""
+    return tuple((n, _pairs(n[:100])) for n in names)
 
 
 @dataclass(frozen=True)

@@ -199,10 +199,12 @@ class _Camera:
         option = mujoco.MjvOption()
         if ortho_height is not None:
             cam.orthographic = 1
-            self.model.vis.global_.fovy = ortho_height  # an orthographic camera's fovy is its height
             option.geomgroup[0] = 0  # the floor
         r = self.renderer
-        r.update_scene(self.data, cam, scene_option=option)
+        if ortho_height is not None:
+            self._frame_orthographic(cam, option, ortho_height)
+        else:
+            r.update_scene(self.data, cam, scene_option=option)
         image = r.render().copy()
         r.enable_segmentation_rendering()
         try:
@@ -216,6 +218,26 @@ class _Camera:
         return _View(name, image, segmentation, pos, np.array(left.forward), np.array(left.up),
                      bool(left.orthographic), (left.frustum_top - left.frustum_bottom) / 2,
                      float(left.frustum_near), self.size)
+
+    def _frame_orthographic(self, cam, option, height: float) -> None:
+        """Update the scene from the orthographic ``cam`` with a frustum ``height`` m high.
+
+        MuJoCo has read a free orthographic camera's ``vis.global_.fovy`` two ways: up to 4.1 as
+        the frustum's height in metres, from 4.2 as an angle in degrees that frames that height at
+        the camera's distance (half height = distance tan(fovy / 2)). The scene's own frustum says
+        which reading this MuJoCo makes, so the picture is framed right on either."""
+        readings = (height,  # the height itself (MuJoCo 4.0, 4.1)
+                    2 * math.degrees(math.atan(height / 2 / cam.distance)))  # an angle (4.2)
+        got = []
+        for fovy in readings:
+            self.model.vis.global_.fovy = fovy
+            self.renderer.update_scene(self.data, cam, scene_option=option)
+            eye = self.renderer.scene.camera[0]
+            got.append(float(eye.frustum_top - eye.frustum_bottom))
+            if math.isclose(got[-1], height, rel_tol=1e-4):
+                return
+        raise NoPicture(f"no picture: this MuJoCo's orthographic camera frames neither way modkit "
+                        f"knows (asked for {height:.4f} m, got {got[0]:.4g} and {got[1]:.4g} m)")
 
     def close(self) -> None:
         """Free the renderer's GL context."""

@@ -18,6 +18,7 @@ from modkit.io.schema import Range, excerpt, quote
 from modkit.io.userfiles import read_json
 from modkit.report.tables import markdown_table
 from modkit.sim.learning import OMEGA, LearningResult, versions
+from modkit.sim.steering import REACHED
 from modkit.sim.walking import WalkRecord, WalkSummary
 
 WALK_FORMAT = "modkit-walk/2"  # summary.json of a walk or run: a status, and a failure when it failed
@@ -229,6 +230,10 @@ def waypoints(text: str) -> tuple[tuple[float, float], ...]:
         raise RunError(f"--waypoints {quote(text)}: expected 1 to {MAX_WAYPOINTS} points x,y "
                        f"separated by ';', metres forward and to the left of the start, each "
                        f"number within {WAYPOINT} (e.g. '1,0;1,1;0,1;0,0', a 1 m square)") from None
+    if all(math.hypot(x, y) < REACHED for x, y in pairs):  # reached before the first step
+        raise RunError(f"--waypoints {quote(text)}: every point is within {REACHED * 100:.0f} cm of "
+                       "the start, where a point counts as reached, so the walk would end before "
+                       "it began; give a point farther away (e.g. '1,0;0,0', there and back)")
     return tuple((x, y) for x, y in pairs)
 
 

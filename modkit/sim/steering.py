@@ -76,6 +76,9 @@ def _yaw(quaternion: np.ndarray) -> float:
     return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
 
 
+REACHED = 0.08  # m: a waypoint this close to the body's centre is reached
+
+
 class Navigator:
     """Follows ``waypoints`` ((forward, left) metres from where the walk starts, in the frame the
     robot starts in) with a heading controller on the IMU's yaw and the body's position: every
@@ -87,7 +90,7 @@ class Navigator:
     through it. A waypoint closer than ``tolerance`` (m) is reached;
     :attr:`reached` keeps when, and how near."""
 
-    def __init__(self, pushes: LimbPushes, forward: np.ndarray, waypoints, tolerance: float = 0.08,
+    def __init__(self, pushes: LimbPushes, forward: np.ndarray, waypoints, tolerance: float = REACHED,
                  every: int = 10, min_share: float = 0.6, blend: float = 1.0):
         self.pushes, self.tolerance, self.every, self.min_share = pushes, tolerance, every, min_share
         self.blend = blend

@@ -311,6 +311,8 @@ def walk_failure(record: WalkRecord, summary: WalkSummary) -> str | None:
 def judged(record: WalkRecord) -> tuple[WalkSummary | None, str | None]:
     """A whole walk's summary (None if the simulation stopped early) and why it did not walk
     (the simulation's failure, or :func:`walk_failure`; None if it walked)."""
+    if record.failure is None and len(record.times) < 2:
+        return None, f"the walk ended after {len(record.times)} control ticks, too short to judge"
     summary = summarize(record) if record.failure is None else None
     return summary, record.failure if summary is None else walk_failure(record, summary)
 
