@@ -299,3 +299,19 @@ def test_near_miss_names_cost_a_bounded_number_of_comparisons(tmp_path, capsys, 
     assert code == 1 and "... and 4" in err  # 500 unknown references, 15 printed
     assert err.count("did you mean 'p") >= MAX_REPORTED - 1
     assert len(calls) <= 2 * MAX_REPORTED * SHORTLIST  # and a few for the other checks
+
+
+def test_an_unknown_opengl_backend_is_one_message_not_an_internal_error(tmp_path):
+    """MUJOCO_GL=bogus made MuJoCo's import raise, and modkit exit 70 (issue 32, item 11)."""
+    import subprocess
+    import sys
+
+    out = tmp_path / "o"
+    done = subprocess.run([sys.executable, "-m", "modkit", "walk", "quadruped", "--coefficients", "simple",
+                           "--duration", "1", "--no-video", "-o", str(out)], capture_output=True, text=True,
+                          cwd=tmp_path, env={**os.environ, "MUJOCO_GL": "bogus", "PYTHONPATH": str(REPO)},
+                          timeout=120)
+    assert done.returncode == 1, done.stderr
+    assert "MUJOCO_GL=bogus: MuJoCo could not start this OpenGL backend" in done.stderr
+    assert "use MUJOCO_GL=egl" in done.stderr and "Traceback" not in done.stderr
+    assert not out.exists()

@@ -854,6 +854,12 @@ def _dispatch(args, out: Console) -> int:
         out.error(f"{where if len(where) <= 200 else where[:197] + '...'}: {exc.strerror or exc}")
         return 1
     except Exception as exc:  # a bug: one line for the user, the traceback with -v
+        gl = os.environ.get("MUJOCO_GL", "")
+        if isinstance(exc, (RuntimeError, ImportError)) and "MUJOCO_GL" in str(exc):  # at import
+            out.error(f"MUJOCO_GL={quote(gl)[1:-1]}: MuJoCo could not start this OpenGL backend "
+                      f"({quote(str(exc), 120)}); use MUJOCO_GL=egl (modkit's default), "
+                      "MUJOCO_GL=osmesa (Debian libosmesa6) or, with a display, MUJOCO_GL=glfw")
+            return 1
         if args.verbose:
             traceback.print_exc()
         out.error(f"modkit {args.command}: internal error ({type(exc).__name__}: "
