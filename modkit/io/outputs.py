@@ -176,11 +176,9 @@ def _same_content(folder: Path, entry: Entry) -> bool:
             and path.stat().st_size == entry.bytes and _sha256(path) == entry.sha256)
 
 
-def _is_ours(folder: Path, entry: Entry) -> bool:
-    """A listed file still as modkit wrote it: the same content, and the same file (inode and
-    modification time), not a copy of it nor somebody's file a forged manifest names."""
-    if not _same_content(folder, entry):
-        return False
+def _same_file(folder: Path, entry: Entry) -> bool:
+    """A listed file (of the listed content) is the one modkit wrote: the same inode and
+    modification time, not a copy of it nor somebody's file a forged manifest names."""
     st = (folder / entry.path).stat()
     return st.st_ino == entry.inode and st.st_mtime_ns == entry.mtime_ns
 
@@ -244,7 +242,7 @@ class _Inspection:
             raise OutputRefused(folder, f"files modkit wrote here were changed since: "
                                 f"{_listing(changed)}; move them elsewhere to keep them, or choose "
                                 "another folder", tuple(sorted(changed)))
-        copies = [e.path for e in present if not _is_ours(folder, e)]
+        copies = [e.path for e in present if not _same_file(folder, e)]  # their content is as listed
         if copies:  # the content listed, but not the file modkit wrote: copied here, or forged
             raise OutputRefused(folder, f"its {MANIFEST} lists files that are not the ones modkit "
                                 f"wrote here (copied from elsewhere, or the manifest is not "
