@@ -50,7 +50,7 @@ def test_json_prints_one_document_and_nothing_else(command, tmp_path, capfd):
     assert code == 0, err
     assert check(doc, tmp_path), doc
     if command in ("walk", "run", "experiment", "sweep"):
-        assert "report: " in err or command in ("walk", "run")  # the lines for people, on stderr
+        assert "report: " in err  # the lines for people, on stderr
         assert f"modkit {command}: " in err and "wall time" in err
 
 

@@ -25,7 +25,7 @@ from modkit.errors import DesignError, ModkitError, ProblemsFound, deduplicated,
 from modkit.io import options as opt
 from modkit.io.options import number
 from modkit.io.outputs import OutputFolder, Status
-from modkit.io.schema import quote
+from modkit.io.schema import excerpt, quote
 from modkit.progress import clear_stage_times, stage_times
 from modkit.report.tables import text_table
 from modkit.shipped import resolve_design, shipped_designs
@@ -854,9 +854,9 @@ def _dispatch(args, out: Console) -> int:
         out.error(f"{where if len(where) <= 200 else where[:197] + '...'}: {exc.strerror or exc}")
         return 1
     except Exception as exc:  # a bug: one line for the user, the traceback with -v
-        gl = os.environ.get("MUJOCO_GL", "")
         if isinstance(exc, (RuntimeError, ImportError)) and "MUJOCO_GL" in str(exc):  # at import
-            out.error(f"MUJOCO_GL={quote(gl)[1:-1]}: MuJoCo could not start this OpenGL backend "
+            gl = excerpt(os.environ.get("MUJOCO_GL", ""))
+            out.error(f"MUJOCO_GL={gl}: MuJoCo could not start this OpenGL backend "
                       f"({quote(str(exc), 120)}); use MUJOCO_GL=egl (modkit's default), "
                       "MUJOCO_GL=osmesa (Debian libosmesa6) or, with a display, MUJOCO_GL=glfw")
             return 1

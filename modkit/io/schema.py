@@ -82,9 +82,8 @@ def did_you_mean(word: str, choices: Iterable[str]) -> str:
     names = tuple(str(c) for c in choices)
     if len(names) > SHORTLIST:
         mine = _pairs(word)
-        index = _pair_index(names)
-        names = tuple(n for _, n in sorted(((-len(mine & pairs), n) for n, pairs in index),
-                                           key=lambda t: t[0])[:SHORTLIST])
+        ranked = sorted(_pair_index(names), key=lambda item: -len(mine & item[1]))
+        names = tuple(n for n, _ in ranked[:SHORTLIST])
     close = difflib.get_close_matches(word, names, n=1)
     return f" (did you mean '{close[0]}'?)" if close else ""
 

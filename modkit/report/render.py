@@ -171,6 +171,7 @@ class _Camera:
         mujoco.mj_resetDataKeyframe(self.model, self.data, self.model.key("neutral").id)
         mujoco.mj_forward(self.model, self.data)
         self.size = size
+        self._reading = 0  # how this MuJoCo reads an orthographic fovy (_frame_orthographic)
         if _GL_FAILURE:  # MuJoCo aborts the process when a context is made again after a failure
             raise NoPicture(_GL_FAILURE[0])
         backend = getattr(getattr(mujoco, "GLContext", None), "__module__", "")
@@ -197,11 +198,10 @@ class _Camera:
         cam.lookat[:] = lookat
         cam.azimuth, cam.elevation, cam.distance = azimuth, elevation, distance
         option = mujoco.MjvOption()
+        r = self.renderer
         if ortho_height is not None:
             cam.orthographic = 1
             option.geomgroup[0] = 0  # the floor
-        r = self.renderer
-        if ortho_height is not None:
             self._frame_orthographic(cam, option, ortho_height)
         else:
             r.update_scene(self.data, cam, scene_option=option)
@@ -226,15 +226,17 @@ class _Camera:
         the frustum's height in metres, from 4.2 as an angle in degrees that frames that height at
         the camera's distance (half height = distance tan(fovy / 2)). The scene's own frustum says
         which reading this MuJoCo makes, so the picture is framed right on either."""
-        readings = (height,  # the height itself (MuJoCo 4.0, 4.1)
-                    2 * math.degrees(math.atan(height / 2 / cam.distance)))  # an angle (4.2)
+        readings = [height,  # the height itself (MuJoCo 4.0, 4.1)
+                    2 * math.degrees(math.atan(height / 2 / cam.distance))]  # an angle (4.2)
+        order = [self._reading, 1 - self._reading]  # the one that framed the last panel first
         got = []
-        for fovy in readings:
-            self.model.vis.global_.fovy = fovy
+        for i in order:
+            self.model.vis.global_.fovy = readings[i]
             self.renderer.update_scene(self.data, cam, scene_option=option)
             eye = self.renderer.scene.camera[0]
             got.append(float(eye.frustum_top - eye.frustum_bottom))
             if math.isclose(got[-1], height, rel_tol=1e-4):
+                self._reading = i
                 return
         raise NoPicture(f"no picture: this MuJoCo's orthographic camera frames neither way modkit "
                         f"knows (asked for {height:.4f} m, got {got[0]:.4g} and {got[1]:.4g} m)")
