@@ -162,7 +162,8 @@ def test_a_manifest_from_a_stranger_cannot_delete_outside_the_folder(tmp_path):
     assert victim.read_text() == "mine"
 
 
-def test_a_failed_compile_write_leaves_nothing(tmp_path, monkeypatch):
+@pytest.mark.parametrize("where", ["out", "n/a/b/out"])
+def test_a_failed_compile_write_leaves_nothing(tmp_path, monkeypatch, where):
     """Stopped while writing (here: the third file), a compile removes what it wrote; SIGTERM
     and Ctrl-C arrive as KeyboardInterrupt and end the same way, with their exit codes."""
     from modkit.cli.commands import Interrupted
@@ -177,8 +178,8 @@ def test_a_failed_compile_write_leaves_nothing(tmp_path, monkeypatch):
         return real(self, rel, data)
 
     monkeypatch.setattr(OutputFolder, "write_bytes", stopping)
-    assert main(["compile", "quadruped", "-o", str(tmp_path / "out")]) == 143
-    assert list(tmp_path.iterdir()) == []
+    assert main(["compile", "quadruped", "-o", str(tmp_path / where)]) == 143
+    assert list(tmp_path.iterdir()) == []  # nor the folders made on the way (issue 32, item 13)
 
 
 def _start(tmp_path: Path, args: list[str]) -> tuple[subprocess.Popen, Path]:
@@ -427,3 +428,35 @@ def test_a_copied_run_folder_is_not_modkits_to_replace(tmp_path, capsys):
     assert "copied from elsewhere" in capsys.readouterr().err
     assert (copy / "summary.json").read_bytes() == (out / "summary.json").read_bytes()
     assert main([*WALK_1S, "-o", str(out)]) == 0
+
+
+@pytest.mark.parametrize("name, text", [(".modkit-tmp-draft.md", "my draft"),
+                                        (".modkit-lock", "my notes on locking")])
+def test_a_users_file_with_a_reserved_name_is_never_deleted(tmp_path, capsys, name, text):
+    """A user's file named like modkit's temporary files or its lock, in a folder modkit made:
+    the next run refuses the folder (it is not modkit's), and with --force writes beside it, or,
+    for a lock that is not modkit's, refuses still; the file is kept either way (issue 32, item 4)."""
+    out = tmp_path / "run"
+    assert main([*WALK_1S, "-o", str(out)]) == 0
+    mine = out / name
+    mine.write_text(text)
+    assert main([*WALK_1S, "-o", str(out)]) == 1
+    assert name in capsys.readouterr().err
+    assert main([*WALK_1S, "-o", str(out), "--force"]) == (1 if name == ".modkit-lock" else 0)
+    assert mine.read_text() == text
+
+
+def test_modkits_own_leftovers_are_still_removed(tmp_path):
+    """What a hard stop leaves (a temporary file named as mkstemp names them, an empty or
+    modkit's own lock) is modkit's, removed by the next run, which then writes as always."""
+    from modkit.io.outputs import LOCK, is_temporary
+
+    out = tmp_path / "run"
+    assert main([*WALK_1S, "-o", str(out)]) == 0
+    leftover = out / ".modkit-tmp-ab12_xyz.png"
+    leftover.write_bytes(b"half a figure")
+    (out / LOCK).write_bytes(b"")
+    assert is_temporary(leftover.name) and not is_temporary(".modkit-tmp-draft.md")
+    assert main([*WALK_1S, "-o", str(out)]) == 0
+    assert not leftover.exists() and not (out / LOCK).exists()
+    assert manifest(out)["status"] == "complete"

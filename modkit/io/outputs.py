@@ -45,6 +45,10 @@ MANIFEST = "modkit-manifest.json"
 MANIFEST_FORMAT = "modkit-manifest/2"  # /1 listed no inode and time: its files are not provably ours
 LOCK = ".modkit-lock"
 TMP_PREFIX = ".modkit-tmp-"
+# a temporary file's whole name, as tempfile.mkstemp makes it: the prefix, 8 of its characters and
+# the output's suffix; a user's ".modkit-tmp-draft.md" is not one, and is never removed
+TEMPORARY = re.compile(re.escape(TMP_PREFIX) + r"[a-z0-9_]{8}(\.[A-Za-z0-9]{1,16})?")
+LOCK_TEXT = b"modkit lock: another modkit may be writing into this folder\n"  # what modkit's lock holds
 PIECE = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]{0,254}")  # one piece of a relative output name
 SHA256 = re.compile(r"[0-9a-f]{64}")
 MAX_LISTED = 5  # foreign files named in a refusal
@@ -88,6 +92,22 @@ def check_relative(rel: str) -> str:
             raise ValueError(f"output name {shown!r} is not a relative path of plain names "
                              "(letters, digits, '_', '-', '.'; at most 255 characters each)")
     return rel
+
+
+def is_temporary(name: str) -> bool:
+    """Whether a file's ``name`` is one modkit gives its temporary files (:data:`TEMPORARY`)."""
+    return TEMPORARY.fullmatch(name) is not None
+
+
+def _is_lock(path: Path) -> bool:
+    """``path`` is modkit's lock file: a regular file holding :data:`LOCK_TEXT` (or nothing, a
+    lock of an older modkit, or one a hard stop cut short), not somebody's ``.modkit-lock``."""
+    try:
+        if path.is_symlink() or not path.is_file() or path.stat().st_size > len(LOCK_TEXT):
+            return False
+        return LOCK_TEXT.startswith(path.read_bytes())
+    except OSError:
+        return False
 
 
 def _sha256(path: Path) -> str:
@@ -198,9 +218,9 @@ def _scan(folder: Path, listed: set[str]) -> tuple[list[str], list[str]]:
         base = stack.pop()
         for entry in os.scandir(folder / base if base else folder):
             rel = f"{base}/{entry.name}" if base else entry.name
-            if entry.name.startswith(TMP_PREFIX) and entry.is_file(follow_symlinks=False):
+            if is_temporary(entry.name) and entry.is_file(follow_symlinks=False):
                 temps.append(rel)
-            elif rel in (MANIFEST, LOCK) or rel in listed:
+            elif rel == MANIFEST or (rel == LOCK and _is_lock(folder / LOCK)) or rel in listed:
                 continue
             elif rel in parents and entry.is_dir(follow_symlinks=False):
                 stack.append(rel)
@@ -214,7 +234,6 @@ class _Inspection:
     """What is in a folder before modkit writes there: its earlier output (``entries``),
     leftover temporary files of a stopped modkit, and files modkit did not write."""
 
-    created: bool
     entries: tuple[Entry, ...]
     temps: tuple[str, ...]
     foreign: tuple[str, ...]
@@ -224,7 +243,7 @@ class _Inspection:
         if folder.exists() and not folder.is_dir():
             raise OutputRefused(folder, "is a file, not a folder; choose a folder for the output")
         if not folder.exists():
-            return cls(True, (), (), ())
+            return cls((), (), ())
         manifest = _read_manifest(folder)
         if manifest is None and _present(folder, MANIFEST):
             older = "an older modkit wrote, which cannot tell its files from copies" \
@@ -256,7 +275,7 @@ class _Inspection:
             raise OutputRefused(folder, f"{whose} files modkit did not write: {_listing(foreign)}; "
                                 "choose another folder, or give --force to write beside them "
                                 "(they are kept)", tuple(sorted(foreign)))
-        return cls(False, entries, tuple(temps), tuple(foreign))
+        return cls(entries, tuple(temps), tuple(foreign))
 
 
 _PENDING: dict[Path, tuple[OutputFolder, str]] = {}  # path_for targets not yet written
@@ -266,10 +285,10 @@ class OutputFolder:
     """A folder being written by modkit. Make one with :meth:`claim`; write through it; end with
     :meth:`finish` (or use it as a context manager, which finishes it as the block ends)."""
 
-    def __init__(self, path: Path, kind: str, seen: _Inspection, created: bool,
+    def __init__(self, path: Path, kind: str, seen: _Inspection, created: tuple[Path, ...],
                  transactional: bool, lock):
         self.path, self.kind = path, kind
-        self._created, self._foreign = created, frozenset(seen.foreign)
+        self._created, self._foreign = created, frozenset(seen.foreign)  # the folders claim made
         self._transactional, self._lock = transactional, lock
         self._previous = {e.path: e for e in seen.entries} if transactional else {}
         self._entries: dict[str, Entry] = {}
@@ -293,7 +312,8 @@ class OutputFolder:
         files modkit wrote that were changed since, or is not a folder, or another modkit is
         writing there. A run's earlier files are removed now; a transaction's when it finishes."""
         folder = Path(path).absolute()
-        created = _Inspection.of(folder, kind, force).created
+        _Inspection.of(folder, kind, force)
+        created = tuple(p for p in (folder, *folder.parents) if not (p.exists() or p.is_symlink()))
         folder.mkdir(parents=True, exist_ok=True)
         lock = _lock(folder)
         try:
@@ -371,6 +391,14 @@ class OutputFolder:
         self._save()
         os.replace(tmp, target)
 
+    def remove_temporaries(self) -> None:
+        """Remove modkit's temporary files (:func:`is_temporary`) at the folder's top that were
+        not there when it was claimed: what a drawing process left when it was stopped."""
+        for entry in os.scandir(self.path):
+            if is_temporary(entry.name) and entry.name not in self._foreign \
+                    and entry.is_file(follow_symlinks=False):
+                (self.path / entry.name).unlink(missing_ok=True)
+
     # ending
 
     def finish(self, status: Status = Status.COMPLETE) -> None:
@@ -387,15 +415,15 @@ class OutputFolder:
 
     def rollback(self) -> None:
         """Leave the folder as it was: remove what this claim wrote but did not put in place yet,
-        the folders it made, and the folder itself if it made it."""
+        the folders it made, and the folder itself and its parents if it made them."""
         for tmp, _ in self._staged:
             tmp.unlink(missing_ok=True)
         self._staged.clear()
         for d in reversed(self._dirs):
             _rmdir_if_empty(d)
         self._release()
-        if self._created:
-            _rmdir_if_empty(self.path)
+        for made in self._created:  # deepest first: the folder, then the parents it needed
+            _rmdir_if_empty(made)
 
     def __enter__(self) -> OutputFolder:
         return self
@@ -455,14 +483,21 @@ def _umask() -> int:
 
 
 def _lock(folder: Path):
-    """Hold ``folder``'s lock, or refuse: another modkit is writing there."""
-    fd = os.open(folder / LOCK, os.O_RDWR | os.O_CREAT | getattr(os, "O_NOFOLLOW", 0), 0o644)
+    """Hold ``folder``'s lock, or refuse: another modkit is writing there, or a ``.modkit-lock``
+    that is not modkit's is in the way (it is kept)."""
+    path = folder / LOCK
+    if (path.exists() or path.is_symlink()) and not _is_lock(path):
+        raise OutputRefused(folder, f"holds a {LOCK} that modkit did not write; move it elsewhere, "
+                            "or choose another folder", (LOCK,))
+    fd = os.open(path, os.O_RDWR | os.O_CREAT | getattr(os, "O_NOFOLLOW", 0), 0o644)
     try:
         fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
     except OSError:
         os.close(fd)
         raise OutputRefused(folder, "another modkit is writing into this folder now; wait for it, "
                             "or choose another folder") from None
+    os.ftruncate(fd, 0)
+    os.write(fd, LOCK_TEXT)
     return fd
 
 

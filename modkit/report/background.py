@@ -309,10 +309,7 @@ class Drawing:
         for drawer in self._drawers:
             drawer.end()
         self._drawers = []
-        # every temporary file at the folder's top: this process writes none meanwhile
-        for leftover in self.folder.path.glob(f"{TMP_PREFIX}*"):
-            if leftover.is_file() and not leftover.is_symlink():
-                leftover.unlink(missing_ok=True)
+        self.folder.remove_temporaries()  # at the folder's top: this process writes none meanwhile
 
     def __enter__(self) -> Drawing:
         return self
