@@ -217,3 +217,31 @@ def test_without_offscreen_gl_compile_goes_on_and_render_says_why(tmp_path, caps
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("no picture: no offscreen OpenGL")
     assert not (tmp_path / "q.png").exists()
+
+
+def test_a_picture_edited_with_its_text_kept_is_not_replaced(tmp_path, capsys):
+    """An editor that saves modkit's picture again, text chunks and all (here Pillow, one pixel
+    painted), or an older modkit's picture without the seal: no longer modkit's to replace
+    (issue 32, item 5); modkit's own picture still is."""
+    from PIL import Image, PngImagePlugin
+
+    out = tmp_path / "q.png"
+    assert main(["render", "quadruped", "-o", str(out), "-q"]) == 0
+    assert render.is_unedited_picture(out)
+    edited = tmp_path / "edited.png"
+    with Image.open(out) as image:
+        info = PngImagePlugin.PngInfo()
+        for key, value in image.text.items():
+            info.add_text(key, value)
+        image.putpixel((5, 5), (255, 0, 0, 255))
+        image.save(edited, pnginfo=info)
+    unsealed = tmp_path / "older.png"
+    data = out.read_bytes()
+    unsealed.write_bytes(data[:-(len(render._seal_chunk(b"")) + 12)] + data[-12:])
+    for theirs in (edited, unsealed):
+        before = theirs.read_bytes()
+        assert render.is_modkit_picture(theirs) and not render.is_unedited_picture(theirs)
+        assert main(["render", "quadruped", "-o", str(theirs)]) == 1
+        assert "is not a picture modkit rendered, or was changed since" in capsys.readouterr().err
+        assert theirs.read_bytes() == before
+    assert main(["render", "quadruped", "-o", str(out), "-q"]) == 0

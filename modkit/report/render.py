@@ -18,10 +18,13 @@ output folder writes the bytes through :class:`modkit.io.outputs.OutputFolder`.
 from __future__ import annotations
 
 import copy
+import hashlib
 import io
 import math
 import os
+import struct
 import time
+import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -41,6 +44,8 @@ PANEL = (400, 300)  # px, width and height of each rendered panel (the model's o
 DPI = 100
 SOFTWARE = f"modkit {__version__} render"  # the PNG's Software text: how a picture of modkit's is known
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+SEAL = b"modkit-sha256"  # the key of a picture's last text chunk: the SHA-256 of every byte before it
+MAX_PICTURE = 64 << 20  # bytes: a larger file is not a picture of modkit's
 PERSPECTIVE = {"elevation": -30.0, "from_front": 0.55, "from_right": 0.85}  # camera direction
 MARGIN = 0.035  # m of room around the robot in the orthographic panels, for the labels
 MIN_RADIUS = 0.05  # m: the perspective camera frames at least a sphere of this radius
@@ -389,7 +394,25 @@ def _annotate(compiled: CompiledRobot, views: list[_View], points: _Points, arro
         size = (int(round(width_in * DPI)), int(round(height_in * DPI)))
     finally:
         plt.close(fig)
-    return buffer.getvalue(), labels, size
+    return _sealed(buffer.getvalue()), labels, size
+
+
+def _chunk(kind: bytes, data: bytes) -> bytes:
+    """One PNG chunk: length, type, data and the CRC of type and data."""
+    return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
+
+
+def _seal_chunk(body: bytes) -> bytes:
+    return _chunk(b"tEXt", SEAL + b"\x00" + hashlib.sha256(body).hexdigest().encode("ascii"))
+
+
+def _sealed(png: bytes) -> bytes:
+    """``png`` with a last text chunk, before IEND, holding the SHA-256 of all that comes before
+    it: what tells a picture modkit wrote from one an editor saved again, text chunks and all."""
+    body, end = png[:-12], png[-12:]
+    if end[4:8] != b"IEND":
+        raise ValueError("not a whole PNG: it does not end with IEND")
+    return body + _seal_chunk(body) + end
 
 
 def _count(n: int, what: str) -> str:
@@ -499,7 +522,6 @@ def picture_digest(compiled: CompiledRobot) -> str:
     the servo dynamics nor any note of sources. A picture whose digest differs from its design's
     is stale. The numbers are the catalogue's and the design's as read, so the digest does not
     depend on the machine."""
-    import hashlib
     import json
     from dataclasses import asdict
 
@@ -546,8 +568,23 @@ def picture_text(path: str | Path) -> dict[str, str]:
 
 def is_modkit_picture(path: str | Path) -> bool:
     """Whether ``path`` is a regular file (not a link) holding a PNG that modkit rendered (its
-    Software text says so)."""
+    Software text says so); :func:`is_unedited_picture` says whether it is still as written."""
     return picture_text(path).get("Software", "").startswith("modkit ")
+
+
+def is_unedited_picture(path: str | Path) -> bool:
+    """Whether ``path`` is a regular file (not a link) holding a picture modkit rendered, byte for
+    byte as written: it ends with the seal (:func:`_sealed`) of all that comes before it."""
+    path = Path(path)
+    if path.is_symlink() or not path.is_file() or path.stat().st_size > MAX_PICTURE:
+        return False
+    data = path.read_bytes()
+    tail = len(_seal_chunk(b"")) + 12  # the seal and IEND
+    if len(data) <= len(PNG_SIGNATURE) + tail or not data.startswith(PNG_SIGNATURE):
+        return False
+    body = data[:-tail]
+    return data[-tail:] == _seal_chunk(body) + data[-12:] and data[-8:-4] == b"IEND" \
+        and is_modkit_picture(path)
 
 
 def picture_comment(compiled: CompiledRobot) -> str:
@@ -563,8 +600,9 @@ def check_picture_path(path: str | Path) -> Path:
         raise OutputRefused(path, "is not the name of a .png file; give -o FILE.png, or a folder")
     if path.is_dir():
         raise OutputRefused(path, "is a folder; give -o FILE.png, or the folder to hold <name>.png")
-    if (path.exists() or path.is_symlink()) and not is_modkit_picture(path):
-        raise OutputRefused(path, "is there already and is not a picture modkit rendered; move it "
+    if (path.exists() or path.is_symlink()) and not is_unedited_picture(path):
+        raise OutputRefused(path, "is there already and is not a picture modkit rendered, or was "
+                            "changed since (an edit, or an older modkit's picture); move it "
                             "elsewhere, or choose another name")
     return path
 
