@@ -460,3 +460,26 @@ def test_modkits_own_leftovers_are_still_removed(tmp_path):
     assert main([*WALK_1S, "-o", str(out)]) == 0
     assert not leftover.exists() and not (out / LOCK).exists()
     assert manifest(out)["status"] == "complete"
+
+
+@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+def test_a_compile_stopped_while_its_libraries_load_is_interrupted(tmp_path, signum):
+    """A signal at any moment of a compile's first second, while trimesh and MuJoCo load
+    (trimesh swallowed a Ctrl-C there and the compile ran on to exit 0; a SIGTERM failed
+    MuJoCo's import): the command is interrupted, says so in one line, and leaves nothing
+    (issue 32, item 8). Offsets from the start, spread by a seeded draw."""
+    import random
+
+    rng = random.Random(int(signum))
+    env = {**os.environ, "PYTHONPATH": str(REPO)}
+    for at in sorted(rng.uniform(0.1, 0.8) for _ in range(6)):
+        out = tmp_path / f"at-{at:.3f}"
+        proc = subprocess.Popen([sys.executable, "-m", "modkit", "compile", "quadruped", "-o", str(out)],
+                                env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        time.sleep(at)
+        proc.send_signal(signum)
+        _, err = proc.communicate(timeout=60)
+        # killed by the signal before Python could handle it counts too: a shell shows 128 + signal
+        assert proc.returncode in (128 + signum, -signum), (at, proc.returncode, err)
+        assert "Traceback" not in err, (at, err)
+        assert not out.exists(), at

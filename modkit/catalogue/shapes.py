@@ -14,8 +14,18 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from modkit.signals import signals_held
+
 if TYPE_CHECKING:  # imported where a mesh is made: reading a catalogue needs none of it (0.5 s)
     import trimesh
+
+
+def _trimesh():
+    """trimesh, imported with Ctrl-C and SIGTERM held: its import swallows a KeyboardInterrupt
+    (:mod:`modkit.signals`)."""
+    with signals_held():
+        import trimesh
+    return trimesh
 
 
 @cache
@@ -23,7 +33,7 @@ def _axis_transform(axis: str) -> np.ndarray:
     """The 4x4 transform that turns a shape's own z axis onto ``axis``."""
     if axis == "z":
         return np.eye(4)
-    import trimesh
+    trimesh = _trimesh()
 
     return trimesh.transformations.rotation_matrix(*{"x": (np.pi / 2, [0, 1, 0]),
                                                      "y": (-np.pi / 2, [1, 0, 0])}[axis])
@@ -58,7 +68,7 @@ class Shape:
     def mesh(self) -> trimesh.Trimesh:
         """The shape as a trimesh mesh in its part's frame (metres): a cylinder of 32 sections, a
         sphere or hemisphere from an icosphere."""
-        import trimesh
+        trimesh = _trimesh()
 
         if self.kind is ShapeKind.BOX:
             m = trimesh.creation.box(extents=self.size)
@@ -113,7 +123,7 @@ class MassProperties:
 def union_mesh(shapes: tuple[Shape, ...]) -> trimesh.Trimesh:
     """The meshes of ``shapes`` concatenated into one trimesh mesh (not merged: a part body's
     primitives are meant not to overlap)."""
-    import trimesh
+    trimesh = _trimesh()
 
     mesh = trimesh.util.concatenate([s.mesh() for s in shapes])
     # trimesh annotates the result as any Geometry; from meshes (or none) it is a Trimesh

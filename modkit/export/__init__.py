@@ -8,4 +8,8 @@ chose another, e.g. ``MUJOCO_GL=osmesa``.
 
 import os as _os
 
+from modkit.signals import signals_held as _signals_held
+
 _os.environ.setdefault("MUJOCO_GL", "egl")
+with _signals_held():  # a SIGTERM while its C extension initialises would fail the import
+    import mujoco as _mujoco  # noqa: F401

@@ -11,10 +11,13 @@ extension element tells MuJoCo's URDF importer where the meshes are.
 from __future__ import annotations
 
 import numpy as np
-import yourdfpy
 from lxml import etree
 
 from modkit import geometry as geo
+from modkit.signals import signals_held
+
+with signals_held():  # it imports trimesh, whose import swallows a Ctrl-C (modkit.signals)
+    import yourdfpy
 from modkit.build.assembly import Robot
 from modkit.build.inertia import link_inertial
 from modkit.catalogue.shapes import ShapeKind

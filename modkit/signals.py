@@ -1,0 +1,43 @@
+"""Ctrl-C and SIGTERM held over the few steps that would lose them, and let through after.
+
+trimesh (imported by yourdfpy too) wraps its optional imports in ``except BaseException``, which
+swallows the KeyboardInterrupt of a Ctrl-C that arrives while it is imported (a run stopped in
+its first two seconds went on to its end and exited 0), and an exception raised by the SIGTERM
+handler while a C extension such as MuJoCo initialises fails that import ('initialization
+failed', an internal error). :func:`signals_held` holds both signals in the main thread over
+such a step; one that arrives meanwhile is raised again when the step is done, and ends the
+command as usual (exit 130 or 143).
+"""
+
+from __future__ import annotations
+
+import signal
+import threading
+from collections.abc import Iterator
+from contextlib import contextmanager
+
+HELD = (signal.SIGINT, signal.SIGTERM)
+
+
+@contextmanager
+def signals_held() -> Iterator[None]:
+    """Hold SIGINT and SIGTERM while the block runs: each is noted, not acted on, and the first
+    one noted is raised again when the block ends, for the handlers in force before it. (Blocking
+    them with ``pthread_sigmask`` does not do: the kernel hands a signal to another thread, such
+    as one of OpenBLAS's, and Python runs its handler in the main thread all the same.) Only in
+    the main thread, where Python handles signals; elsewhere the block runs as it is."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = {s: signal.getsignal(s) for s in HELD}
+    held = [s for s, handler in previous.items() if handler is not None]  # None: set from C, kept
+    noted: list[int] = []
+    for s in held:
+        signal.signal(s, lambda signum, frame: noted.append(signum))
+    try:
+        yield
+    finally:
+        for s in held:
+            signal.signal(s, previous[s])
+        if noted:
+            signal.raise_signal(noted[0])
