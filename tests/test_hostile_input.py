@@ -315,3 +315,13 @@ def test_an_unknown_opengl_backend_is_one_message_not_an_internal_error(tmp_path
     assert "MUJOCO_GL=bogus: MuJoCo could not start this OpenGL backend" in done.stderr
     assert "use MUJOCO_GL=egl" in done.stderr and "Traceback" not in done.stderr
     assert not out.exists()
+
+
+@pytest.mark.parametrize("command", ["reproduce", "designs"])
+def test_an_option_a_command_would_ignore_is_refused(command, tmp_path, capsys):
+    """reproduce and designs use the shipped parts only: --catalogue was accepted and ignored
+    (issue 32, item 15); now it is bad usage, exit 2, before any work."""
+    with pytest.raises(SystemExit) as stop:
+        main([command, "--catalogue", str(tmp_path)])
+    assert stop.value.code == 2
+    assert "unrecognized arguments: --catalogue" in capsys.readouterr().err

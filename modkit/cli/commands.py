@@ -619,9 +619,11 @@ def parser() -> argparse.ArgumentParser:
     common = argparse.ArgumentParser(add_help=False)
     common.add_argument("-v", "--verbose", action="count", default=0, help="say more")
     common.add_argument("-q", "--quiet", action="store_true", help="print only errors")
-    common.add_argument("--catalogue", metavar="DIR", help="part catalogue folder (default: "
-                        "the shipped parts/)")
     common.add_argument("--json", action="store_true", help="machine-readable output")
+    catalogue = argparse.ArgumentParser(add_help=False)  # not reproduce's nor designs': shipped parts only
+    catalogue.add_argument("--catalogue", metavar="DIR", help="part catalogue folder (default: "
+                       "the shipped parts/)")
+    with_parts = [common, catalogue]
     writes = argparse.ArgumentParser(add_help=False)
     writes.add_argument("--force", action="store_true", help="write into the output folder even "
                         "if it holds files modkit did not write (they are kept)")
@@ -630,7 +632,8 @@ def parser() -> argparse.ArgumentParser:
                         help="a parameter of a design family (a design with 'parameters:'), "
                         "repeatable; the others take their defaults (docs/designing.md, section 10)")
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    s = sub.add_parser("compile", parents=[common, writes, family], help="compile a design to URDF, MJCF, "
+    s = sub.add_parser("compile", parents=[*with_parts, writes, family],
+                       help="compile a design to URDF, MJCF, "
                        "meshes and maps.json", description="Validate DESIGN and write "
                        "<name>.urdf, <name>.xml (MuJoCo), meshes/ and maps.json into one folder.")
     s.add_argument("design", help="design file, or the name of a shipped design")
@@ -638,7 +641,8 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("--no-picture", action="store_true", help="skip the picture <name>.png "
                    "(see `modkit render`)")
     s.set_defaults(func=cmd_compile)
-    s = sub.add_parser("render", parents=[common, family], help="pictures of designs at their neutral pose",
+    s = sub.add_parser("render", parents=[*with_parts, family],
+                       help="pictures of designs at their neutral pose",
                        description="Compile each DESIGN in memory and render its neutral pose "
                        "(perspective, top and side; limbs labelled with their name and paper index, "
                        "servos marked by role, load cells, the forward arrow) to a PNG.")
@@ -648,19 +652,21 @@ def parser() -> argparse.ArgumentParser:
                    "folder for <name>.png each (default ./<name>.png); replaces only pictures "
                    "modkit rendered")
     s.set_defaults(func=cmd_render)
-    s = sub.add_parser("validate", parents=[common, family], help="report every problem of designs",
+    s = sub.add_parser("validate", parents=[*with_parts, family], help="report every problem of designs",
                        description="Check designs completely, report every problem with its "
                        "location, and exit 1 if any has an error.")
     s.add_argument("designs", nargs="+", metavar="DESIGN",
                    help="design files, or names of shipped designs (`modkit designs`)")
     s.set_defaults(func=cmd_validate)
-    s = sub.add_parser("show", parents=[common, family], help="the limb/sensor map of a design as a table",
+    s = sub.add_parser("show", parents=[*with_parts, family],
+                       help="the limb/sensor map of a design as a table",
                        description="Compile DESIGN in memory and print its derived limb map.")
     s.add_argument("design", help="design file, or the name of a shipped design (`modkit designs`)")
     s.add_argument("-o", "--picture", metavar="FILE.png|DIR", help="also render the design's "
                    "picture (as `modkit render -o` does)")
     s.set_defaults(func=cmd_show)
-    s = sub.add_parser("learn", parents=[common, writes, family], help="twitch in simulation and learn the "
+    s = sub.add_parser("learn", parents=[*with_parts, writes, family],
+                       help="twitch in simulation and learn the "
                        "Jacobian, the limb assignment and the Tegotae matrix",
                        description="Compile DESIGN, twitch every servo in MuJoCo (paper III-B) and "
                        "write learning.json and figures.")
@@ -697,7 +703,8 @@ def parser() -> argparse.ArgumentParser:
     direction.add_argument("--waypoints", metavar="X,Y;X,Y;...",
                            help="walk through these points, metres forward and to the left of the "
                            "start, and end at the last (e.g. '1,0;1,1;0,1;0,0'); learned coefficients only")
-    s = sub.add_parser("walk", parents=[common, writes, family, walk_opts], help="walk a design with the "
+    s = sub.add_parser("walk", parents=[*with_parts, writes, family, walk_opts],
+                       help="walk a design with the "
                        "Tegotae controller and report the gait", description="Walk DESIGN with the "
                        "generalized Tegotae controller (eq. 3-5) or a hard-coded gait, and write "
                        "summary.json, report.md, figures and walk.mp4 into the run folder.")
@@ -710,14 +717,16 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("--fixed", metavar="trot|tripod|bipod|PHASES",
                    help="hard-coded gait with these phase offsets and no feedback (the baseline)")
     s.set_defaults(func=cmd_walk)
-    s = sub.add_parser("run", parents=[common, writes, family, walk_opts], help="compile, learn and walk "
+    s = sub.add_parser("run", parents=[*with_parts, writes, family, walk_opts],
+                       help="compile, learn and walk "
                        "with defaults: the main job", description="Compile DESIGN, learn by twitching, "
                        "walk it from phases 0 with the learned coefficients and report what emerged.")
     s.add_argument("design", help="design file, or the name of a shipped design (`modkit designs`)")
     s.set_defaults(func=cmd_run)
     from modkit.cli.experiment import add_arguments
 
-    s = sub.add_parser("experiment", parents=[common, writes, family], help="robustness experiments: initial "
+    s = sub.add_parser("experiment", parents=[*with_parts, writes, family],
+                       help="robustness experiments: initial "
                        "phases, push, block, load, sensor loss, amputation, parameter sweep",
                        description="Learn once, then run the experiment's walks in parallel and "
                        "report the gait before and after each event.")
@@ -738,8 +747,8 @@ def parser() -> argparse.ArgumentParser:
     from modkit.cli.sweep import register as register_sweep
 
     add_executor_options(s)  # reproduce's --ray, --ray-address
-    register_sweep(sub, [common, writes])
-    s = sub.add_parser("parts", parents=[common], help="the part catalogue and each part's ports",
+    register_sweep(sub, [*with_parts, writes])
+    s = sub.add_parser("parts", parents=with_parts, help="the part catalogue and each part's ports",
                        description="List the part catalogue, or describe one part type.")
     s.add_argument("name", nargs="?", help="a part type to describe")
     s.set_defaults(func=cmd_parts)
