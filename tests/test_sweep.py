@@ -19,6 +19,7 @@ from conftest import REPO
 
 from modkit.cli import main
 from modkit.digest import digest
+from modkit.errors import DesignError
 from modkit.runs.executor import ExecutorError, ProcessExecutor, RayExecutor
 from modkit.runs.sweep import (
     COLUMNS,
@@ -222,3 +223,20 @@ def test_a_run_s_folder_is_one_command_away():
     assert learn_cmd.startswith("modkit learn ") and "--cycles 1 " in learn_cmd
     assert "--init random" in walk_cmd
     assert "--coefficients runs/legged_pairs-5_femur-beam_80_seed-2/learned/learning.json" in walk_cmd
+
+
+def test_a_grid_of_bad_values_is_refused_after_one_resolve_per_value(monkeypatch):
+    """200 x 20 settings whose 20 are all out of range: refused with one problem per bad value,
+    after 220 resolves, not the 4,000 of every combination (issue 32, item 6)."""
+    from modkit.runs import sweep as sweeps
+
+    calls = []
+    real = sweeps.resolve
+    monkeypatch.setattr(sweeps, "resolve", lambda family, settings: calls.append(1) or real(family, settings))
+    grid = (("scale", tuple(f"{0.5 + i / 1e4:g}" for i in range(200))),
+            ("cells", tuple(str(c) for c in range(3, 23))))
+    with pytest.raises(DesignError) as refused:
+        plan(Sweep(REPO / "tests" / "data" / "family.yaml", grid, 1, SETTINGS))
+    assert len(calls) == 220
+    assert sorted(p.subject for p in refused.value.problems) == ["cells"] * 20
+    assert all("outside its range, 1 to 2" in p.message for p in refused.value.problems)

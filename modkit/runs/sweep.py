@@ -212,6 +212,9 @@ def plan(sweep: Sweep, catalogue: Catalogue | None = None) -> tuple[SweepRun, ..
     raise DesignError with the problems of every combination that does not load (each saying
     with which settings), before anything runs."""
     parts = catalogue if catalogue is not None else load_catalogue()
+    bad = _bad_settings(sweep)
+    if bad:
+        raise DesignError(bad)
     problems: dict[str, tuple[Problem, list[str]]] = {}
     designs: list[tuple[tuple[tuple[str, str], ...], Design]] = []
     for combo in sweep.combinations():
@@ -232,6 +235,25 @@ def plan(sweep: Sweep, catalogue: Catalogue | None = None) -> tuple[SweepRun, ..
             runs.append(SweepRun(combo, seed, run_key(design, parts, combo, seed, sweep.settings),
                                  sweep.settings, request))
     return tuple(runs)
+
+
+SETTING_PROBLEMS = ("invalid-setting", "unknown-parameter")  # a --set value wrong whatever the others
+
+
+def _bad_settings(sweep: Sweep) -> tuple[Problem, ...]:
+    """The problems of each grid value on its own that no other value can mend (not one of its
+    parameter's values, or a parameter the family lacks): one resolve per value, so that a grid
+    of bad values is refused at once, not after resolving every combination (4,000 took 10 s)."""
+    found: dict[str, Problem] = {}
+    for name, values in sweep.grid:
+        for value in values:
+            try:
+                resolve(sweep.family, ((name, value),))
+            except DesignError as exc:
+                for p in exc.problems:
+                    if p.code in SETTING_PROBLEMS:
+                        found.setdefault(str(p), p)
+    return tuple(found.values())
 
 
 def _some(items: list[str], shown: int = 3) -> str:
