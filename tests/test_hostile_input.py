@@ -325,3 +325,32 @@ def test_an_option_a_command_would_ignore_is_refused(command, tmp_path, capsys):
         main([command, "--catalogue", str(tmp_path)])
     assert stop.value.code == 2
     assert "unrecognized arguments: --catalogue" in capsys.readouterr().err
+
+
+def test_a_coefficient_file_whose_name_is_not_utf8_walks_and_is_drawn(tmp_path, capsys):
+    """The file's name titles the figures: one that is not UTF-8 made the drawing fail with a
+    35-line PIL traceback after the walk (issue 32, item 12)."""
+    K = [[-1.0 if i == j else 0.0 for j in range(4)] for i in range(4)]
+    name = os.fsdecode(b"k\xff.json")
+    (tmp_path / name).write_text(json.dumps({"k": K, "sigma": 2.0}))
+    out = tmp_path / "walk"
+    code, err = run(capsys, "walk", "quadruped", "--coefficients", str(tmp_path / name), "--duration", "3",
+                    "--no-video", "-q", "-o", str(out))
+    assert code == 0, err
+    assert json.loads((out / "summary.json").read_text())["coefficients"] == "file k\\udcff.json"
+    assert (out / "walk_gait_diagram.png").stat().st_size > 10_000
+
+
+@pytest.mark.parametrize("diagonal, says", [
+    (0.0, "has no 'sigma', and its 'k' gives none (section IV): K: has a zero trace"),
+    (-1e-300, "has no 'sigma', and the one its 'k' gives (section IV) is 1.8"),
+])
+def test_a_coefficient_files_problem_names_the_file(tmp_path, capsys, diagonal, says):
+    """A K from which no sigma follows, in a file without 'sigma': the message names the file
+    and says the sigma was not in it (issue 32, item 17: "K: has a zero trace", "'sigma' is inf")."""
+    path = tmp_path / "k.json"
+    path.write_text(json.dumps({"k": [[diagonal if i == j else 0.0 for j in range(4)] for i in range(4)]}))
+    code, err = run(capsys, "walk", "quadruped", "--coefficients", str(path), "--duration", "3",
+                    "--no-video", "-q", "-o", str(tmp_path / "w"))
+    assert code == 1 and err.startswith(f"{path}: {says}"), err
+    assert not (tmp_path / "w").exists()

@@ -62,11 +62,18 @@ def coefficients(mode: str, compiled: CompiledRobot, learning: LearningResult | 
         raise RunError(f"{path}: 'k' is for the limbs {excerpt(', '.join(limbs))}, "
                        f"but {m.robot} has {', '.join(labels)}")
     sigma = doc.get("sigma")
-    if sigma is None:
-        sigma = controller.sigma_from_k(K, OMEGA, m.weight, own)
+    if sigma is None:  # section IV's sigma from the file's K, which must allow one
+        try:
+            sigma = controller.sigma_from_k(K, OMEGA, m.weight, own)
+        except controller.ControllerError as exc:
+            raise RunError(f"{path}: has no 'sigma', and its 'k' gives none (section IV): {exc}; "
+                           "give 'sigma'") from None
+        if sigma not in SIGMA:
+            raise RunError(f"{path}: has no 'sigma', and the one its 'k' gives (section IV) is "
+                           f"{quote(sigma)}; valid: {SIGMA}; give 'sigma'")
     if isinstance(sigma, bool) or not isinstance(sigma, (int, float)) or sigma not in SIGMA:
         raise RunError(f"{path}: 'sigma' is {quote(sigma)}; valid: {SIGMA}")
-    return K, float(sigma), f"file {path.name}"
+    return K, float(sigma), f"file {excerpt(path.name)}"  # printable: it titles figures
 
 
 K_ENTRY = Range(-100.0, 100.0)  # a learned K is normalised to [-1, 1] (eq. 8); room for others
