@@ -163,6 +163,9 @@ def test_hostile_values_in_a_design(sandbox, capsys, old, new, words):
     ("value: 0.0526", "value: 1.0e+300", ["'mass' is 1e+300", "0.0001 <= x <= 10 kg"]),
     ("value: 0.0526", "value: .nan", ["'mass' value must be a number"]),
     ("value: 0.0526", "value: 0", ["'mass' is 0", "0.0001 <= x <= 10 kg"]),
+    ("value: 0.0526", "value: 1e-320", ["'mass' value must be a number, not '1e-320' (YAML 1.1 reads "
+                                        "1e-320 as text, an exponent without a '.': write 1.0e-320)"]),
+    ("pos: [0, 0.0135, 0.024]", "pos: [0, 1e-3, 0.024]", ["write 1.0e-3"]),  # issue 32, item 17
     ("radius: 0.011", "radius: 1.0e-320", ["shape sizes are 9.99989e-321", "0.0001 <= x <= 1 m"]),
     ("kp: {value: 9.2", "kp: {value: 1.0e+12", ["'kp' is 1e+12", "N m/rad"]),
     ("pos: [0, 0.0135, 0.024]", "pos: [0, .inf, 0.024]", ["'pos' must be a list of 3 numbers"]),
@@ -354,3 +357,42 @@ def test_a_coefficient_files_problem_names_the_file(tmp_path, capsys, diagonal, 
                     "--no-video", "-q", "-o", str(tmp_path / "w"))
     assert code == 1 and err.startswith(f"{path}: {says}"), err
     assert not (tmp_path / "w").exists()
+
+
+def test_an_output_folder_that_is_a_dangling_link_is_named_so(tmp_path, capsys):
+    """-o on a link to nothing said 'File exists' (issue 32, item 17)."""
+    link = tmp_path / "out"
+    os.symlink(tmp_path / "nowhere", link)
+    code, err = run(capsys, "compile", "quadruped", "-o", str(link))
+    assert code == 1 and f"{link}: is a link to '{tmp_path / 'nowhere'}', which is not there" in err
+    assert link.is_symlink() and not (tmp_path / "nowhere").exists()
+
+
+@pytest.mark.parametrize("argv", [["parts"], ["designs", "--json"], ["show", "quadruped"]])
+def test_a_full_disk_under_stdout_is_one_message_naming_stdout(argv):
+    """`modkit parts > /dev/full` named no file (issue 32, item 17)."""
+    import subprocess
+    import sys
+
+    with open("/dev/full", "w") as full:
+        done = subprocess.run([sys.executable, "-m", "modkit", *argv], stdout=full, stderr=subprocess.PIPE,
+                              text=True, env={**os.environ, "PYTHONPATH": str(REPO)}, timeout=120)
+    assert done.returncode == 1, done.stderr
+    assert done.stderr.strip().splitlines() == ["stdout: No space left on device; modkit's output could "
+                                                "not be written there"]
+
+
+def test_a_negative_list_after_an_option_is_its_value(tmp_path, capsys):
+    """`--init -6.28,0,0,0` was taken for an option (issue 32, item 17)."""
+    out = tmp_path / "w"
+    code, err = run(capsys, "walk", "quadruped", "--coefficients", "simple", "--init", "-6.28,0,0,0",
+                    "--duration", "2", "--no-video", "-q", "-o", str(out))
+    assert code == 0, err
+    assert json.loads((out / "summary.json").read_text())["initial_phases"][0] == -6.28
+
+
+def test_servos_that_never_moved_are_named(tmp_path, capsys):
+    """`learn --amplitude 1e-300` listed the servos by index (issue 32, item 17)."""
+    code, err = run(capsys, "learn", "quadruped", "--amplitude", "1e-300", "-q", "-o", str(tmp_path / "l"))
+    assert code == 1
+    assert "quadruped's servos hip_" in err and "(got [" not in err and "learn --amplitude DEG" in err

@@ -13,6 +13,7 @@ import dataclasses
 import json
 import math
 import os
+import re
 import signal
 import sys
 import threading
@@ -43,7 +44,7 @@ class Console:
         self.errors: list[str] = []  # what error() printed, for the document of a failure
 
     def _text(self, text: str) -> None:
-        print(text, file=sys.stderr if self.document_mode else sys.stdout)
+        _write(text, sys.stderr if self.document_mode else sys.stdout)
 
     def info(self, text: str = "") -> None:
         """Print ``text`` for people unless ``--quiet`` was given (stdout; stderr under ``--json``)."""
@@ -61,7 +62,7 @@ class Console:
         if self.documents:
             raise RuntimeError("a command printed a second JSON document")
         self.documents += 1
-        print(json.dumps(doc, indent=indent))
+        _write(json.dumps(doc, indent=indent), sys.stdout)
 
     def error(self, text: str) -> None:
         """Print ``text`` to stderr, whatever the verbosity."""
@@ -74,6 +75,26 @@ class Console:
         if self.document_mode and self.documents == 0 and code != 0:
             self.document({"command": command, "exit": code, "errors": self.errors})
         return code
+
+
+class StreamError(ModkitError):
+    """stdout or stderr could not be written (a full disk, a closed file): its name and why."""
+
+    def __init__(self, name: str, exc: OSError):
+        super().__init__(f"{name}: {exc.strerror or exc}; modkit's output could not be written there")
+
+
+def _write(text: str, stream) -> None:
+    """``text`` and a line break on ``stream``; :class:`StreamError` if it cannot be written (a
+    reader that went away is a BrokenPipeError, which :func:`main` handles)."""
+    try:
+        print(text, file=stream)
+    except BrokenPipeError:
+        raise
+    except OSError as exc:
+        if stream is sys.stdout:
+            _drop_stdout()  # what is buffered would fail again at the end
+        raise StreamError("stdout" if stream is sys.stdout else "stderr", exc) from None
 
 
 def _settings(args) -> dict[str, str]:
@@ -806,7 +827,8 @@ class Interrupted(KeyboardInterrupt):
 def main(argv: list[str] | None = None) -> int:
     """Run the command line on ``argv`` (default ``sys.argv[1:]``) and return its exit code (see the
     module docstring); bad usage exits 2 through argparse's SystemExit instead."""
-    args = parser().parse_args(argv)
+    p = parser()
+    args = p.parse_args(_negative_values_joined(p, sys.argv[1:] if argv is None else list(argv)))
     out = Console(-1 if args.quiet else args.verbose, document_mode=getattr(args, "json", False))
     previous = signal.getsignal(signal.SIGTERM)
     in_main_thread = threading.current_thread() is threading.main_thread()
@@ -814,13 +836,38 @@ def main(argv: list[str] | None = None) -> int:
         signal.signal(signal.SIGTERM, _stop_on)
     try:
         code = out.failed(args.command, _dispatch(args, out))
-        sys.stdout.flush()  # here, where a reader that has gone is still seen
+        sys.stdout.flush()  # here, where a reader that has gone, or a full disk, is still seen
         return code
     except BrokenPipeError:  # the reader of our output went away (e.g. `| head`)
         return _closed_pipe()
+    except OSError as exc:  # the last of stdout could not be written
+        _drop_stdout()
+        out.error(f"modkit {args.command}: {StreamError('stdout', exc)}")
+        return 1
     finally:
         if in_main_thread:
             signal.signal(signal.SIGTERM, previous)
+
+
+NEGATIVE = re.compile(r"-[0-9.]\S*")  # a value that starts with a minus: -6.28,0,0,0 or -90
+
+
+def _negative_values_joined(p: argparse.ArgumentParser, argv: list[str]) -> list[str]:
+    """``--init -6.28,0,0,0`` as ``--init=-6.28,0,0,0``: argparse takes a value that starts with
+    '-' and is not one plain number for an option, and says the option lacks its argument."""
+    sub = next(a for a in p._actions if isinstance(a, argparse._SubParsersAction))
+    taking = {o for command in sub.choices.values() for a in command._actions
+              if a.option_strings and a.nargs is None for o in a.option_strings}
+    joined: list[str] = []
+    at = 0
+    while at < len(argv):
+        if argv[at] in taking and at + 1 < len(argv) and NEGATIVE.fullmatch(argv[at + 1]):
+            joined.append(f"{argv[at]}={argv[at + 1]}")
+            at += 2
+        else:
+            joined.append(argv[at])
+            at += 1
+    return joined
 
 
 EXIT_CLOSED_PIPE = 128 + 13  # as a program that SIGPIPE ended: never 0, whatever the command did
@@ -828,11 +875,17 @@ EXIT_CLOSED_PIPE = 128 + 13  # as a program that SIGPIPE ended: never 0, whateve
 
 def _closed_pipe() -> int:
     """The exit code once stdout's reader has gone; what is still buffered is dropped quietly."""
+    _drop_stdout()
+    return EXIT_CLOSED_PIPE
+
+
+def _drop_stdout() -> None:
+    """Point stdout at the null device: what is still buffered goes nowhere, and the flush at
+    exit raises no second error."""
     try:
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # no error at exit's flush
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
     except (OSError, ValueError):
         pass
-    return EXIT_CLOSED_PIPE
 
 
 def _dispatch(args, out: Console) -> int:

@@ -39,7 +39,7 @@ from enum import Enum
 from pathlib import Path
 
 from modkit._version import __version__
-from modkit.errors import ModkitError
+from modkit.errors import ModkitError, one_line
 
 MANIFEST = "modkit-manifest.json"
 MANIFEST_FORMAT = "modkit-manifest/2"  # /1 listed no inode and time: its files are not provably ours
@@ -242,6 +242,9 @@ class _Inspection:
     def of(cls, folder: Path, kind: str, force: bool) -> _Inspection:
         if folder.exists() and not folder.is_dir():
             raise OutputRefused(folder, "is a file, not a folder; choose a folder for the output")
+        if folder.is_symlink() and not folder.exists():
+            raise OutputRefused(folder, f"is a link to {one_line(os.readlink(folder))[:80]!r}, which is "
+                                "not there; make that folder, or choose another")
         if not folder.exists():
             return cls((), (), ())
         manifest = _read_manifest(folder)

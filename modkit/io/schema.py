@@ -140,6 +140,20 @@ def choices_text(choices: Iterable[str]) -> str:
     return ", ".join(shown) + more
 
 
+YAML11_EXPONENT = re.compile(r"[-+]?[0-9]+[eE][-+]?[0-9]+")  # a number to YAML 1.2, text to 1.1
+
+
+def _yaml_number_hint(value: Any, kind: str) -> str:
+    """Why a number came out as text: YAML 1.1 (PyYAML's) reads ``1e-3`` without a '.' as a string."""
+    texts = value if kind == "vec3" and isinstance(value, list) else [value]
+    odd = next((t for t in texts if isinstance(t, str) and YAML11_EXPONENT.fullmatch(t)), None)
+    if odd is None:
+        return ""
+    mantissa, exponent = re.split("[eE]", odd)
+    return (f" (YAML 1.1 reads {excerpt(odd)} as text, an exponent without a '.': write "
+            f"{excerpt(mantissa)}.0e{excerpt(exponent)})")
+
+
 class Reader:
     """Reads fields of one file, appending every problem to ``problems``."""
 
@@ -169,7 +183,8 @@ class Reader:
             "mapping": lambda v: isinstance(v, dict),
         }[kind](value)
         if not ok:
-            self.problem("wrong-type", f"{what} must be {TYPE_NAMES[kind]}, not {quote(value)}", path)
+            self.problem("wrong-type", f"{what} must be {TYPE_NAMES[kind]}, not {quote(value)}"
+                         f"{_yaml_number_hint(value, kind)}", path)
         return ok
 
     def check_range(self, value: float, valid: Range, path: tuple, what: str) -> bool:

@@ -226,7 +226,16 @@ def learn(compiled: CompiledRobot, seed: int = 0, protocol: TwitchProtocol = Twi
     # slip: how far each foot moved from where it stood when the first twitch began
     foot_drift = np.max(np.linalg.norm((np.array(feet_at_rest) - feet_at_rest[0])[:, :, :2], axis=2),
                         axis=0)
-    learning = routine.learn(record_history=record_history)
+    try:
+        learning = routine.learn(record_history=record_history)
+    except controller.ControllerError as exc:
+        if exc.quantity != "twitching" or not isinstance(exc.value, list):
+            raise
+        names = [m.servos[j].name for j in exc.value]  # the controller knows servos by index
+        raise controller.ControllerError(
+            "twitching", f"{m.robot}'s servos {', '.join(names)} did not move in either direction "
+            f"in any twitch of {math.degrees(protocol.amplitude):.3g} deg, so nothing can be learned "
+            "of them", expected="a larger twitch amplitude (learn --amplitude DEG; default 8.2)") from None
     W = learning.jacobian.jacobian
     w_neg, w_pos = learning.jacobian.w_negative, learning.jacobian.w_positive
     one_way = {j for j, _ in learning.one_way}
