@@ -396,3 +396,24 @@ def test_servos_that_never_moved_are_named(tmp_path, capsys):
     code, err = run(capsys, "learn", "quadruped", "--amplitude", "1e-300", "-q", "-o", str(tmp_path / "l"))
     assert code == 1
     assert "quadruped's servos hip_" in err and "(got [" not in err and "learn --amplitude DEG" in err
+
+
+@pytest.mark.parametrize("text", [
+    "name: q\nroot: *" + "x" * 500_000 + "\n",  # an alias to nothing
+    "name: q\nroot: !" + "x" * 500_000 + " body\n",  # a tag of no constructor
+])
+def test_a_huge_name_yaml_quotes_is_clipped(tmp_path, capsys, text):
+    """A 500 kB alias or tag name was quoted whole: a 500 kB message (issue 32, item 16)."""
+    design = tmp_path / "huge.yaml"
+    design.write_text(text)
+    code, err = run(capsys, "validate", str(design))
+    assert code == 1 and "x" * 36 + "...'" in err and len(err) < 400, err[:400]
+
+
+def test_a_long_setting_is_clipped_where_it_is_located(capsys):
+    """`--set femur=<1001 characters>`: the location quoted 51 (issue 32, item 16)."""
+    family = REPO / "tests" / "data" / "family.yaml"
+    code, err = run(capsys, "show", str(family), "--set", "femur=" + "y" * 1001)
+    assert code == 1
+    where = err.split(": ", 1)[0]
+    assert where.startswith("--set femur=y") and len(where) <= len("--set ") + 40, where

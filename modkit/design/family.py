@@ -268,7 +268,7 @@ def settings_from_arguments(arguments: Sequence[str]) -> dict[str, str]:
 def command_line(argument: str) -> SourceLocation:
     """The location of a ``--set`` argument in messages: the option as typed, shortened (quoted
     when it is blank)."""
-    return SourceLocation(f"--set {excerpt(argument, 60) if argument.strip() else repr(argument)}")
+    return SourceLocation(f"--set {excerpt(argument) if argument.strip() else repr(argument)}")
 
 
 def resolve_settings(parameters: Mapping[str, Parameter], settings: Mapping[str, str] | None,

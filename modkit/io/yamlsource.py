@@ -29,12 +29,13 @@ treat the data as read-only.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 from typing import Any
 
 import yaml
 
-from modkit.errors import ModkitError, Problem, SourceLocation
+from modkit.errors import ModkitError, Problem, SourceLocation, one_line
 
 Path = tuple
 
@@ -222,10 +223,10 @@ class _Builder:
     def alias(self, event) -> None:
         name, mark = event.anchor, event.start_mark
         if name in self.open_anchors:
-            raise self.error("yaml-syntax", f"the alias '*{name}' is inside the value it repeats",
-                             mark)
+            raise self.error("yaml-syntax", f"the alias '*{_clipped(name)}' is inside the value it "
+                             "repeats", mark)
         if name not in self.anchors:
-            raise self.error("yaml-syntax", f"found undefined alias '*{name}'", mark)
+            raise self.error("yaml-syntax", f"found undefined alias '*{_clipped(name)}'", mark)
         anchored = self.anchors[name]
         self.grow(anchored.size, mark)
         path = self.slot(mark, anchored.is_scalar, anchored.value)
@@ -279,6 +280,21 @@ def _location(file: str, mark) -> SourceLocation:
     return SourceLocation(file, *_line_col(mark)) if mark else SourceLocation(file)
 
 
+CLIP = 40  # characters of a name PyYAML quotes (an alias, a tag) that a message keeps
+_QUOTED = re.compile(rf"'([^']{{{CLIP + 1},}})'")
+
+
+def _clipped(name: str) -> str:
+    """``name`` as a message quotes it: at most :data:`CLIP` characters, unprintables escaped."""
+    name = one_line(name)
+    return name if len(name) <= CLIP else name[:CLIP - 3] + "..."
+
+
+def _short_quotes(text: str) -> str:
+    """PyYAML's message with each name it quotes clipped (a 500 kB tag was quoted whole)."""
+    return _QUOTED.sub(lambda m: f"'{_clipped(m[1])}'", text)
+
+
 def _short(tag: str) -> str:
     return "!!" + tag[len(_TAG):] if tag.startswith(_TAG) else tag
 
@@ -300,7 +316,7 @@ def _construct(event, tag: str, file: str) -> Any:
     try:
         return _CONSTRUCTOR.construct_object(node, deep=True)
     except yaml.constructor.ConstructorError as exc:
-        raise YamlSyntaxError(Problem("yaml-syntax", f"YAML error: {exc.problem}",
+        raise YamlSyntaxError(Problem("yaml-syntax", f"YAML error: {_short_quotes(str(exc.problem))}",
                                       _location(file, exc.problem_mark))) from None
     except (ValueError, TypeError, KeyError, AttributeError):
         # e.g. `!!int abc`: PyYAML's constructors assume the text fits the tag
@@ -339,7 +355,7 @@ def load_yaml(text: str, file: str) -> tuple[Any, SourceMap]:
         if "maximum nesting depth" in what:  # libyaml's own limit, met while looking ahead
             raise _too_deep(file, exc.problem_mark or exc.context_mark) from None
         mark, what = syntax_error_place(exc)
-        raise YamlSyntaxError(Problem("yaml-syntax", f"YAML syntax error: {what}",
+        raise YamlSyntaxError(Problem("yaml-syntax", f"YAML syntax error: {_short_quotes(what)}",
                                       _location(file, mark))) from None
     except yaml.reader.ReaderError as exc:  # a character YAML does not allow: no mark, a position
         line = text.count("\n", 0, exc.position) + 1
@@ -348,7 +364,7 @@ def load_yaml(text: str, file: str) -> tuple[Any, SourceMap]:
         raise YamlSyntaxError(Problem("yaml-syntax", f"YAML does not allow {what} (a control "
                                       "character) here", SourceLocation(file, line, column))) from None
     except yaml.YAMLError as exc:
-        raise YamlSyntaxError(Problem("yaml-syntax", f"YAML error: {exc}",
+        raise YamlSyntaxError(Problem("yaml-syntax", f"YAML error: {_short_quotes(str(exc))}",
                                       SourceLocation(file))) from None
     finally:
         events.close()
