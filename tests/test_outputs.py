@@ -483,3 +483,21 @@ def test_a_compile_stopped_while_its_libraries_load_is_interrupted(tmp_path, sig
         assert proc.returncode in (128 + signum, -signum), (at, proc.returncode, err)
         assert "Traceback" not in err, (at, err)
         assert not out.exists(), at
+
+
+@pytest.mark.parametrize("command, name", [
+    (WALK_1S, "report.md"), (WALK_1S, "summary.json"),
+    (["learn", "quadruped", "--cycles", "1", "--no-figures", "-q"], "learning.json"),
+    (["compile", "quadruped", "-q"], "quadruped.urdf")])
+def test_force_beside_a_users_file_of_modkits_name_is_refused_before_any_work(tmp_path, capsys,
+                                                                            command, name):
+    """--force writes beside a user's files, never over them: one with the name of a file the
+    command writes is refused at once, not after the whole walk (issue 32, item 17)."""
+    out = tmp_path / "o"
+    out.mkdir()
+    (out / name).write_text("mine")
+    assert main([*command, "-o", str(out), "--force"]) == 1
+    err = capsys.readouterr().err
+    assert f"{name}: modkit writes a file of this name here, and the one there is not modkit's" in err
+    assert "twitching" not in err and "walking" not in err  # nothing ran
+    assert sorted(p.name for p in out.iterdir()) == [name] and (out / name).read_text() == "mine"

@@ -289,7 +289,9 @@ def cmd_compile(args, out: Console) -> int:
     path = compiled.robot.design.file
     out_dir = Path(args.output or Path("build") / compiled.name)
     no_picture = None
-    with OutputFolder.claim(out_dir, "compile", force=args.force, transactional=True) as folder:
+    picture_name = () if args.no_picture else (f"{compiled.name}.png",)
+    with OutputFolder.claim(out_dir, "compile", force=args.force, transactional=True,
+                            writes=(*compiled.files.values(), *picture_name)) as folder:
         paths = compiled.write_into(folder)
         if not args.no_picture:
             from modkit.report.render import NoPicture, render_design
@@ -409,7 +411,7 @@ def cmd_learn(args, out: Console) -> int:
         protocol = dataclasses.replace(protocol, amplitude=math.radians(args.amplitude))
     soft = TWITCH_SOFT if args.soft_margin is None else dataclasses.replace(TWITCH_SOFT,
                                                                           margin=args.soft_margin)
-    with OutputFolder.claim(out_dir, "learn", force=args.force) as folder:
+    with OutputFolder.claim(out_dir, "learn", force=args.force, writes=("learning.json",)) as folder:
         result = learn(compiled, seed=args.seed, protocol=protocol, progress=not args.quiet, soft=soft)
         from modkit.report.figures import foot_layout
 
@@ -570,7 +572,8 @@ def _run(args, out: Console, kind: str, with_model: bool) -> int:
             out.error(str(w))
     from modkit.report.background import Drawing
 
-    with OutputFolder.claim(_run_folder(args, compiled), kind, force=args.force) as folder, \
+    with OutputFolder.claim(_run_folder(args, compiled), kind, force=args.force,
+                            writes=pipeline.RUN_FILES) as folder, \
             Drawing(folder) as drawing:
         stage = "writing the model"
         try:

@@ -143,7 +143,7 @@ def sweep_table(outcomes, args) -> list[str]:
 
 def cmd_experiment(args, out, compiled) -> int:
     """Learn once if need be, run the walks in parallel; write experiment.json, report.md, a gait diagram."""
-    from modkit.runs.experiments import run_cases, write_experiment
+    from modkit.runs.experiments import EXPERIMENT_FILES, run_cases, write_experiment
     from modkit.runs.pipeline import coefficients
     from modkit.sim.learning import learn
 
@@ -151,7 +151,7 @@ def cmd_experiment(args, out, compiled) -> int:
     # bad options, a bad coefficient file, a folder in the way or no Ray: refused before any work
     given = None if args.coefficients == "learned" else coefficients(args.coefficients, compiled, None)
     build_cases(args, compiled, given or coefficients("simple", compiled, None))
-    OutputFolder.check(folder_path, f"experiment {args.kind}", force=args.force)
+    OutputFolder.check(folder_path, f"experiment {args.kind}", force=args.force, writes=EXPERIMENT_FILES)
     runner = executor_for(args)
     learning = learn(compiled, seed=args.seed, record_history=False,
                      progress=not args.quiet) if given is None else None
@@ -160,7 +160,8 @@ def cmd_experiment(args, out, compiled) -> int:
         outcomes = run_cases(cases, executor=runner, progress=not args.quiet)
     extra = {"learned": None if learning is None else {"k": learning.k.tolist(), "sigma": learning.sigma}}
     notes = sweep_table(outcomes, args) if args.kind == "sweep" else []
-    with OutputFolder.claim(folder_path, f"experiment {args.kind}", force=args.force) as folder:
+    with OutputFolder.claim(folder_path, f"experiment {args.kind}", force=args.force,
+                            writes=EXPERIMENT_FILES) as folder:
         report = write_experiment(folder, args.kind, compiled.robot.design.file, outcomes, extra,
                                   notes)
     if args.json:  # the document experiment.json holds

@@ -84,17 +84,24 @@ class CompiledRobot:
         """Write every output into ``out_dir`` (:class:`modkit.io.outputs.OutputFolder`: new, empty
         or an earlier modkit output, whose files are replaced; anything else is refused); return
         the paths. The folder is complete or, if the writing fails, absent."""
-        with OutputFolder.claim(out_dir, "compile", force=force, transactional=True) as folder:
+        with OutputFolder.claim(out_dir, "compile", force=force, transactional=True,
+                                writes=tuple(self.files.values())) as folder:
             return self.write_into(folder)
+
+    @property
+    def files(self) -> dict[str, str]:
+        """The names of the outputs besides ``meshes/``: the MJCF, the URDF and ``maps.json``."""
+        return {"mjcf": f"{self.name}.xml", "urdf": f"{self.name}.urdf", "maps": "maps.json"}
 
     def write_into(self, folder: OutputFolder, under: str = "") -> dict[str, Path]:
         """Write every output into ``folder``, below its subfolder ``under`` if given."""
         at = (under + "/") if under else ""
         for name, data in self.meshes.items():
             folder.write_bytes(f"{at}{MESH_DIR}/{name}.stl", data)
-        paths = {"mjcf": folder.write_text(f"{at}{self.name}.xml", self.mjcf_xml()),
-                 "urdf": folder.write_bytes(f"{at}{self.name}.urdf", self.urdf_bytes),
-                 "maps": folder.write_json(f"{at}maps.json", self.maps_document())}
+        names = self.files
+        paths = {"mjcf": folder.write_text(at + names["mjcf"], self.mjcf_xml()),
+                 "urdf": folder.write_bytes(at + names["urdf"], self.urdf_bytes),
+                 "maps": folder.write_json(at + names["maps"], self.maps_document())}
         return {**paths, "meshes": folder.path / f"{at}{MESH_DIR}"}
 
     def maps_document(self) -> dict:
@@ -106,8 +113,8 @@ class CompiledRobot:
             "design": self.robot.design.file,
             **({"parameters": dict(self.robot.design.parameters)}  # a family member's values
                if self.robot.design.parameters else {}),
-            "mjcf": f"{self.name}.xml",
-            "urdf": f"{self.name}.urdf",
+            "mjcf": self.files["mjcf"],
+            "urdf": self.files["urdf"],
             **self.limb_map.to_dict(),
             "warnings": [str(w) for w in self.warnings],
         }

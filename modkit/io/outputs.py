@@ -239,7 +239,7 @@ class _Inspection:
     foreign: tuple[str, ...]
 
     @classmethod
-    def of(cls, folder: Path, kind: str, force: bool) -> _Inspection:
+    def of(cls, folder: Path, kind: str, force: bool, writes: tuple[str, ...] = ()) -> _Inspection:
         if folder.exists() and not folder.is_dir():
             raise OutputRefused(folder, "is a file, not a folder; choose a folder for the output")
         if folder.is_symlink() and not folder.exists():
@@ -278,6 +278,11 @@ class _Inspection:
             raise OutputRefused(folder, f"{whose} files modkit did not write: {_listing(foreign)}; "
                                 "choose another folder, or give --force to write beside them "
                                 "(they are kept)", tuple(sorted(foreign)))
+        clash = sorted(set(foreign) & set(writes))
+        if clash:  # --force writes beside them, not over them: said now, not after the work
+            raise OutputRefused(folder, f"{_listing(clash)}: modkit writes a file of this name here, "
+                                "and the one there is not modkit's; move it elsewhere, or choose "
+                                "another folder", tuple(clash))
         return cls(entries, tuple(temps), tuple(foreign))
 
 
@@ -302,25 +307,27 @@ class OutputFolder:
             self._save()
 
     @classmethod
-    def check(cls, path: str | Path, kind: str, *, force: bool = False) -> None:
+    def check(cls, path: str | Path, kind: str, *, force: bool = False,
+              writes: tuple[str, ...] = ()) -> None:
         """Raise :class:`OutputRefused` if :meth:`claim` would; change nothing."""
-        _Inspection.of(Path(path).absolute(), kind, force)
+        _Inspection.of(Path(path).absolute(), kind, force, writes)
 
     @classmethod
     def claim(cls, path: str | Path, kind: str, *, force: bool = False,
-              transactional: bool = False) -> OutputFolder:
+              transactional: bool = False, writes: tuple[str, ...] = ()) -> OutputFolder:
         """Make ``path`` ready for a new output of ``kind``: new, empty, or modkit's own. Raise
         :class:`OutputRefused`, before changing anything, when it holds files modkit did not
-        write (unless ``force``), the output of another kind of command (unless ``force``),
+        write (unless ``force``; even then one named as an output in ``writes``), the output of
+        another kind of command (unless ``force``),
         files modkit wrote that were changed since, or is not a folder, or another modkit is
         writing there. A run's earlier files are removed now; a transaction's when it finishes."""
         folder = Path(path).absolute()
-        _Inspection.of(folder, kind, force)
+        _Inspection.of(folder, kind, force, writes)
         created = tuple(p for p in (folder, *folder.parents) if not (p.exists() or p.is_symlink()))
         folder.mkdir(parents=True, exist_ok=True)
         lock = _lock(folder)
         try:
-            seen = _Inspection.of(folder, kind, force)  # again, now that no other modkit can write
+            seen = _Inspection.of(folder, kind, force, writes)  # again, now that no other modkit can write
             for rel in seen.temps:
                 (folder / rel).unlink(missing_ok=True)
             if not transactional:

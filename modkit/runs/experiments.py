@@ -181,6 +181,9 @@ def case_document(case: Case) -> dict:
     return {f.name: d[f.name] for f in fields(case) if f.name in d}
 
 
+EXPERIMENT_FILES = ("experiment.json", "report.md", "event_gait_diagram.png")  # write_experiment's
+
+
 def write_experiment(folder: OutputFolder, kind: str, design: str | Path, outcomes: list[Outcome],
                      extra: dict | None = None, notes: Sequence[str] = ()) -> Path:
     """``experiment.json``, the first case's gait diagram and ``report.md`` (with ``notes``

@@ -21,6 +21,7 @@ from modkit.sim.learning import OMEGA, LearningResult, versions
 from modkit.sim.steering import REACHED
 from modkit.sim.walking import WalkRecord, WalkSummary
 
+RUN_FILES = ("summary.json", "report.md", "design.png")  # what every walk and run writes
 WALK_FORMAT = "modkit-walk/2"  # summary.json of a walk or run: a status, and a failure when it failed
 NAMED_GAITS = {"trot": controller.TROT, "tripod": controller.TRIPOD, "bipod": controller.BIPOD}
 

@@ -191,7 +191,8 @@ def reproduce(path: Path, workers: int | None = None, progress: bool = False,
     why = name_error(path.stem, "the report's name")
     if path.suffix != ".md" or why:
         raise RunError(f"{quote(str(path))}: the report must be a .md file; {why or ''}".rstrip("; "))
-    OutputFolder.check(path.parent, "reproduce", force=force)  # before minutes of walking, not after
+    writes = (path.name, f"{path.stem}.json")
+    OutputFolder.check(path.parent, "reproduce", force=force, writes=writes)  # before minutes of walking
     start = time.perf_counter()
     results, learned, reach = {}, {}, {}
     cases = []
@@ -206,7 +207,7 @@ def reproduce(path: Path, workers: int | None = None, progress: bool = False,
     outcomes = run_cases(cases, workers, executor, progress=progress)
     for o in outcomes:
         results[o.case.name] = o.result.to_dict()
-    with OutputFolder.claim(path.parent, "reproduce", force=force) as folder:
+    with OutputFolder.claim(path.parent, "reproduce", force=force, writes=writes) as folder:
         figures = _figures(learned, folder)
         wall = time.perf_counter() - start
         raw = {"cases": [{"case": case_document(c), **results[c.name]} for c in cases],

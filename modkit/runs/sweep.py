@@ -28,10 +28,7 @@ import itertools
 import json
 import math
 import re
-import signal
-import threading
-from collections.abc import Iterator, Mapping, Sequence
-from contextlib import contextmanager
+from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 
@@ -48,11 +45,13 @@ from modkit.progress import Progress
 from modkit.report.sweep_report import METRICS, write_sweep_report
 from modkit.runs.executor import Executor, ProcessExecutor
 from modkit.runs.worker import RunRequest, process_worker
+from modkit.signals import signals_held
 from modkit.sim.learning import versions
 
 SWEEP_FORMAT = "modkit-sweep/1"  # sweep.json
 RECORD_FORMAT = "modkit-sweep-run/1"  # runs/<key>.json
 KIND = "sweep"  # of the output folder
+SWEEP_FILES = ("sweep.csv", "sweep.jsonl", "sweep.json", "sweep.md")  # what every sweep writes
 RUNS = "runs"  # the records' folder in the output
 KINDS = {"run": "zero", "random": "random"}  # what a run does -> where its walk starts (RunRequest.start)
 MAX_RECORD_BYTES = 1_000_000
@@ -364,37 +363,16 @@ class SweepOutcome:
     files: dict[str, Path] = field(default_factory=dict)
 
 
-@contextmanager
-def _interrupts_held() -> Iterator[None]:
-    """Ctrl-C and SIGTERM held back while the block runs (in the main thread), then delivered:
-    the records a claim of the folder took away are all put back first."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    caught: list[int] = []
-    held = (signal.SIGINT, signal.SIGTERM)
-    previous = {s: signal.getsignal(s) for s in held}
-    for s in held:
-        signal.signal(s, lambda signum, frame: caught.append(signum))
-    try:
-        yield
-    finally:
-        for s, handler in previous.items():
-            signal.signal(s, handler if handler is not None else signal.SIG_DFL)
-        if caught:
-            signal.raise_signal(caught[0])
-
-
 def _claim(output: Path, force: bool) -> tuple[OutputFolder, dict[str, SavedRun]]:
     """Claim ``output`` for the sweep, keeping the records of runs saved there: read before the
     claim, which removes modkit's earlier files, and written back at once (a record the claim
     left in place was not modkit's, and is no record)."""
-    OutputFolder.check(output, KIND, force=force)
+    OutputFolder.check(output, KIND, force=force, writes=SWEEP_FILES)
     saved = saved_runs(output)
     folder: OutputFolder | None = None
     try:
-        with _interrupts_held():  # a Ctrl-C held here is delivered as the block ends
-            folder = OutputFolder.claim(output, KIND, force=force)
+        with signals_held():  # a Ctrl-C held here is delivered as the block ends
+            folder = OutputFolder.claim(output, KIND, force=force, writes=SWEEP_FILES)
             kept = {}
             for key, run in saved.items():
                 if not (folder.path / run.name).exists():  # the claim removed it: modkit's own
