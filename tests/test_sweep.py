@@ -7,10 +7,12 @@ from __future__ import annotations
 import csv
 import json
 import math
+import os
 import pickle
 import signal
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -182,6 +184,80 @@ def test_a_ray_address_where_no_cluster_answers_is_refused_before_anything(famil
     assert main(["sweep", str(family), "-o", str(out), "-q", "--ray-address", "127.0.0.1:1"]) == 1
     assert "--ray-address 127.0.0.1:1: no Ray cluster answers there" in capsys.readouterr().err
     assert not out.exists()
+
+
+@pytest.fixture
+def silent_and_http_ports():
+    """Two listeners on this machine that are not Ray: one that accepts and says nothing, and a
+    web server."""
+    import http.server
+    import socket
+    import threading
+
+    silent = socket.socket()
+    silent.bind(("127.0.0.1", 0))
+    silent.listen()
+    web = http.server.HTTPServer(("127.0.0.1", 0), http.server.BaseHTTPRequestHandler)
+    threading.Thread(target=web.serve_forever, daemon=True).start()
+    yield silent.getsockname()[1], web.server_address[1]
+    web.shutdown()
+    silent.close()
+
+
+def test_a_ray_address_that_is_not_ray_is_refused_not_waited_on(family, tmp_path, capsys, monkeypatch,
+                                                                silent_and_http_ports):
+    """A TCP listener or a web server at --ray-address made ray.init wait for good, deaf to
+    Ctrl-C (issue 32, item 3); the probe asks for an HTTP/2 answer, as Ray's gRPC server gives."""
+    pytest.importorskip("ray", reason="Ray is not installed: pip install 'modkit[cluster]'")
+    from modkit.runs import executor
+
+    monkeypatch.setattr(executor, "CONNECT_TIMEOUT", 0.5)
+    silent, web = silent_and_http_ports
+    for port, why in ((silent, "timed out"), (web, "something answers there, but not as Ray's gRPC")):
+        out = tmp_path / str(port)
+        assert main(["sweep", str(family), "-o", str(out), "-q", "--ray-address", f"127.0.0.1:{port}"]) == 1
+        err = capsys.readouterr().err
+        assert f"--ray-address 127.0.0.1:{port}: no Ray cluster answers there ({why}" in err
+        assert not out.exists()
+
+
+@pytest.mark.parametrize("address, says", [
+    (":6379", "expected HOST:PORT"), ("localhost:-1", "expected HOST:PORT"),
+    ("h" * 300 + ":6379", "expected HOST:PORT"), ("[::1]:1", "no Ray cluster answers there"),
+    ("a" * 70 + ".example:1", "no Ray cluster answers there (encoding with 'idna' codec failed"),
+])
+def test_a_ray_address_of_no_form_ray_takes_is_one_message(family, tmp_path, capsys, address, says):
+    """Ray's own traceback, an internal error (idna) or a hang before (issue 32, items 3 and 11)."""
+    pytest.importorskip("ray", reason="Ray is not installed: pip install 'modkit[cluster]'")
+    assert main(["sweep", str(family), "-o", str(tmp_path / "o"), "-q", "--ray-address", address]) == 1
+    err = capsys.readouterr().err
+    assert says in err and "Traceback" not in err and len(err) < 400, err
+
+
+def test_sigterm_under_ray_interrupts_the_sweep_and_leaves_nothing_behind(family, tmp_path):
+    """ray.init took SIGTERM over: exit 1 or SIGABRT, the manifest 'failed', workers left
+    (issue 32, item 9); and each --ray left a session folder in /tmp/ray (item 7)."""
+    pytest.importorskip("ray", reason="Ray is not installed: pip install 'modkit[cluster]'")
+    sessions = Path(tempfile.gettempdir()) / "ray"
+    before = set(sessions.glob("session_2*")) if sessions.exists() else set()
+    ours_before = set(Path(tempfile.gettempdir()).glob("modkit-ray-*"))
+    out = tmp_path / "stopped"
+    child = subprocess.Popen([sys.executable, "-m", "modkit", "sweep", str(family), "--seeds", "6",
+                              "--duration", "3", "--cycles", "1", "-o", str(out), "--ray", "--workers", "1"],
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                             env={**os.environ, "PYTHONPATH": str(REPO)})
+    deadline = time.monotonic() + 120
+    while not saved_runs(out) and time.monotonic() < deadline and child.poll() is None:
+        time.sleep(0.05)
+    child.send_signal(signal.SIGTERM)
+    _, err = child.communicate(timeout=60)
+    assert child.returncode == 143, err
+    assert json.loads((out / "modkit-manifest.json").read_text())["status"] == "interrupted"
+    time.sleep(1.0)  # Ray's workers end as their raylet does
+    left = subprocess.run(["pgrep", "-g", str(child.pid)], capture_output=True, text=True)  # its group
+    assert left.stdout.strip() == "", left.stdout  # no raylet, agent or ray::IDLE worker
+    after = set(sessions.glob("session_2*")) if sessions.exists() else set()
+    assert after == before and set(Path(tempfile.gettempdir()).glob("modkit-ray-*")) == ours_before
 
 
 # Ray last: a pool forked from a process that holds a Ray session could inherit its threads

@@ -23,8 +23,11 @@ from __future__ import annotations
 import logging
 import multiprocessing
 import os
+import shutil
 import signal
 import socket
+import tempfile
+import threading
 from abc import ABC, abstractmethod
 from collections.abc import Callable, Generator, Sequence
 from functools import partial
@@ -127,18 +130,47 @@ def _import_ray():
     return ray
 
 
+NO_FAILURE_HANDLER = "RAY_install_failure_signal_handler"  # Ray's config, read from the environment
+MAX_HOST = 253  # characters of a host name (RFC 1035)
+HTTP2_PREFACE = b"PRI * HTTP/2.0\r\n\r\nSM\r\n\r\n" + bytes([0, 0, 0, 4, 0, 0, 0, 0, 0])  # + SETTINGS
+
+
+def ray_host_port(address: str) -> tuple[str, int] | None:
+    """``HOST:PORT`` or ``[IPv6]:PORT`` as (host, port); None for the forms Ray resolves itself
+    (``auto``, ``ray://...``, ``local``); ExecutorError for anything else, before Ray sees it."""
+    if address in ("auto", "local") or address.startswith("ray://"):
+        return None
+    bracketed = address.startswith("[") and "]:" in address
+    host, sep, port = (address[1:].partition("]:") if bracketed else address.rpartition(":"))
+    if not sep or not host or not port.isdigit() or not 1 <= int(port) <= 65535 or \
+            len(host) > MAX_HOST or any(c in host for c in "/ \t") or (":" in host and not bracketed):
+        raise ExecutorError(f"--ray-address {_shown(address)}: expected HOST:PORT (a port from 1 to "
+                            "65535; [IPv6]:PORT for an IPv6 address), auto, or ray://HOST:PORT, as "
+                            "`ray start --head` prints it", address=address)
+    return host, int(port)
+
+
+def _shown(address: str) -> str:
+    return address if len(address) <= 60 else address[:57] + "..."
+
+
 def _reachable(address: str) -> str | None:
-    """Why a Ray cluster at ``address`` (``HOST:PORT``) cannot be reached, or None when a
-    connection opens (or the address is of another form, such as ``auto`` or ``ray://...``,
-    which Ray resolves itself)."""
-    host, sep, port = address.rpartition(":")
-    if not sep or not host or not port.isdigit() or "/" in address:
+    """Why no Ray cluster answers at ``address``, or None when one may (a form Ray resolves
+    itself is left to it). A connection must open, and the server must answer an HTTP/2 preface
+    as the cluster's gRPC server does, within :data:`CONNECT_TIMEOUT`: any other listener (a web
+    server, a port that accepts and says nothing) would make ray.init wait for good."""
+    where = ray_host_port(address)
+    if where is None:
         return None
     try:
-        with socket.create_connection((host, int(port)), timeout=CONNECT_TIMEOUT):
-            return None
-    except OSError as exc:
-        return exc.strerror or str(exc) or type(exc).__name__
+        with socket.create_connection(where, timeout=CONNECT_TIMEOUT) as connection:
+            connection.sendall(HTTP2_PREFACE)
+            reply = connection.recv(9)  # the server's first frame header: a SETTINGS frame
+    except (OSError, UnicodeError) as exc:  # UnicodeError: a host name IDNA refuses
+        return getattr(exc, "strerror", None) or str(exc) or type(exc).__name__
+    if len(reply) < 9 or reply[3] != 4:
+        return "something answers there, but not as Ray's gRPC server does"
+    return None
 
 
 class RayExecutor(Executor):
@@ -154,7 +186,7 @@ class RayExecutor(Executor):
         if address is not None and not self._ray.is_initialized():  # refused now, before any work
             why = _reachable(address)
             if why is not None:
-                raise ExecutorError(f"--ray-address {address}: no Ray cluster answers there ({why}); "
+                raise ExecutorError(f"--ray-address {_shown(address)}: no Ray cluster answers there ({why}); "
                                     "start one with `ray start --head`, or leave out --ray-address for "
                                     "a local Ray", address=address)
         self.address = address
@@ -162,21 +194,38 @@ class RayExecutor(Executor):
         self.name = f"Ray ({address or 'local'})"
         self._started = False  # this executor called ray.init, and shuts it down
         self._remote: Any = None
+        self._session: str | None = None  # the local instance's folder, removed by close()
 
     def _connect(self) -> None:
         ray = self._ray
         if not ray.is_initialized():
             local = self.address is None
+            # a local instance's session (sockets, logs) in a folder of its own, not /tmp/ray
+            self._session = tempfile.mkdtemp(prefix="modkit-ray-") if local else None
+            on_term = signal.getsignal(signal.SIGTERM)
+            # Ray's C++ core installs glog's failure handler, which takes SIGTERM too: a SIGTERM
+            # then printed a stack and exited 1 (or aborted) instead of interrupting modkit
+            failure_handler = os.environ.get(NO_FAILURE_HANDLER)
+            os.environ[NO_FAILURE_HANDLER] = "0"
             try:
                 ray.init(address="local" if local else self.address,  # local: a new instance, always
                          num_cpus=(self.workers or os.cpu_count() or 1) if local else None,
-                         include_dashboard=False, log_to_driver=False, logging_level=logging.ERROR)
+                         include_dashboard=False, log_to_driver=False, logging_level=logging.ERROR,
+                         **({"_temp_dir": self._session} if local else {}))
             except (ConnectionError, RuntimeError, ValueError) as exc:  # unreachable, a version
                 # mismatch, a bad address: Ray's own words
                 where = f"--ray-address {self.address}: cannot join the Ray cluster" if not local \
                     else "--ray: cannot start a local Ray"
+                self._forget_session()
                 raise ExecutorError(f"{where}: {exc}", address=self.address) from None
+            finally:
+                if failure_handler is None:
+                    os.environ.pop(NO_FAILURE_HANDLER, None)
+                else:
+                    os.environ[NO_FAILURE_HANDLER] = failure_handler
             self._started = True
+            if on_term is not None and threading.current_thread() is threading.main_thread():
+                signal.signal(signal.SIGTERM, on_term)  # ray.init takes SIGTERM over: modkit's again
         cpus = int(ray.cluster_resources().get("CPU", 1))
         self.workers = min(self.workers, cpus) if self.workers else max(1, cpus)
         self.name = f"Ray ({self.address or 'local'}, {self.workers} at a time)"
@@ -228,6 +277,12 @@ class RayExecutor(Executor):
             self._ray.shutdown()
             self._started = False
         self._remote = None
+        self._forget_session()
+
+    def _forget_session(self) -> None:
+        if self._session is not None:
+            shutil.rmtree(self._session, ignore_errors=True)
+            self._session = None
 
 
 def choose_executor(workers: int | None = None, ray: bool = False,
