@@ -316,3 +316,33 @@ def test_a_grid_of_bad_values_is_refused_after_one_resolve_per_value(monkeypatch
     assert len(calls) == 220
     assert sorted(p.subject for p in refused.value.problems) == ["cells"] * 20
     assert all("outside its range, 1 to 2" in p.message for p in refused.value.problems)
+
+
+@pytest.mark.parametrize("field, value", [("wall", [1, 2, 3]), ("row.forward_speed", "fast"),
+                                          ("row.seed", None), ("simulated", {"walking": "long"})])
+def test_a_record_of_the_wrong_types_is_run_again(family, tmp_path, field, value):
+    """A saved record edited, its manifest made to match (as only someone who can write the
+    folder can): it is no record, and its run runs again (issue 32, item 11: exit 70)."""
+    import hashlib
+
+    out = tmp_path / "s"
+    command = ["sweep", str(family), "--set", "femur=beam_40", "--seeds", "1", "--duration", "3",
+               "--cycles", "1", "-o", str(out), "-q", "--workers", "1"]
+    assert main(command) == 0
+    (key, saved), = saved_runs(out).items()
+    record = json.loads(saved.data)
+    if field.startswith("row."):
+        record["row"][field[4:]] = value
+    else:
+        record[field] = value
+    path = out / saved.name
+    path.write_text(json.dumps(record))
+    manifest = json.loads((out / "modkit-manifest.json").read_text())
+    entry = next(e for e in manifest["files"] if e["path"] == saved.name)
+    st = path.stat()
+    entry.update(bytes=st.st_size, sha256=hashlib.sha256(path.read_bytes()).hexdigest(), inode=st.st_ino,
+                 mtime_ns=st.st_mtime_ns)
+    (out / "modkit-manifest.json").write_text(json.dumps(manifest))
+    assert saved_runs(out) == {}
+    assert main([*command, "--json"]) == 0
+    assert key in saved_runs(out)

@@ -63,6 +63,9 @@ COLUMNS = ("seed", "key", "design", "gait", "gait_name", "convergence_time", "fo
            "sideways_speed", "crab_angle", "yaw_rate", "radius", "distance", "sigma", "fell",
            "failure", "walked", "modkit", "mujoco", "numpy", "python")
 TIMING_COLUMNS = ("seed", "key", "compile", "learning", "walking")
+MEASURED = ("convergence_time", "forward_speed", "sideways_speed", "crab_angle", "yaw_rate", "radius",
+            "distance", "sigma", "walked")  # a number or None in a record's row
+TEXT = ("key", "design", "gait", "gait_name", "failure")  # a string or None
 
 
 class SweepError(ModkitError):
@@ -345,9 +348,25 @@ def saved_runs(folder: str | Path) -> dict[str, SavedRun]:
         except (OSError, ValueError):
             continue
         if isinstance(record, dict) and record.get("format") == RECORD_FORMAT \
-                and record.get("key") == path.stem and isinstance(record.get("row"), dict):
+                and record.get("key") == path.stem and _is_record(record):
             found[path.stem] = SavedRun(f"{RUNS}/{path.name}", data, record)
     return found
+
+
+def _number(value) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+
+
+def _is_record(record: dict) -> bool:
+    """``record`` has what the table, the timing and the report read, of the types they read it
+    as (a record from elsewhere with ``"wall": [1, 2, 3]`` or a speed of ``"fast"`` was an
+    internal error); else it is no record, and its run is run again."""
+    row, wall, simulated = record.get("row"), record.get("wall"), record.get("simulated")
+    return (isinstance(row, dict) and isinstance(wall, dict) and isinstance(simulated, dict)
+            and all(row.get(c) is None or _number(row[c]) for c in MEASURED)
+            and all(row.get(c) is None or isinstance(row[c], str) for c in TEXT)
+            and isinstance(row.get("fell", False), bool) and isinstance(row.get("seed"), int)
+            and all(isinstance(k, str) and _number(v) for k, v in {**wall, **simulated}.items()))
 
 
 @dataclass(frozen=True)
