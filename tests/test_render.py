@@ -245,3 +245,24 @@ def test_a_picture_edited_with_its_text_kept_is_not_replaced(tmp_path, capsys):
         assert "is not a picture modkit rendered, or was changed since" in capsys.readouterr().err
         assert theirs.read_bytes() == before
     assert main(["render", "quadruped", "-o", str(out), "-q"]) == 0
+
+
+def test_a_backend_whose_library_is_missing_is_one_message_and_no_traceback(monkeypatch, tmp_path, capsys):
+    """MUJOCO_GL=osmesa without libosmesa6: MuJoCo's half-made context printed a traceback from
+    its destructor (issue 32, item 11); now no context is tried, and the message says what to
+    install. (The library is hidden from the look-up, so this runs where it is installed too.)"""
+    import ctypes.util
+
+    from modkit.report import gl
+
+    real = ctypes.util.find_library
+    monkeypatch.setattr(ctypes.util, "find_library", lambda name: None if name == "OSMesa" else real(name))
+    monkeypatch.setenv("MUJOCO_GL", "osmesa")
+    assert gl.missing_backend() == ("no offscreen OpenGL: MUJOCO_GL=osmesa, but the OSMesa library is "
+                                    "not installed (Debian: apt-get install libosmesa6); install it, or "
+                                    "set MUJOCO_GL=egl")
+    with pytest.raises(render.NoPicture, match="apt-get install libosmesa6"):
+        render._Camera(compiled("quadruped"), render.PANEL)
+    monkeypatch.setenv("MUJOCO_GL", "egl")
+    assert gl.missing_backend() is None  # the machine's own: the other tests render with it
+    assert render_design(compiled("quadruped")).png

@@ -36,6 +36,7 @@ from modkit.design.graph import Role
 from modkit.errors import ModkitError
 from modkit.export.compiler import CompiledRobot  # first: modkit.export picks MuJoCo's GL backend
 from modkit.io.outputs import OutputRefused, atomic_path
+from modkit.report.gl import missing_backend
 
 if TYPE_CHECKING:
     import mujoco
@@ -185,6 +186,9 @@ class _Camera:
                                "been imported before modkit.export set MUJOCO_GL=egl, and there is "
                                "no display; set MUJOCO_GL=egl or MUJOCO_GL=osmesa")
             raise NoPicture(_GL_FAILURE[0])
+        missing = missing_backend()
+        if missing:  # no context tried: nothing to remember in _GL_FAILURE
+            raise NoPicture(f"no picture: {missing}")
         try:
             self.renderer = mujoco.Renderer(self.model, size[1], size[0])
         except Exception as exc:  # GL backends fail with many types; the message is what matters

@@ -43,6 +43,7 @@ import mujoco
 # isort: on
 from modkit.io.outputs import TMP_PREFIX, atomic_path
 from modkit.progress import Progress
+from modkit.report.gl import missing_backend
 
 if TYPE_CHECKING:  # the compiler imports trimesh: a rendering process needs none of it
     from modkit.export.compiler import CompiledRobot
@@ -183,6 +184,9 @@ class _FrameRenderer:
         self.model, self.width, self.height = model, width, height
         self.data = mujoco.MjData(model)
         self.context = None
+        missing = missing_backend()
+        if missing:
+            raise NoVideo(missing)
         try:
             self.context = mujoco.GLContext(width, height)
             self.context.make_current()
