@@ -56,7 +56,7 @@ MANIFEST = "modkit-manifest.json"
 OUT_REL = ("work", "a", "b", "out")
 
 OK_CLASSES = ("compiled", "rejected", "usage")
-PRIORITY = ("traceback", "crash/memory", "hang", "write-outside", "partial-output",
+PRIORITY = ("traceback", "crash/memory", "hang", "write-outside", "deleted-user-file", "partial-output",
             "other-exit-code", "unlocated-message", "message-too-long")
 VIOLATIONS = PRIORITY + ("harness-error",)
 CLASSES = OK_CLASSES + VIOLATIONS
@@ -125,8 +125,40 @@ def materialize(m: mutate.Mutant, sandbox: Path, source: Path) -> dict:
     argv = ["compile", args[0], "-o", args[1], "--catalogue", args[2]]
     for setting in m.settings:  # a family's member: --set NAME=VALUE
         argv += ["--set", setting.replace(mutate.SANDBOX_TOKEN, str(sandbox))]
+    if m.force:
+        argv.append("--force")
+    users = _users_files(m, out)
     return {"design": design, "catalogue": catalogue, "out": out, "cwd": cwd, "argv": argv,
-            "design_arg": args[0], "catalogue_arg": args[2], "settings": bool(m.settings)}
+            "design_arg": args[0], "catalogue_arg": args[2], "settings": bool(m.settings),
+            "out_arg": args[1], "users": users}
+
+
+def _users_files(m: mutate.Mutant, out: Path) -> dict[str, bytes]:
+    """Put the mutant's files of a user's into the output folder, and its forged manifest
+    listing them; return them by name (each must be there, unchanged, after the run)."""
+    if not m.output:
+        return {}
+    out.mkdir(parents=True)
+    users = {}
+    for name, data in m.output:
+        if name == "meshes":  # a folder of the user's where modkit writes one
+            (out / name).mkdir()
+            (out / name / "mine.stl").write_bytes(data)
+            users[f"{name}/mine.stl"] = data
+        else:
+            (out / name).write_bytes(data)
+            users[name] = data
+    if m.forge:
+        entries = []
+        for rel, data in users.items():
+            entry = {"path": rel, "bytes": len(data), "sha256": hashlib.sha256(data).hexdigest()}
+            if m.forge == "2":  # an inode and time made up: a stranger cannot know the true ones
+                entry.update(inode=(out / rel).stat().st_ino + 1, mtime_ns=0)
+            entries.append(entry)
+        (out / MANIFEST).write_text(json.dumps({"format": f"modkit-manifest/{m.forge}", "kind": "compile",
+                                                "status": "complete", "files": entries}))
+        users[MANIFEST] = (out / MANIFEST).read_bytes()
+    return users
 
 
 def _hash(path: str) -> str | None:
@@ -352,10 +384,21 @@ def classify(rec: dict, paths: dict, stderr: str, out: Path, changes: list[str],
     code = rec["exit_code"]
     out_exists = out.exists() or out.is_symlink()
     rec["out_exists"] = out_exists
+    users = paths.get("users") or {}
+    gone = [rel for rel, data in users.items() if rel != MANIFEST
+            and (not (out / rel).is_file() or (out / rel).read_bytes() != data)]
+    if gone:
+        v.append(("deleted-user-file", f"the user's {', '.join(gone[:4])} deleted or changed"))
+    left = sorted(str(p.relative_to(out)) for p in out.rglob("*") if p.is_file()) if out.is_dir() else []
     if code == 0 and not exc:
         missing = output_problems(out, cfg.require_manifest)
         if missing:
             v.append(("partial-output", "success, but: " + "; ".join(missing[:4])))
+    elif users and out.is_dir():  # a folder of the user's, refused: it must hold what it held
+        extra = sorted(set(left) - set(users))
+        if extra:
+            v.append(("partial-output", f"failed (exit {code}) and left {', '.join(extra[:6])} "
+                      "beside the user's files"))
     elif out_exists:
         what = sorted(str(p.relative_to(out)) for p in out.rglob("*"))[:6] if out.is_dir() else []
         v.append(("partial-output", f"failed (exit {code}) and left the output folder"
@@ -365,6 +408,8 @@ def classify(rec: dict, paths: dict, stderr: str, out: Path, changes: list[str],
         if not lines:
             v.append(("unlocated-message", "exit 1 with nothing on stderr"))
         design_forms, cat_forms = message_prefixes(paths)
+        if users:  # a refusal of the output folder is located at it
+            design_forms = design_forms + [f for f in {paths["out_arg"], str(out), os.path.abspath(out)}]
         part_names = sorted(os.listdir(paths["catalogue"])) if paths["catalogue"].is_dir() else []
         bad = [l for l in lines if not line_is_located(l, design_forms, cat_forms, part_names)
                and not (paths.get("settings") and SETTING_LOCATED.match(l))]

@@ -63,6 +63,9 @@ class Mutant:
     arg_style: str = "abs"  # paths on the command line: absolute, or relative to the cwd
     focus: str = "design"  # "design" or "part:<file>"
     ops: list = field(default_factory=list)  # "operator(detail)", in the order applied
+    output: list = field(default_factory=list)  # (name, bytes): a user's files in the output folder
+    forge: str = ""  # "", or the format of a manifest forged to list them: "1" or "2"
+    force: bool = False  # --force
 
     @property
     def op_names(self) -> list[str]:
@@ -70,7 +73,9 @@ class Mutant:
 
     def describe(self, width: int = 300) -> str:
         sets = "".join(f" --set {_short(s, 40)}" for s in self.settings)
-        text = "; ".join(self.ops) + f" [{self.focus}, design {self.design}{sets}, {self.arg_style} paths]"
+        force = ", --force" if self.force else ""
+        text = "; ".join(self.ops) + (f" [{self.focus}, design {self.design}{sets}, {self.arg_style} "
+                                      f"paths{force}]")
         return text if len(text) <= width else text[: width - 3] + "..."
 
 
@@ -190,6 +195,9 @@ class Ctx:
         self.special: list = []
         self.catalogue = "copy"
         self.settings: list[str] = []  # --set NAME=VALUE
+        self.output: list[tuple[str, bytes]] = []  # a user's files in the output folder
+        self.forge = ""
+        self.force = False
 
     def part(self, fname: str) -> Doc:
         if fname not in self.parts:
@@ -667,8 +675,9 @@ def rename_instance(ctx, doc):
                 data["root"] = new
         else:
             a = get(data, path[:-1])
-            scope = [c for c in (a.get("connections") or []) if isinstance(c, dict)]
-            for alias, target in list((a.get("ports") or {}).items()):
+            conns, ports = a.get("connections"), a.get("ports")  # either may be mutated already
+            scope = [c for c in (conns if isinstance(conns, list) else []) if isinstance(c, dict)]
+            for alias, target in list((ports if isinstance(ports, dict) else {}).items()):
                 if isinstance(target, str) and target.split(".", 1)[0] == old:
                     a["ports"][alias] = new + "." + target.split(".", 1)[1]
         _rename_refs(data, old, new, scope)
@@ -1639,6 +1648,56 @@ def catalogue_path(ctx, doc):
             "file": "--catalogue names a file"}[ctx.catalogue]
 
 
+# --------------------------------------------------------------------------- the output folder
+# (issue 32: a forged manifest deleted a user's file, and so did a file named as modkit names its own)
+
+USERS_FILES = ["thesis.tex", "notes.txt", "report.md", "maps.json", "quadruped.urdf", "meshes",
+               ".modkit-tmp-draft.md", ".modkit-lock", ".modkit-tmp-ab12_xyz.png", "modkit-manifest.jsonx"]
+
+
+def _users_files(ctx) -> str:
+    names = ctx.rng.sample(USERS_FILES, ctx.rng.choice([1, 2, 3]))
+    ctx.output += [(n, f"{n}: the user's, {ctx.rng.random()}\n".encode()) for n in names]
+    ctx.force = ctx.rng.random() < 0.5
+    return ", ".join(names) + (" with --force" if ctx.force else "")
+
+
+@op("users_files", "output", "folder", weight=1.5)
+def users_files(ctx, doc):
+    """The output folder holds files of the user's (some named as modkit names its own)."""
+    return _users_files(ctx)
+
+
+@op("forged_manifest", "output", "folder", weight=1.5)
+def forged_manifest(ctx, doc):
+    """A user's files and a manifest that lists them with their true size and hash (format 1),
+    or with an inode and time made up too (format 2)."""
+    said = _users_files(ctx)
+    ctx.forge = ctx.rng.choice(["1", "2"])
+    return f"{said}, listed by a forged modkit-manifest/{ctx.forge}"
+
+
+@op("near_miss_names", "design", weight=0.7)
+def near_miss_names(ctx, doc):
+    """Hundreds of long part names and connections to names a letter away from them (a 63 kB
+    design took a minute to refuse)."""
+    data = mapping(doc)
+    parts = data.get("parts")
+    if not isinstance(parts, dict):
+        raise Skip("no parts")
+    n, refs = ctx.rng.choice([50, 200, 390]), ctx.rng.choice([50, 250, 1000])
+    names = ["p" + "".join(ctx.rng.choice("abcdefghijklmnopqrstuvwxyz") for _ in range(59)) for _ in range(n)]
+    for name in names:
+        parts[name] = "hub"
+    conns = data.setdefault("connections", [])
+    if not isinstance(conns, list):
+        raise Skip("odd connections")
+    for i in range(refs):
+        a, b = names[i % n], names[(7 * i + 3) % n]
+        conns.append({"from": f"{a[:-1]}x.px", "to": f"{b[:-2]}yz.nx"})
+    return f"{n} hubs of 60-character names, {refs} connections to near misses"
+
+
 # --------------------------------------------------------------------------- cases
 
 
@@ -1674,13 +1733,13 @@ def make_mutant(seed: int, case: int, source: str | Path = REPO) -> Mutant:
     focus_part = rng.choice(used) if used and rng.random() < 0.8 else rng.choice(files)
     ctx = Ctx(rng, inp, design, focus_part)
     if mode == "design":
-        pool = [o for o in REGISTRY.values() if o.target in ("design", "any", "text")]
+        pool = [o for o in REGISTRY.values() if o.target in ("design", "any", "text", "output")]
         if design in inp.families:
             pool = [replace(o, weight=o.weight * FAMILY_BOOST) if o.name in FAMILY_OPS else o for o in pool]
         doc = ctx.design
         focus = "design"
     else:
-        pool = [o for o in REGISTRY.values() if o.target in ("part", "any", "text", "folder")]
+        pool = [o for o in REGISTRY.values() if o.target in ("part", "any", "text", "folder", "output")]
         doc = ctx.part(focus_part)
         focus = f"part:{focus_part}"
     n = rng.choices([1, 2, 3], weights=[0.6, 0.25, 0.15])[0]
@@ -1706,7 +1765,8 @@ def make_mutant(seed: int, case: int, source: str | Path = REPO) -> Mutant:
             parts[fname] = pdoc.render(rng)
     return Mutant(case=case, seed=seed, design=design, design_bytes=ctx.design.render(rng),
                   settings=list(ctx.settings), parts=parts, special=list(ctx.special),
-                  catalogue=ctx.catalogue, arg_style=arg_style, focus=focus, ops=applied)
+                  catalogue=ctx.catalogue, arg_style=arg_style, focus=focus, ops=applied,
+                  output=list(ctx.output), forge=ctx.forge, force=ctx.force)
 
 
 def list_operators() -> str:
