@@ -39,3 +39,27 @@ def test_compile_either_succeeds_or_fails_with_located_messages():
     assert len(result.records) == CASES
     if result.violations:
         pytest.fail(harness.failure_message(result), pytrace=False)
+
+
+PROCESS_CASES_EACH = 3  # of each hazard, the first seeded cases: whole processes, ~2 s each
+
+
+@pytest.mark.fuzz
+def test_whole_processes_survive_signals_closed_pipes_full_disks_and_odd_environments():
+    """A signal at a random moment from 0 s, a closed or full stdout, MUJOCO_GL set oddly:
+    never a traceback, an internal error, a --json stdout that is not JSON, a folder left
+    'running' or with temporary files, or a process left behind (tests/fuzz/processes.py)."""
+    from fuzz import processes
+
+    by_hazard: dict[str, list[int]] = {}
+    for n in range(200):
+        by_hazard.setdefault(processes.make_case(SEED, n).hazard, []).append(n)
+    assert len(by_hazard) == 4
+    failed = []
+    for n in sorted(n for numbers in by_hazard.values() for n in numbers[:PROCESS_CASES_EACH]):
+        case = processes.make_case(SEED, n)
+        found = processes.run_case(case)
+        if found:
+            failed.append(f"{case.describe()}: {'; '.join(found)} (repro: python tests/fuzz/processes.py "
+                          f"--only {n} --seed {SEED} -v)")
+    assert not failed, "\n".join(failed)
