@@ -12,8 +12,11 @@ __all__ = ["Interrupted", "main"]
 
 def main(argv: list[str] | None = None) -> int:
     """Run the command line on ``argv`` (default ``sys.argv[1:]``): :func:`modkit.cli.commands.main`."""
+    from modkit.signals import signals_held
+
     try:
-        from modkit.cli.commands import main as run
+        with signals_held():  # a signal in an extension's import leaves Python to exit by it
+            from modkit.cli.commands import main as run
     except KeyboardInterrupt:
         print("modkit: interrupted (SIGINT) while starting; nothing was done", file=sys.stderr)
         return 130

@@ -813,8 +813,14 @@ WHAT_AN_INTERRUPT_LEAVES = {
 }
 
 
+STOPPING = (signal.SIGINT, signal.SIGTERM)
+
+
 def _stop_on(signum, frame) -> None:
-    """SIGTERM ends a run as Ctrl-C does: temporary files removed, the run marked interrupted."""
+    """SIGTERM ends a run as Ctrl-C does: temporary files removed, the run marked interrupted.
+    SIGINT comes here too, not to Python's own handler: a KeyboardInterrupt that one raises
+    inside an extension's import (MuJoCo's) made Python end by SIGINT after modkit had handled it
+    (exit -2, not 130)."""
     raise Interrupted(signum)
 
 
@@ -833,10 +839,10 @@ def main(argv: list[str] | None = None) -> int:
     p = parser()
     args = p.parse_args(_negative_values_joined(p, sys.argv[1:] if argv is None else list(argv)))
     out = Console(-1 if args.quiet else args.verbose, document_mode=getattr(args, "json", False))
-    previous = signal.getsignal(signal.SIGTERM)
     in_main_thread = threading.current_thread() is threading.main_thread()
-    if in_main_thread:
-        signal.signal(signal.SIGTERM, _stop_on)
+    previous = {s: signal.getsignal(s) for s in STOPPING} if in_main_thread else {}
+    for s in previous:
+        signal.signal(s, _stop_on)
     try:
         code = out.failed(args.command, _dispatch(args, out))
         sys.stdout.flush()  # here, where a reader that has gone, or a full disk, is still seen
@@ -848,8 +854,8 @@ def main(argv: list[str] | None = None) -> int:
         out.error(f"modkit {args.command}: {StreamError('stdout', exc)}")
         return 1
     finally:
-        if in_main_thread:
-            signal.signal(signal.SIGTERM, previous)
+        for s, handler in previous.items():
+            signal.signal(s, handler if handler is not None else signal.SIG_DFL)
 
 
 NEGATIVE = re.compile(r"-[0-9.]\S*")  # a value that starts with a minus: -6.28,0,0,0 or -90
