@@ -11,7 +11,9 @@ command as usual (exit 130 or 143).
 
 from __future__ import annotations
 
+import builtins
 import signal
+import sys
 import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -41,3 +43,25 @@ def signals_held() -> Iterator[None]:
             signal.signal(s, previous[s])
         if noted:
             signal.raise_signal(noted[0])
+
+
+@contextmanager
+def imports_held() -> Iterator[None]:
+    """Every import statement the block runs holds SIGINT and SIGTERM (:func:`signals_held`)
+    while it loads its module: a signal raised inside a C extension's initialisation fails that
+    import ('initialization failed'), and one raised in importlib's own callbacks is ignored and
+    lost. A module already loaded costs a dictionary look-up, not the hold."""
+    original = builtins.__import__
+
+    def held(name, globals=None, locals=None, fromlist=(), level=0):
+        loaded = sys.modules.get(name) if level == 0 else None
+        if loaded is not None and all(hasattr(loaded, f) for f in fromlist or ()):
+            return original(name, globals, locals, fromlist, level)
+        with signals_held():
+            return original(name, globals, locals, fromlist, level)
+
+    builtins.__import__ = held
+    try:
+        yield
+    finally:
+        builtins.__import__ = original

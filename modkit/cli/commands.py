@@ -30,6 +30,7 @@ from modkit.io.schema import excerpt, quote
 from modkit.progress import clear_stage_times, stage_times
 from modkit.report.tables import text_table
 from modkit.shipped import resolve_design, shipped_designs
+from modkit.signals import imports_held
 
 
 class Console:
@@ -844,7 +845,8 @@ def main(argv: list[str] | None = None) -> int:
     for s in previous:
         signal.signal(s, _stop_on)
     try:
-        code = out.failed(args.command, _dispatch(args, out))
+        with imports_held():  # a command imports what it needs as it goes
+            code = out.failed(args.command, _dispatch(args, out))
         sys.stdout.flush()  # here, where a reader that has gone, or a full disk, is still seen
         return code
     except BrokenPipeError:  # the reader of our output went away (e.g. `| head`)

@@ -37,6 +37,7 @@ from modkit.errors import ModkitError
 from modkit.export.compiler import CompiledRobot  # first: modkit.export picks MuJoCo's GL backend
 from modkit.io.outputs import OutputRefused, atomic_path
 from modkit.report.gl import missing_backend
+from modkit.signals import signals_held
 
 if TYPE_CHECKING:
     import mujoco
@@ -251,8 +252,10 @@ class _Camera:
                         f"knows (asked for {height:.4f} m, got {got[0]:.4g} and {got[1]:.4g} m)")
 
     def close(self) -> None:
-        """Free the renderer's GL context."""
+        """Free the renderer's GL context, and the renderer now: one still referenced when the
+        interpreter ends (by an interrupt's traceback) is freed without the GIL, a fatal error."""
         self.renderer.close()
+        del self.renderer
 
 
 def render_design(compiled: CompiledRobot, panel: tuple[int, int] = PANEL) -> DesignPicture:
@@ -262,11 +265,12 @@ def render_design(compiled: CompiledRobot, panel: tuple[int, int] = PANEL) -> De
     start = time.perf_counter()
     m = compiled.limb_map
     f = np.array(m.forward, dtype=float)
-    camera = _Camera(compiled, panel)
-    try:
-        views, arrow, origin = _views(camera, compiled)
-    finally:
-        camera.close()
+    with signals_held():  # PyOpenGL's ctypes calls turn a Ctrl-C raised inside them into an ArgumentError
+        camera = _Camera(compiled, panel)
+        try:
+            views, arrow, origin = _views(camera, compiled)
+        finally:
+            camera.close()
     points = _points(compiled, camera.data)
     ambiguous = {w.subject for w in compiled.warnings if w.code == AMBIGUOUS}
     png, labels, size = _annotate(compiled, views, points, arrow, origin, f, ambiguous)

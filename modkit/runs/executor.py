@@ -266,8 +266,9 @@ class RayExecutor(Executor):
                 submit()
                 yield i, result
         except BaseException:
-            for ref in pending:
-                ray.cancel(ref, force=True)
+            if not self._started:  # a cluster's: its tasks are cancelled; a local Ray's end with it
+                for ref in pending:  # (cancelling them raced with their end: a Ray check failed)
+                    ray.cancel(ref, force=False)
             raise
 
     def close(self) -> None:
