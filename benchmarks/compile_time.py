@@ -18,9 +18,9 @@ from pathlib import Path
 import mujoco
 
 import modkit
-from modkit.build.assembly import assemble
-from modkit.build.limbs import derive_limb_map
-from modkit.build.meshes import robot_meshes
+from modkit.assembly.limbs import derive_limb_map
+from modkit.assembly.meshes import robot_meshes
+from modkit.assembly.robot import assemble
 from modkit.export.mjcf import build_spec
 from modkit.export.overlap import find_overlaps
 from modkit.export.urdf import build_urdf, urdf_xml

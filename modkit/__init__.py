@@ -4,7 +4,7 @@ The public face::
 
     from modkit import compile_design
     robot = compile_design("designs/hexapod.yaml")
-    robot.write("build/hexapod")
+    robot.write("models/hexapod")
 
 Importing modkit loads none of its layers (nor MuJoCo, trimesh or numpy) and changes no
 environment variable: each name below is imported from its module when it is first used.
@@ -42,7 +42,7 @@ _PUBLIC = {  # name -> module that defines it
     "parse_design": "modkit.design.dsl", "design_parameters": "modkit.design.dsl",
     "CatalogueError": "modkit.errors", "DesignError": "modkit.errors",
     "ModkitError": "modkit.errors", "Problem": "modkit.errors", "SourceLocation": "modkit.errors",
-    "Limb": "modkit.build.limbs", "LimbMap": "modkit.build.limbs",
+    "Limb": "modkit.assembly.limbs", "LimbMap": "modkit.assembly.limbs",
 }
 
 __all__ = sorted(_PUBLIC) + ["__version__"]

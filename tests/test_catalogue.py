@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from modkit import geometry as geo
-from modkit.build.assembly import assemble
+from modkit.assembly.robot import assemble
 from modkit.catalogue.parts import PartKind, load_catalogue
 from modkit.catalogue.shapes import Shape, ShapeKind, mass_properties
 from modkit.design.graph import DesignBuilder

@@ -11,7 +11,7 @@ import pytest
 import yaml
 from conftest import REPO
 
-from modkit.build.assembly import check_references
+from modkit.assembly.robot import check_references
 from modkit.catalogue.parts import load_catalogue
 from modkit.design.dsl import ASSEMBLY_KEYS, TOP_KEYS, parse_design
 from modkit.design.graph import AXES, TURNS, Role
@@ -46,7 +46,7 @@ servos:
 
 def dsl_refuses(text: str) -> list:
     """The errors of a design's text that the schema can see: the DSL's own and those found
-    without poses (:func:`modkit.build.assembly.check_references`: part types, ports, turns)."""
+    without poses (:func:`modkit.assembly.robot.check_references`: part types, ports, turns)."""
     try:
         design = parse_design(text, "probe.yaml")
     except DesignError as exc:

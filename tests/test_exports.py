@@ -110,7 +110,7 @@ def test_robot_stands_for_five_seconds(design_name):
 def test_maps_json_loads_back_into_the_same_limb_map(outputs):
     import json
 
-    from modkit.build.limbs import LimbMap
+    from modkit.assembly.limbs import LimbMap
 
     c, paths = outputs
     doc = json.loads(paths["maps"].read_text())

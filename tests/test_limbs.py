@@ -28,7 +28,7 @@ def test_hexapod_map_matches_the_paper():
 
 
 def test_labels_follow_the_feet_symmetry():
-    from modkit.build.limbs import feet_symmetry
+    from modkit.assembly.limbs import feet_symmetry
 
     offset = np.array([[0.276, -0.046], [0.046, 0.276], [-0.276, 0.046], [-0.046, -0.276]])
     assert feet_symmetry(offset) == "radial"  # a quarter turn maps it onto itself, not a mirror

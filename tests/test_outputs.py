@@ -262,9 +262,9 @@ def test_a_run_whose_robot_falls_while_twitching_says_so(tmp_path, capsys, monke
     analysis, which refuses it before it twitches, is let pass to see the fall)."""
     from test_malformed import with_second_leg
 
-    import modkit.build.stability
+    import modkit.assembly.stability
 
-    monkeypatch.setattr(modkit.build.stability, "stability_problem", lambda *a, **k: None)
+    monkeypatch.setattr(modkit.assembly.stability, "stability_problem", lambda *a, **k: None)
     design = tmp_path / "biped.yaml"
     design.write_text(with_second_leg().replace("name: probe", "name: biped"))
     out = tmp_path / "run"

@@ -16,7 +16,7 @@ import pytest
 import yaml
 from conftest import REPO
 
-from modkit.build.assembly import check_references
+from modkit.assembly.robot import check_references
 from modkit.catalogue.parts import PartKind, file_stem, load_catalogue
 from modkit.catalogue.printed import part_type_name_error, ring_radius
 from modkit.controller.twitch import TwitchProtocol

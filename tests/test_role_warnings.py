@@ -1,4 +1,4 @@
-"""Design-time warnings for a servo whose derived role is ambiguous (modkit/build/limbs.py):
+"""Design-time warnings for a servo whose derived role is ambiguous (modkit/assembly/limbs.py):
 a swing servo that moves its foot mostly sideways, a lift servo that moves it almost as much
 forward as up."""
 
@@ -10,7 +10,7 @@ import pytest
 from conftest import DESIGNS, compiled
 
 from modkit import compile_design
-from modkit.build.limbs import AMBIGUOUS_RATIO, _ambiguous_role
+from modkit.assembly.limbs import AMBIGUOUS_RATIO, _ambiguous_role
 from modkit.cli import main
 from modkit.design.dsl import parse_design
 from modkit.design.graph import Role

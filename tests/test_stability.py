@@ -1,4 +1,4 @@
-"""Static stability at the neutral pose (modkit/build/stability.py): the support-polygon geometry
+"""Static stability at the neutral pose (modkit/assembly/stability.py): the support-polygon geometry
 on hand-made feet, the shipped designs' margins worked out by hand, `show` and `validate`
 reporting them, and `run`/`walk` refusing a design that cannot step before they learn."""
 
@@ -15,8 +15,8 @@ from conftest import DESIGNS, compiled
 from test_malformed import with_second_leg
 
 import modkit
-from modkit.build.limbs import ServoRole
-from modkit.build.stability import (
+from modkit.assembly.limbs import ServoRole
+from modkit.assembly.stability import (
     EDGE,
     Verdict,
     analyse,

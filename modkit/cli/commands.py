@@ -186,7 +186,7 @@ def cmd_designs(args, out: Console) -> int:
 
 def cmd_validate(args, out: Console) -> int:
     """Report every problem of the designs, exit 1 if any has an error; writes no files."""
-    from modkit.build.stability import analyse, stability_problems
+    from modkit.assembly.stability import analyse, stability_problems
     from modkit.catalogue.parts import load_catalogue
     from modkit.export.compiler import compile_design
 
@@ -200,7 +200,7 @@ def cmd_validate(args, out: Console) -> int:
             compiled = compile_design(_design(arg, settings), load_catalogue(args.catalogue))
         except DesignError as exc:  # reported (no such file, or its errors), the others checked
             problems = deduplicated(exc.problems)
-        else:  # its warnings, and whether it can stand and step (modkit.build.stability)
+        else:  # its warnings, and whether it can stand and step (modkit.assembly.stability)
             problems = list(compiled.warnings) + stability_problems(
                 analyse(compiled.robot, compiled.limb_map), compiled.robot.design.location)
         report[str(path)] = [{"code": p.code, "severity": p.severity.value, "message": p.message,
@@ -243,7 +243,7 @@ def limb_rows(limb_map) -> list[list[str]]:
 def cmd_show(args, out: Console) -> int:
     """Print a design's derived limb map (limbs, servos, load cells, IMU); with ``--picture PATH``
     also render its picture there (:mod:`modkit.report.render`), else write no files."""
-    from modkit.build.stability import analyse, stability_lines, stability_problems
+    from modkit.assembly.stability import analyse, stability_lines, stability_problems
 
     compiled = _compiled(args)
     m = compiled.limb_map
@@ -285,10 +285,10 @@ def cmd_show(args, out: Console) -> int:
 
 def cmd_compile(args, out: Console) -> int:
     """Compile a design; write <name>.urdf, <name>.xml, meshes/, maps.json and the picture
-    <name>.png (unless ``--no-picture``) to -o (build/<name>), all or nothing."""
+    <name>.png (unless ``--no-picture``) to -o (models/<name>), all or nothing."""
     compiled = _compiled(args)
     path = compiled.robot.design.file
-    out_dir = Path(args.output or Path("build") / compiled.name)
+    out_dir = Path(args.output or Path("models") / compiled.name)
     no_picture = None
     picture_name = () if args.no_picture else (f"{compiled.name}.png",)
     with OutputFolder.claim(out_dir, "compile", force=args.force, transactional=True,
@@ -532,9 +532,9 @@ def _learning_for(args, compiled, folder: OutputFolder, out: Console, drawing):
 def _walk_inputs(args, compiled):
     """Coefficients read from a file and the initial phases, checked before anything is written:
     (coefficients or None when they are learned, phases). A design that cannot step (lifting any
-    one foot tips it: :mod:`modkit.build.stability`) is refused first, unless ``--fixed`` asks for
+    one foot tips it: :mod:`modkit.assembly.stability`) is refused first, unless ``--fixed`` asks for
     a hard-coded gait, which needs no learning and is judged by its walk."""
-    from modkit.build.stability import analyse, stability_problem
+    from modkit.assembly.stability import analyse, stability_problem
     from modkit.errors import Severity
     from modkit.runs import pipeline
 
@@ -566,7 +566,7 @@ def _run(args, out: Console, kind: str, with_model: bool) -> int:
     compiled = _compiled(args)
     coefficients, phases = _walk_inputs(args, compiled)  # refuses a design that cannot step
     if args.fixed:
-        from modkit.build.stability import analyse, stability_problems
+        from modkit.assembly.stability import analyse, stability_problems
 
         for w in stability_problems(analyse(compiled.robot, compiled.limb_map),
                                     compiled.robot.design.location):
@@ -662,7 +662,7 @@ def parser() -> argparse.ArgumentParser:
                        "meshes and maps.json", description="Validate DESIGN and write "
                        "<name>.urdf, <name>.xml (MuJoCo), meshes/ and maps.json into one folder.")
     s.add_argument("design", help="design file, or the name of a shipped design")
-    s.add_argument("-o", "--output", metavar="DIR", help="output folder (default build/<name>)")
+    s.add_argument("-o", "--output", metavar="DIR", help="output folder (default models/<name>)")
     s.add_argument("--no-picture", action="store_true", help="skip the picture <name>.png "
                    "(see `modkit render`)")
     s.set_defaults(func=cmd_compile)

@@ -23,7 +23,7 @@ A design file::
 Turns are degrees counter-clockwise about the outward normal of the ``from``
 port: 0, 90, 180 or 270. Structural errors are collected with their
 locations; meaning (part types, ports, geometry) is checked when the design is
-assembled and compiled (:func:`modkit.build.assembly.check_references`,
+assembled and compiled (:func:`modkit.assembly.robot.check_references`,
 :func:`modkit.export.compiler.validate`).
 
 A design may be a family: it declares ``parameters:``, uses ``${...}`` wherever a value goes

@@ -15,9 +15,9 @@ from pathlib import Path
 import mujoco
 
 from modkit._version import __version__
-from modkit.build.assembly import Robot, assemble
-from modkit.build.limbs import Addresses, LimbMap, derive_limb_map, with_addresses
-from modkit.build.meshes import robot_meshes
+from modkit.assembly.limbs import Addresses, LimbMap, derive_limb_map, with_addresses
+from modkit.assembly.meshes import robot_meshes
+from modkit.assembly.robot import Robot, assemble
 from modkit.catalogue.parts import Catalogue, load_catalogue
 from modkit.design.dsl import load_design
 from modkit.design.graph import Design

@@ -32,8 +32,8 @@ import mujoco
 import numpy as np
 
 from modkit import geometry as geo
-from modkit.build.assembly import PlacedBody, Robot
-from modkit.build.inertia import link_inertial
+from modkit.assembly.inertia import link_inertial
+from modkit.assembly.robot import PlacedBody, Robot
 from modkit.catalogue.parts import PartKind
 from modkit.catalogue.shapes import ShapeKind
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import mujoco
 
-from modkit.build.assembly import PlacedBody, Robot
+from modkit.assembly.robot import PlacedBody, Robot
 from modkit.errors import Problem
 from modkit.export.mjcf import shape_geom
 

@@ -18,8 +18,8 @@ from modkit.signals import signals_held
 
 with signals_held():  # it imports trimesh, whose import swallows a Ctrl-C (modkit.signals)
     import yourdfpy
-from modkit.build.assembly import Robot
-from modkit.build.inertia import link_inertial
+from modkit.assembly.inertia import link_inertial
+from modkit.assembly.robot import Robot
 from modkit.catalogue.shapes import ShapeKind
 
 

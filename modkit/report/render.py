@@ -8,7 +8,7 @@ with matplotlib:
 * **side**, orthographic, seen from the right: forward to the right, height above the floor.
 
 Every panel labels each limb at its foot with its label and the paper's counter-clockwise index
-(``R1 (2)``: :mod:`modkit.build.limbs`), marks each servo by its derived role (lift, swing,
+(``R1 (2)``: :mod:`modkit.assembly.limbs`), marks each servo by its derived role (lift, swing,
 other; ringed in red when the limb map warns that its role is ambiguous) and each load cell,
 and draws the forward arrow. :func:`render_design` returns the PNG in memory with the list of
 what it drew; :func:`write_picture` writes it to a file of its own, and a command that writes an
@@ -56,7 +56,7 @@ ARROW = (0.02, 0.06)  # m: the forward arrow starts this far ahead of the robot 
 ROLE_STYLE = {Role.LIFT: ("^", "#e66101", "lift servo"), Role.SWING: ("D", "#5e3c99", "swing servo"),
               Role.OTHER: ("o", "#8c8c8c", "other servo"), Role.BODY: ("h", "#d95f02", "body servo")}
 CELL_STYLE = ("s", "#1b9e77", "load cell")
-AMBIGUOUS = "ambiguous-role"  # the limb map's warning code (modkit.build.limbs)
+AMBIGUOUS = "ambiguous-role"  # the limb map's warning code (modkit.assembly.limbs)
 _GL_FAILURE: list[str] = []  # why offscreen OpenGL failed in this process, once it has
 BACKGROUND = "#f4f4f4"  # behind the robot in the orthographic panels, under their grid
 

@@ -44,7 +44,7 @@ from dataclasses import asdict, dataclass, field, replace
 
 import numpy as np
 
-from modkit.build.assembly import Robot
+from modkit.assembly.robot import Robot
 from modkit.design.graph import Role
 from modkit.errors import Problem, Severity, raise_if_errors
 

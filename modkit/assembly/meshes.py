@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from functools import cache
 
-from modkit.build.assembly import Robot
+from modkit.assembly.robot import Robot
 from modkit.catalogue.shapes import Shape, union_mesh
 
 

@@ -24,7 +24,7 @@ negative static margins; a robot none of whose feet can be lifted statically (a 
 take the one-foot-at-a-time steps that twitch learning and the Tegotae controller begin from.
 
 The geometry (:func:`support_hull`, :func:`support_margin`) takes plain arrays; :func:`analyse`
-gets them from an assembled :class:`~modkit.build.assembly.Robot` and its limb map.
+gets them from an assembled :class:`~modkit.assembly.robot.Robot` and its limb map.
 """
 
 from __future__ import annotations
@@ -35,8 +35,8 @@ from enum import Enum
 
 import numpy as np
 
-from modkit.build.assembly import FOOT_GAP, Robot
-from modkit.build.limbs import UP, LimbMap, feet_symmetry
+from modkit.assembly.limbs import UP, LimbMap, feet_symmetry
+from modkit.assembly.robot import FOOT_GAP, Robot
 from modkit.errors import Problem, Severity, SourceLocation
 
 COLLINEAR = 1e-12  # m^2: twice the area of a triangle of feet below which its corner is on a line
@@ -202,7 +202,7 @@ def _segment_distance(p, a, b) -> float:
 def centre_of_mass(robot: Robot) -> np.ndarray:
     """World centre of mass (3,) of ``robot`` at its neutral pose: every part body's and
     connector's mass at its own centre of mass (the mass properties the MJCF writer's link
-    inertials sum, :func:`modkit.build.inertia.link_inertial`)."""
+    inertials sum, :func:`modkit.assembly.inertia.link_inertial`)."""
     total, moment = 0.0, np.zeros(3)
     for b in robot.bodies + robot.connectors:
         mp = b.body.mass_properties
@@ -213,7 +213,7 @@ def centre_of_mass(robot: Robot) -> np.ndarray:
 
 def analyse(robot: Robot, limb_map: LimbMap) -> StabilityReport:
     """The :class:`StabilityReport` of ``robot`` at its neutral pose; ``limb_map`` is its derived
-    limb map (:func:`modkit.build.limbs.derive_limb_map`), whose limbs name the feet. A foot
+    limb map (:func:`modkit.assembly.limbs.derive_limb_map`), whose limbs name the feet. A foot
     more than ``FOOT_GAP`` above the lowest carries no weight: it is in no support polygon."""
     com = centre_of_mass(robot)[:2]
     limbs = limb_map.limbs

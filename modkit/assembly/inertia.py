@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from modkit import geometry as geo
-from modkit.build.assembly import PlacedBody
+from modkit.assembly.robot import PlacedBody
 
 
 @dataclass(frozen=True, eq=False)
