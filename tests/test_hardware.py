@@ -34,7 +34,7 @@ def test_the_figures_see_what_differs():
 
 def test_the_learner_and_the_controller_never_read_the_robots_matrices():
     """hardware.py is a check only: nothing below the runs layer imports it."""
-    for folder in ("controller", "modkit/sim", "modkit/export", "modkit/build", "modkit/catalogue"):
+    for folder in ("controller", "modkit/sim", "modkit/export", "modkit/assembly", "modkit/catalogue"):
         for path in Path(REPO, folder).rglob("*.py"):
             tree = ast.parse(path.read_text())
             names = {a.name for node in ast.walk(tree) if isinstance(node, ast.Import) for a in node.names}
