@@ -11,7 +11,7 @@ model as the walking model's check.
     python benchmarks/calibrate.py                 # the table, markdown, on stdout
     python benchmarks/calibrate.py --json out.json --workers 2 --starts 10
 
-The defaults in the catalogue were chosen from this table for realism (README, "Physics"):
+The defaults in the catalogue were chosen from this table for realism (docs/physics.md):
 never per design and never to make a gait appear.
 """
 

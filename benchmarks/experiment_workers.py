@@ -16,6 +16,7 @@ import numpy as np
 
 import modkit
 from modkit.runs.experiments import Case, run_cases
+from modkit.runs.request import Coefficients, RunRequest
 from modkit.shipped import shipped_designs
 from modkit.sim.learning import learn
 
@@ -30,8 +31,9 @@ def main() -> None:
     compiled = modkit.compile_design(path)
     learning = learn(compiled, record_history=False)
     n = len(learning.limbs)
-    cases = [Case(f"random {i}", path, tuple(map(tuple, learning.k)), learning.sigma,
-                  tuple(np.random.default_rng(i).uniform(0, 2 * math.pi, n)), args.duration, seed=i)
+    cases = [Case(f"random {i}", RunRequest(path, seed=i, duration=args.duration,
+                                            start=tuple(np.random.default_rng(i).uniform(0, 2 * math.pi, n)),
+                                            coefficients=Coefficients.learned(learning)))
              for i in range(args.runs)]
     times = {}
     for workers in (1, 2):

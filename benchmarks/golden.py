@@ -52,7 +52,10 @@ CASES = {
                      "--workers", "2", "--seeds", "2"],
     "reproduce": ["reproduce", "--workers", "2"],
 }
-VARIES = {"wall_time", "versions", "wall", "wall_seconds", "folder", "output", "started", "finished"}
+VARIES = {"wall_time", "versions", "wall", "wall_seconds", "folder", "output", "started", "finished",
+          "key",  # a sweep run's key: it names the pipeline's revision too
+          "format",  # a document's format version: its content is what is compared
+          "swing_drive"}  # an experiment case's: derived from its command and the learned Jacobian
 DOCUMENTS = ("learning.json", "summary.json", "experiment.json", "sweep.jsonl", "sweep.csv",
              "reproduction.json")
 
@@ -76,7 +79,7 @@ def _digest_of(folder: Path) -> dict[str, str]:
         if path.suffix == ".csv":
             rows = [line.split(",") for line in path.read_text().splitlines()]
             head = rows[0] if rows else []
-            keep = [i for i, h in enumerate(head) if not any(v in h for v in ("wall", "folder"))]
+            keep = [i for i, h in enumerate(head) if not any(v in h for v in ("wall", "folder", "key"))]
             text = "\n".join(",".join(r[i] for i in keep if i < len(r)) for r in rows)
         elif path.suffix == ".jsonl":
             text = "\n".join(json.dumps(_steady(json.loads(line)), sort_keys=True)

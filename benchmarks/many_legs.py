@@ -24,7 +24,7 @@ for ``--duration`` s, every walk of every design in one process pool
 * the median speed along the body's forward axis (from convergence on);
 * the phi = 0 walk's gait and convergence time.
 
-    python benchmarks/many_legs.py                 # the README table: 6 designs, 10 starts, 120 s
+    python benchmarks/many_legs.py                 # the table of docs/results.md: 6 designs, 10 starts, 120 s
     python benchmarks/many_legs.py --quick         # a short check: 2 designs, 2 starts, 30 s
     python benchmarks/many_legs.py --designs octopod pentapod --json many_legs.json
 
@@ -35,6 +35,7 @@ nothing asserts. The default set takes about 3 minutes on 2 cores.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import math
 import multiprocessing
@@ -56,6 +57,7 @@ from modkit.export.compiler import compile_design  # noqa: E402
 from modkit.report.tables import markdown_table  # noqa: E402
 from modkit.runs import reproduce  # noqa: E402
 from modkit.runs.experiments import Case, Outcome, run_cases  # noqa: E402
+from modkit.runs.request import Coefficients, RunRequest  # noqa: E402
 from modkit.shipped import resolve_design  # noqa: E402
 from modkit.sim.learning import learn  # noqa: E402
 from modkit.sim.walking import WalkSettings  # noqa: E402
@@ -87,21 +89,22 @@ def cases(learning: dict, starts: int, duration: float, k: Sequence[Sequence[flo
     """The walks of one design: phi = 0 (seed 0), then random start i with seed i; the learned K and
     sigma unless ``k`` / ``sigma`` replace them."""
     n = len(learning["limbs"])
-    walked = {"design": learning["file"], "duration": duration,
-              "k": tuple(map(tuple, learning["k"] if k is None else k)),
-              "sigma": learning["sigma"] if sigma is None else sigma}
+    walked = RunRequest(learning["file"], duration=duration, coefficients=Coefficients(
+        np.array(learning["k"] if k is None else k, dtype=float),
+        learning["sigma"] if sigma is None else sigma, "learned"))
     name = learning["design"]
-    return [Case(f"{name} zero", initial_phases=(0.0,) * n, group=name, **walked)] + [
-        Case(f"{name} random {i}", initial_phases=random_start(i, n), seed=i, group=name, **walked)
+    return [Case(f"{name} zero", walked, name)] + [
+        Case(f"{name} random {i}", dataclasses.replace(walked, seed=i, start=random_start(i, n)), name)
         for i in range(starts)]
 
 
 def feedback_share(outcome: Outcome) -> float:
     """RMS of sigma sum_j k_ij N_j over the limbs and the last FEEDBACK_WINDOW s, over omega."""
-    case = outcome.case
+    request = outcome.case.request
+    k = request.coefficients
     late = outcome.times >= outcome.times[-1] - FEEDBACK_WINDOW
-    term = case.sigma * outcome.normal_forces[late] @ np.array(case.k).T
-    return float(np.sqrt(np.mean(term ** 2)) / case.omega)
+    term = k.sigma * outcome.normal_forces[late] @ k.k.T
+    return float(np.sqrt(np.mean(term ** 2)) / request.omega)
 
 
 def _cycle_means(outcome: Outcome) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -109,7 +112,7 @@ def _cycle_means(outcome: Outcome) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     centred on each sample, with the centres' times (the record's first and last half cycle
     have no centred cycle and are left out)."""
     t, delta = outcome.times, phase_differences(outcome.phases)
-    w = max(1, round(2 * math.pi / outcome.case.omega / (t[1] - t[0])))
+    w = max(1, round(2 * math.pi / outcome.case.request.omega / (t[1] - t[0])))
     z = np.cumsum(np.vstack([np.zeros((1, delta.shape[1])), np.exp(1j * delta)]), axis=0)
     mean = np.angle((z[w:] - z[:-w]) / w)
     centre = np.arange(len(mean)) + w // 2
@@ -173,7 +176,7 @@ def summary(learning: dict, outcomes: Sequence[Outcome]) -> dict:
     zero_after = zero.result.after
     return {
         "design": learning["design"], "limbs": len(learning["limbs"]), "servos": learning["servos"],
-        "weight": learning["weight"], "sigma": zero.case.sigma,
+        "weight": learning["weight"], "sigma": zero.case.request.coefficients.sigma,
         "feedback": feedback_share(zero) if zero.result.failure is None else None,
         "starts": len(randoms), "converged": len(converged),
         "failed": [o.result.failure for o in randoms if o.result.failure is not None],
@@ -278,8 +281,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         args.json.write_text(json.dumps({
             "designs": list(designs), "starts": starts, "duration": duration, "sigma_scale": scale,
             "wall_time": wall, "rows": rows,
-            "walks": [{"name": o.case.name, "initial_phases": o.case.initial_phases, **o.result.to_dict()}
-                      for o in outcomes]}, indent=1, default=float) + "\n")
+            "walks": [{"name": o.case.name, "initial_phases": o.record.initial_phases.tolist(),
+                       **o.result.to_dict()} for o in outcomes]}, indent=1, default=float) + "\n")
     return 0
 
 

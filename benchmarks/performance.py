@@ -44,7 +44,8 @@ import numpy as np
 import modkit
 import modkit.shipped
 from modkit.design.dsl import load_design
-from modkit.runs.worker import RunRequest, Worker
+from modkit.runs.request import RunRequest
+from modkit.runs.worker import Worker
 from modkit.sim import runtime
 from modkit.sim.learning import learn, learning_settings
 from modkit.sim.runtime import RuntimeSettings, Simulation

@@ -30,3 +30,45 @@ def catalogue() -> modkit.Catalogue:
 @pytest.fixture(params=DESIGNS)
 def design_name(request) -> str:
     return request.param
+
+
+# A one-legged probe design and its two-legged variant, for the tests of messages, outputs,
+# stability and hostile input.
+LEG = """\
+name: probe
+root: body
+parts:
+  body: spine
+  hip: ax12a
+  knee: ax12a
+  hub: hub
+  femur: beam_80
+  ankle: hub
+  cell: load_cell
+  foot: foot
+connections:
+  - {from: body.left_mid, to: hip.bottom, turn: 180}
+  - {from: hip.horn, to: knee.left, turn: 90}
+  - {from: knee.horn, to: hub.nx}
+  - {from: hub.pz, to: femur.end_a}
+  - {from: femur.end_b, to: ankle.ny}
+  - {from: ankle.px, to: cell.top}
+  - {from: cell.bottom, to: foot.mount}
+"""
+
+
+def with_second_leg(femur: str = "beam_80", hip_turn: int = 180, knee_port: str = "right",
+                    knee_turn: int = 90, ankle_port: str = "nx") -> str:
+    """LEG with a second leg on the body's right side (instances named like the first, with 2)."""
+    types = {"hip": "ax12a", "knee": "ax12a", "hub": "hub", "femur": femur, "ankle": "hub",
+             "cell": "load_cell", "foot": "foot"}
+    parts = "".join(f"  {name}2: {kind}\n" for name, kind in types.items())
+    return LEG.replace("  foot: foot\n", "  foot: foot\n" + parts) + f"""\
+  - {{from: body.right_mid, to: hip2.bottom, turn: {hip_turn}}}
+  - {{from: hip2.horn, to: knee2.{knee_port}, turn: {knee_turn}}}
+  - {{from: knee2.horn, to: hub2.nx}}
+  - {{from: hub2.pz, to: femur2.end_a}}
+  - {{from: femur2.end_b, to: ankle2.ny}}
+  - {{from: ankle2.{ankle_port}, to: cell2.top}}
+  - {{from: cell2.bottom, to: foot2.mount}}
+"""

@@ -14,7 +14,7 @@ import yaml
 from conftest import DESIGNS, REPO, compiled
 
 from modkit import compile_design
-from modkit.cli.commands import limb_rows
+from modkit.cli.design_commands import limb_rows
 from modkit.controller.twitch import TwitchProtocol
 from modkit.design.dsl import parse_design
 from modkit.report.render import is_modkit_picture, picture_comment, picture_text

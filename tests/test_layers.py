@@ -1,9 +1,11 @@
 """The house in layers: every layer imports only those below it (import-linter contracts in
 pyproject.toml), the controller knows no simulator, and importing modkit, or asking the CLI
-for help, loads no simulator or mesh library and changes no environment variable."""
+for help, loads no simulator or mesh library and changes no environment variable; and every
+module of modkit and the controller is imported by a test."""
 
 from __future__ import annotations
 
+import ast
 import json
 import subprocess
 import sys
@@ -67,3 +69,55 @@ def test_mypy_finds_nothing():
     found = subprocess.run([str(mypy), "modkit", "controller"], capture_output=True, text=True,
                            cwd=REPO)
     assert found.returncode == 0, found.stdout + found.stderr
+
+
+# Layers being restructured (issue 25): their modules are not yet held to a test that imports
+# each of them. Empty this set once they have settled.
+RESTRUCTURED_LAYERS = {"modkit.runs", "modkit.cli", "modkit.report"}
+
+
+def source_modules() -> set[str]:
+    """The dotted name of every module of modkit and the controller (as modkit.controller)."""
+    names = set()
+    for root in ("modkit", "controller"):
+        for path in (REPO / root).rglob("*.py"):
+            parts = list(path.relative_to(REPO).with_suffix("").parts)
+            if parts[:2] == ["modkit", "controller"]:
+                continue  # the link to controller/, named below as it is installed
+            if parts[0] == "controller":
+                parts.insert(0, "modkit")
+            if parts[-1] == "__init__":
+                parts.pop()
+            names.add(".".join(parts))
+    return names
+
+
+def modules_imported_by_tests() -> set[str]:
+    """Every module a file under tests/ names in an import statement (``import modkit.x``, ``from
+    modkit.x import y``: modkit.x, and modkit.x.y in case it is a module); controller.x as
+    modkit.controller.x."""
+    names = set()
+    for path in (REPO / "tests").rglob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text(), str(path))):
+            if isinstance(node, ast.Import):
+                named = [alias.name for alias in node.names]
+            elif isinstance(node, ast.ImportFrom) and node.module and not node.level:
+                named = [node.module, *(f"{node.module}.{alias.name}" for alias in node.names)]
+            else:
+                continue
+            names |= {"modkit." + n if n.split(".")[0] == "controller" else n for n in named}
+    return names
+
+
+def untested_modules() -> set[str]:
+    """The modules no test imports; a package counts as imported with any module in it."""
+    imported = modules_imported_by_tests()
+    return {m for m in source_modules()
+            if m not in imported and not any(i.startswith(m + ".") for i in imported)}
+
+
+def test_every_module_is_imported_by_a_test():
+    untested = untested_modules()
+    restructured = {m for m in untested
+                    if any(m == layer or m.startswith(layer + ".") for layer in RESTRUCTURED_LAYERS)}
+    assert untested - restructured == set()

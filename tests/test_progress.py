@@ -65,11 +65,16 @@ def test_quiet_progress_says_nothing_but_the_stage_is_timed(monkeypatch):
 
 
 def test_a_closed_stream_does_not_stop_the_work():
+    progress.clear_stage_times()
     stream = io.StringIO()
     stream.close()
     bar = Progress(2, "walking", stream=stream, log_every=0.0)
-    bar.update(1)
-    bar.update(2)  # no ValueError
+    bar.update(1)  # its line cannot be written: no ValueError, and the bar writes no more
+    assert not bar.enabled and stream.closed
+    bar.update(2)
+    assert [label for label, _ in progress.stage_times()] == ["walking"], "the stage still ends"
+    bar.update(2)
+    assert len(progress.stage_times()) == 1, "and ends once"
 
 
 def test_the_wall_time_line_names_the_stages_and_the_rest():

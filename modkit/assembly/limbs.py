@@ -262,23 +262,25 @@ def _labels(robot: Robot, feet: list[str]) -> tuple[str, dict, dict]:
     return "radial", {k: f"P{i + 1}" for i, k in enumerate(order)}, ccw
 
 
-def derive_limb_map(robot: Robot) -> tuple[LimbMap, list[Problem]]:
-    """The limb/sensor map of ``robot`` and the problems found while deriving it."""
-    problems: list[Problem] = []
-    f = robot.forward()
-    left = np.cross(UP, f)
-    locations = {p.name: p.location for p in robot.design.parts}
-    overrides = {o.servo: o for o in robot.design.overrides}
-    feet = list(robot.feet)
-    if not feet:
-        problems.append(Problem("no-feet", "the design has no foot: nothing to walk on",
-                                robot.design.location))
-    labelling, labels, ccw = _labels(robot, feet)
+@dataclass(frozen=True)
+class _FootPath:
+    """A foot and what lies between it and the body: the servos (body first) and the load cell
+    nearest the foot (None without one)."""
+
+    foot: str
+    servos: tuple[str, ...]
+    cell: str | None
+
+
+def _foot_paths(robot: Robot, locations: dict) -> tuple[list[_FootPath], dict[str, list[str]],
+                                                        dict[str, list[str]], list[Problem]]:
+    """Each foot's path to the body; the feet each servo moves and each load cell carries; a
+    warning for a foot without a load cell and an error for a servo that moves no foot."""
+    problems = []
     owners: dict[str, list[str]] = {}
     carried: dict[str, list[str]] = {}  # load cell -> the feet whose paths it is on
-    limb_of: dict[str, str] = {}
-    raw_limbs = []
-    for foot in feet:
+    paths = []
+    for foot in robot.feet:
         path = robot.link_path(robot.bodies_of(foot)[0].link)
         servos = [j.name for j in path if j.revolute]
         for s in servos:
@@ -288,88 +290,174 @@ def derive_limb_map(robot: Robot) -> tuple[LimbMap, list[Problem]]:
             problems.append(Problem("foot-without-load-cell", f"foot '{foot}' has no load cell "
                                     "between it and the body: its limb gets no force feedback",
                                     locations[foot], subject=foot, severity=Severity.WARNING))
-        raw_limbs.append((foot, servos, cells[-1] if cells else None))
+        paths.append(_FootPath(foot, tuple(servos), cells[-1] if cells else None))
         for c in cells:
             carried.setdefault(c, []).append(foot)
     for s in robot.servos:
         if s not in owners:
             problems.append(Problem("limb-without-foot", f"servo '{s}' leads to no foot: every "
                                     "limb needs a foot at its end", locations[s], subject=s))
-    roles: dict[str, ServoRole] = {}
-    limbs = []
-    for foot, servos, cell in raw_limbs:
-        label = labels[foot]
-        contact = robot.lowest_point(foot)
-        own = [s for s in servos if len(owners[s]) == 1]
-        velocity = {}
-        for s in servos:
-            point, axis = robot.joint_world(robot.joint(s))
-            v = np.cross(axis, contact - point)
-            velocity[s] = (float(v @ UP), float(v @ f), float(v @ left))
-        lift, swing = _dominant(own, velocity, 0), _dominant(own, velocity, 1)
-        if swing is None:
-            share = {s: abs(velocity[s][1]) / max(float(np.linalg.norm(velocity[s])), 1e-12)
-                     for s in own if s != lift}
-            swing = max((s for s in share if share[s] >= SWING_MIN_SHARE),
-                        key=lambda s: share[s], default=None)
-        for s in servos:
-            if len(owners[s]) > 1:
-                continue
-            role = Role.LIFT if s == lift else Role.SWING if s == swing else Role.OTHER
-            component = {Role.LIFT: 0, Role.SWING: 1}.get(role, int(np.argmax(np.abs(velocity[s]))))
-            sign = 1 if velocity[s][component] >= 0 else -1
-            o = overrides.get(s)
-            if o is not None:
-                role = o.role or role
-                sign = o.sign or sign
-            roles[s] = ServoRole(s, label, role, sign, o is not None, velocity[s])
-            limb_of[s] = label
-        lift = next((s for s in servos if s in roles and roles[s].role is Role.LIFT), None)
-        swing = next((s for s in servos if s in roles and roles[s].role is Role.SWING), None)
-        for role, chosen in ((Role.LIFT, lift), (Role.SWING, swing)):
-            n = sum(1 for s in servos if s in roles and roles[s].role is role)
-            if n > 1:
-                problems.append(Problem("duplicate-role", f"limb {label} has {n} {role.value} servos "
-                                        "after the design's overrides; it needs exactly one",
-                                        locations[foot], subject=label))
-            elif chosen is None and servos:
-                problems.append(Problem(f"no-{role.value}", f"limb {label} (foot '{foot}') has no "
-                                        f"{role.value} servo: none of its servos moves the foot "
-                                        f"mostly {'vertically' if role is Role.LIFT else 'forward'}"
-                                        " at the neutral pose", locations[foot], subject=label,
-                                        severity=Severity.WARNING))
-            elif chosen is not None and not (chosen in overrides and overrides[chosen].role):
-                ambiguous = _ambiguous_role(chosen, role, label, velocity[chosen], locations[chosen])
-                if ambiguous is not None:
-                    problems.append(ambiguous)
-        load = None if cell is None else _cell_map(robot, cell, label, contact)
-        x, y, z = (float(c) for c in contact)
-        limbs.append(Limb(label, ccw[foot], foot, (x, y, z), tuple(servos), lift, swing, load))
+    return paths, owners, carried, problems
+
+
+def _foot_velocities(robot: Robot, servos, contact: np.ndarray, f: np.ndarray,
+                     left: np.ndarray) -> dict[str, tuple[float, float, float]]:
+    """Each servo's column of the foot Jacobian, v_j = a_j x (p_foot - p_j), as its vertical,
+    forward and lateral parts (m/rad)."""
+    velocity = {}
+    for s in servos:
+        point, axis = robot.joint_world(robot.joint(s))
+        v = np.cross(axis, contact - point)
+        velocity[s] = (float(v @ UP), float(v @ f), float(v @ left))
+    return velocity
+
+
+def _derived_lift_swing(own: list[str], velocity: dict) -> tuple[str | None, str | None]:
+    """The lift and swing servos the geometry chooses among a limb's ``own`` servos: each the one
+    that moves the foot most that way of those that move it mostly that way; failing a swing
+    servo, the other with the largest forward share, if at least :data:`SWING_MIN_SHARE`."""
+    lift, swing = _dominant(own, velocity, 0), _dominant(own, velocity, 1)
+    if swing is None:
+        share = {s: abs(velocity[s][1]) / max(float(np.linalg.norm(velocity[s])), 1e-12)
+                 for s in own if s != lift}
+        swing = max((s for s in share if share[s] >= SWING_MIN_SHARE),
+                    key=lambda s: share[s], default=None)
+    return lift, swing
+
+
+def _own_servo_roles(own: list[str], velocity: dict, label: str,
+                     overrides: dict) -> dict[str, ServoRole]:
+    """The role and sign of each of limb ``label``'s ``own`` servos: derived from the foot's
+    motion, then as the design's overrides set them."""
+    lift, swing = _derived_lift_swing(own, velocity)
+    roles = {}
+    for s in own:
+        role = Role.LIFT if s == lift else Role.SWING if s == swing else Role.OTHER
+        component = {Role.LIFT: 0, Role.SWING: 1}.get(role, int(np.argmax(np.abs(velocity[s]))))
+        sign = 1 if velocity[s][component] >= 0 else -1
+        o = overrides.get(s)
+        if o is not None:
+            role = o.role or role
+            sign = o.sign or sign
+        roles[s] = ServoRole(s, label, role, sign, o is not None, velocity[s])
+    return roles
+
+
+def _limb_role_problems(path: _FootPath, label: str, roles: dict[str, ServoRole],
+                        chosen_by_role: dict, velocity: dict, overrides: dict,
+                        locations: dict) -> list[Problem]:
+    """For the lift and then the swing role of limb ``label``: an error if several servos have
+    it, a warning if none does, or if the one that does has it ambiguously (and no override
+    confirms it)."""
+    problems = []
+    for role, chosen in chosen_by_role.items():
+        n = sum(1 for s in path.servos if s in roles and roles[s].role is role)
+        if n > 1:
+            problems.append(Problem("duplicate-role", f"limb {label} has {n} {role.value} servos "
+                                    "after the design's overrides; it needs exactly one",
+                                    locations[path.foot], subject=label))
+        elif chosen is None and path.servos:
+            problems.append(Problem(f"no-{role.value}", f"limb {label} (foot '{path.foot}') has no "
+                                    f"{role.value} servo: none of its servos moves the foot "
+                                    f"mostly {'vertically' if role is Role.LIFT else 'forward'}"
+                                    " at the neutral pose", locations[path.foot], subject=label,
+                                    severity=Severity.WARNING))
+        elif chosen is not None and not (chosen in overrides and overrides[chosen].role):
+            ambiguous = _ambiguous_role(chosen, role, label, velocity[chosen], locations[chosen])
+            if ambiguous is not None:
+                problems.append(ambiguous)
+    return problems
+
+
+def _limb(robot: Robot, path: _FootPath, label: str, ccw_index: int, owners: dict,
+          overrides: dict, locations: dict) -> tuple[Limb, dict[str, ServoRole], list[Problem]]:
+    """The limb of ``path``'s foot, the roles of its own servos (those that move no other foot)
+    and the problems of its lift and swing roles."""
+    f = robot.forward()
+    left = np.cross(UP, f)
+    contact = robot.lowest_point(path.foot)
+    own = [s for s in path.servos if len(owners[s]) == 1]
+    velocity = _foot_velocities(robot, path.servos, contact, f, left)
+    roles = _own_servo_roles(own, velocity, label, overrides)
+    lift = next((s for s in path.servos if s in roles and roles[s].role is Role.LIFT), None)
+    swing = next((s for s in path.servos if s in roles and roles[s].role is Role.SWING), None)
+    problems = _limb_role_problems(path, label, roles, {Role.LIFT: lift, Role.SWING: swing},
+                                   velocity, overrides, locations)
+    load = None if path.cell is None else _cell_map(robot, path.cell, label, contact)
+    x, y, z = (float(c) for c in contact)
+    return (Limb(label, ccw_index, path.foot, (x, y, z), path.servos, lift, swing, load), roles,
+            problems)
+
+
+def _body_servo_roles(robot: Robot, roles: dict[str, ServoRole], owners: dict,
+                      overrides: dict) -> tuple[dict[str, ServoRole], list[Problem]]:
+    """The body role of each servo of no limb (it moves several feet, a spine's, or none), its
+    sign as overridden; an error where an override gives one another role."""
+    body: dict[str, ServoRole] = {}
+    problems = []
     for s in robot.servos:
         if s not in roles:  # it moves several feet (a spine) or none (an error above)
             o = overrides.get(s)
-            roles[s] = ServoRole(s, None, Role.BODY, (o.sign if o else None) or 1, o is not None,
-                                 (0.0, 0.0, 0.0))
+            body[s] = ServoRole(s, None, Role.BODY, (o.sign if o else None) or 1, o is not None,
+                                (0.0, 0.0, 0.0))
             if o is not None and o.role not in (None, Role.BODY):
                 problems.append(Problem("body-servo-role", f"servo '{s}' moves {len(owners.get(s, []))} "
                                         f"feet, so it belongs to no limb and is a body servo: it cannot "
                                         f"be a {o.role.value} servo", o.location, subject=s,
                                         valid=(Role.BODY.value,)))
-    for s, o in overrides.items():
-        if o.role is Role.BODY and s in limb_of:
-            problems.append(Problem("body-servo-role", f"servo '{s}' is in limb {limb_of[s]}: the "
-                                    "body role is for servos of no limb (a spine's); a limb's servo "
-                                    "lifts, swings or does neither", o.location, subject=s,
-                                    valid=(Role.LIFT.value, Role.SWING.value, Role.OTHER.value)))
-    mass = robot.total_mass
-    fx, fy, fz = (float(c) for c in f)
+    return body, problems
+
+
+def _limb_servos_made_body(overrides: dict, limb_of: dict[str, str]) -> list[Problem]:
+    """An error for each override that gives a limb's servo the body role."""
+    return [Problem("body-servo-role", f"servo '{s}' is in limb {limb_of[s]}: the "
+                    "body role is for servos of no limb (a spine's); a limb's servo "
+                    "lifts, swings or does neither", o.location, subject=s,
+                    valid=(Role.LIFT.value, Role.SWING.value, Role.OTHER.value))
+            for s, o in overrides.items() if o.role is Role.BODY and s in limb_of]
+
+
+def _cell_maps(robot: Robot, limbs: list[Limb], labels: dict,
+               carried: dict[str, list[str]]) -> tuple[LoadCellMap, ...]:
+    """Every load cell's map, in the robot's order: a limb's own cell as its limb has it, a
+    cell that carries one foot on that foot's limb, any other on none."""
     own_maps = {l.load_cell.part: l.load_cell for l in limbs if l.load_cell is not None}
-    all_cells = tuple(own_maps.get(c) or (
+    return tuple(own_maps.get(c) or (
         _cell_map(robot, c, labels[carried[c][0]], robot.lowest_point(carried[c][0]))
         if len(carried.get(c, ())) == 1 else _cell_map(robot, c, None, None)) for c in robot.load_cells)
+
+
+def derive_limb_map(robot: Robot) -> tuple[LimbMap, list[Problem]]:
+    """The limb/sensor map of ``robot`` and the problems found while deriving it."""
+    problems: list[Problem] = []
+    locations = {p.name: p.location for p in robot.design.parts}
+    overrides = {o.servo: o for o in robot.design.overrides}
+    feet = list(robot.feet)
+    if not feet:
+        problems.append(Problem("no-feet", "the design has no foot: nothing to walk on",
+                                robot.design.location))
+    labelling, labels, ccw = _labels(robot, feet)
+    paths, owners, carried, found = _foot_paths(robot, locations)
+    problems += found
+    roles: dict[str, ServoRole] = {}
+    limb_of: dict[str, str] = {}
+    limbs = []
+    for path in paths:
+        limb, own_roles, found = _limb(robot, path, labels[path.foot], ccw[path.foot], owners,
+                                       overrides, locations)
+        roles.update(own_roles)
+        limb_of.update((s, limb.label) for s in own_roles)
+        problems += found
+        limbs.append(limb)
+    body_roles, found = _body_servo_roles(robot, roles, owners, overrides)
+    roles.update(body_roles)
+    problems += found + _limb_servos_made_body(overrides, limb_of)
+    mass = robot.total_mass
+    fx, fy, fz = (float(c) for c in robot.forward())
     limb_map = LimbMap(robot.design.name, (fx, fy, fz), labelling,
                        tuple(sorted(limbs, key=lambda l: l.ccw_index)),
-                       tuple(roles[s] for s in robot.servos), mass, mass * GRAVITY, cells=all_cells)
+                       tuple(roles[s] for s in robot.servos), mass, mass * GRAVITY,
+                       cells=_cell_maps(robot, limbs, labels, carried))
     return limb_map, problems
 
 

@@ -14,7 +14,7 @@ This layer knows no simulator.
 from __future__ import annotations
 
 from collections import deque
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 
 import numpy as np
@@ -311,19 +311,29 @@ def _body_of_port(pt: PartType, port: str) -> str:
     return pt.port(port).body
 
 
-def assemble(design: Design, catalogue: Catalogue) -> Robot:
-    """Pose every part and group them into links and joints; raise DesignError."""
-    problems = check_references(design, catalogue)
-    raise_if_errors(problems)
-    types = {p.name: catalogue[p.part_type] for p in design.parts}
-    locations = {p.name: p.location for p in design.parts}
-    g = design.graph()
-    connector = catalogue.connector
-    assert connector.length is not None  # the catalogue reader gives every connector a length
-    L = float(connector.length.value)
+BodyKey = tuple[str, str]  # (part, body): one body of one part instance
 
-    # 1. poses, breadth first from the root; a non-tree edge closes a loop
+
+@dataclass(frozen=True, eq=False)
+class _LinkTree:
+    """The link tree as the walk from the root link found it: each rigid group's link name and
+    neutral pose, the joints between the links, and the groups in the order they were reached
+    (parent before child)."""
+
+    root: BodyKey
+    names: dict[BodyKey, str]
+    world: dict[BodyKey, np.ndarray]
+    joints: tuple[Joint, ...]
+    order: tuple[BodyKey, ...]
+
+
+def _part_poses(design: Design, types: dict[str, PartType],
+                connector_length: float) -> tuple[dict[str, np.ndarray], list[Problem]]:
+    """Each reached part's world pose, breadth first from the root, and a ``closed-loop``
+    problem for each connection that is not an edge of that tree."""
+    g = design.graph()
     world = {design.root: np.eye(4)}
+    problems = []
     tree_edges = set()
     queue = deque([design.root])
     while queue:
@@ -341,12 +351,14 @@ def assemble(design: Design, catalogue: Catalogue) -> Robot:
             tree_edges.add(key)
             mine, theirs = (c.a, c.b) if c.a.part == u else (c.b, c.a)
             world[v] = _child_pose(world[u], types[u].port(mine.port), types[v].port(theirs.port),
-                                   c.turn, L)
+                                   c.turn, connector_length)
             queue.append(v)
-    problems += _cut_off(design, set(world))
-    raise_if_errors(problems)
+    return world, problems
 
-    # 2. links: union of rigidly joined part bodies
+
+def _rigid_groups(design: Design, types: dict[str, PartType]) -> dict[BodyKey, BodyKey]:
+    """Each part body's rigid group, named by one of its members (a union-find over the
+    connections): the bodies of one group move as one link."""
     parent: dict = {}
 
     def find(x):
@@ -364,7 +376,13 @@ def assemble(design: Design, catalogue: Catalogue) -> Robot:
     for c in design.connections:
         union((c.a.part, _body_of_port(types[c.a.part], c.a.port)),
               (c.b.part, _body_of_port(types[c.b.part], c.b.port)))
-    internal: list[tuple[str, str, str, bool]] = []  # (part, body_a, body_b, revolute)
+    return {x: find(x) for x in list(parent)}
+
+
+def _internal_joints(types: dict[str, PartType]) -> list[tuple[str, str, str, bool]]:
+    """The joints inside parts, as (part, body_a, body_b, revolute): each servo's case and horn,
+    each load cell's other half and its sensing half."""
+    internal: list[tuple[str, str, str, bool]] = []
     for name, pt in types.items():
         if pt.kind is PartKind.SERVO:
             internal.append((name, "case", "horn", True))
@@ -372,20 +390,40 @@ def assemble(design: Design, catalogue: Catalogue) -> Robot:
             assert pt.sensor_body is not None  # the catalogue reader gives every load cell one
             other = "top" if pt.sensor_body == "bottom" else "bottom"
             internal.append((name, other, pt.sensor_body, False))
+    return internal
 
-    # 3. link tree from the root link, breadth first
-    root_key = find((design.root, types[design.root].bodies[0].name))
+
+def _joint_frame(part: str, pt: PartType, revolute: bool, child_body: str,
+                 T_part: np.ndarray) -> tuple[str, np.ndarray, np.ndarray]:
+    """An internal joint's name, its child link's world frame and its axis in that frame: a
+    servo's at its axis point (the axis reversed when the case is the child), a load cell's
+    (``<cell>.sensor``) at its force site."""
+    if revolute:
+        assert pt.servo is not None  # revolute joints are made for servo parts only
+        T_child = T_part @ geo.translation(pt.servo.point.value)
+        axis = np.array(pt.servo.axis) * (1.0 if child_body == "horn" else -1.0)
+        return part, T_child, axis
+    return f"{part}.sensor", T_part @ geo.translation(pt.sensor_site), np.array([0.0, 0.0, 1.0])
+
+
+def _link_tree(design: Design, types: dict[str, PartType], world: dict[str, np.ndarray],
+               groups: dict[BodyKey, BodyKey], locations: dict) -> tuple[_LinkTree, list[Problem]]:
+    """The link tree, breadth first from the root link: an internal joint with one side reached
+    hangs the other side's link from it; one with both sides reached closes a loop (a
+    ``closed-loop`` problem)."""
+    root_key = groups[(design.root, types[design.root].bodies[0].name)]
     link_name = {root_key: design.root}
     link_world = {root_key: np.eye(4)}
     joints: list[Joint] = []
     order = [root_key]
-    pending = list(internal)
+    problems = []
+    pending = _internal_joints(types)
     progress = True
     while pending and progress:
         progress = False
         for item in list(pending):
             part, ba, bb, revolute = item
-            ka, kb = find((part, ba)), find((part, bb))
+            ka, kb = groups[(part, ba)], groups[(part, bb)]
             if ka in link_name and kb in link_name:
                 problems.append(Problem("closed-loop", f"both halves of '{part}' are rigidly tied "
                                         "to the same chain: a closed kinematic loop",
@@ -396,73 +434,115 @@ def assemble(design: Design, catalogue: Catalogue) -> Robot:
                 continue
             pk, ck = (ka, kb) if ka in link_name else (kb, ka)
             child_body = bb if ck == kb else ba
-            pt = types[part]
-            if revolute:
-                assert pt.servo is not None  # revolute joints are made for servo parts only
-                T_child = world[part] @ geo.translation(pt.servo.point.value)
-                axis = np.array(pt.servo.axis) * (1.0 if child_body == "horn" else -1.0)
-                name = part
-            else:
-                T_child = world[part] @ geo.translation(pt.sensor_site)
-                axis = np.array([0.0, 0.0, 1.0])
-                name = f"{part}.sensor"
+            name, T_child, axis = _joint_frame(part, types[part], revolute, child_body, world[part])
             link_name[ck] = name
             link_world[ck] = T_child
             joints.append(Joint(name, revolute, link_name[pk], name,
-                                geo.invert(link_world[pk]) @ T_child, axis, part, pt,
+                                geo.invert(link_world[pk]) @ T_child, axis, part, types[part],
                                 child_body == "horn", locations[part]))
             order.append(ck)
             pending.remove(item)
             progress = True
-    raise_if_errors(problems)
+    return _LinkTree(root_key, link_name, link_world, tuple(joints), tuple(order)), problems
 
-    # 4. stand the robot on its lowest foot
-    feet = tuple(n for n, t in types.items() if t.kind is PartKind.FOOT)
-    shapes_of = lambda name: [(s, world[name]) for b in types[name].bodies for s in b.shapes]
+
+def _shapes_of(types: dict[str, PartType], world: dict[str, np.ndarray], name: str) -> list:
+    """Every shape of part ``name`` with its part's world pose."""
+    return [(s, world[name]) for b in types[name].bodies for s in b.shapes]
+
+
+def _ground_height(types: dict[str, PartType], world: dict[str, np.ndarray],
+                   feet: tuple[str, ...]) -> float:
+    """The height of the lowest foot's lowest point (of any part's, if there are no feet)."""
     if feet:
-        ground = min(s.lowest_point(T) for f in feet for s, T in shapes_of(f))
-    else:
-        ground = min(s.lowest_point(T) for n in types for s, T in shapes_of(n))
-    lift = geo.translation([0, 0, -ground])
-    world = {n: lift @ T for n, T in world.items()}
-    link_world = {k: lift @ T for k, T in link_world.items()}
+        return min(s.lowest_point(T) for f in feet for s, T in _shapes_of(types, world, f))
+    return min(s.lowest_point(T) for n in types for s, T in _shapes_of(types, world, n))
+
+
+def _below_feet(types: dict[str, PartType], world: dict[str, np.ndarray], feet: tuple[str, ...],
+                locations: dict) -> list[Problem]:
+    """A ``below-feet`` problem for each part that is not a foot but reaches below the floor
+    (the lowest foot's height) at the neutral pose; none for a robot without feet."""
+    problems = []
     for n, pt in types.items():
         if pt.kind is PartKind.FOOT or not feet:
             continue
-        low = min(s.lowest_point(T) for s, T in shapes_of(n))
+        low = min(s.lowest_point(T) for s, T in _shapes_of(types, world, n))
         if low < -GROUND_TOLERANCE:
             problems.append(Problem("below-feet", f"part '{n}' reaches {-low * 1000:.1f} mm below "
                                     "the lowest foot at the neutral pose: the robot would not "
                                     "stand on its feet", locations[n], subject=n))
-    raise_if_errors(problems)
+    return problems
+
+
+def _feet_off_floor(types: dict[str, PartType], world: dict[str, np.ndarray],
+                    feet: tuple[str, ...], locations: dict) -> list[Problem]:
+    """A ``foot-off-floor`` warning for each foot more than :data:`FOOT_GAP` above the floor at
+    the neutral pose."""
     warnings = []
     for f in feet:
-        gap = min(s.lowest_point(T) for s, T in shapes_of(f))
+        gap = min(s.lowest_point(T) for s, T in _shapes_of(types, world, f))
         if gap > FOOT_GAP:
             warnings.append(Problem("foot-off-floor", f"foot '{f}' is {gap * 1000:.1f} mm above the "
                                     "floor at the neutral pose (all joints 0), where the lowest "
                                     f"foot stands; above {FOOT_GAP * 1000:g} mm it carries no "
                                     "weight until the robot tips towards it", locations[f],
                                     subject=f, severity=Severity.WARNING))
+    return warnings
 
-    links = tuple(Link(link_name[k], link_world[k],
-                       None if k == root_key else link_name[k]) for k in order)
-    by_key_world = {link_name[k]: link_world[k] for k in order}
+
+def _placed_bodies(types: dict[str, PartType], world: dict[str, np.ndarray], tree: _LinkTree,
+                   groups: dict[BodyKey, BodyKey], locations: dict) -> list[PlacedBody]:
+    """Every part body, placed in the world and in its link."""
+    link_world = {tree.names[k]: tree.world[k] for k in tree.order}
     bodies = []
     for name, pt in types.items():
         for b in pt.bodies:
-            ln = link_name[find((name, b.name))]
+            ln = tree.names[groups[(name, b.name)]]
             bodies.append(PlacedBody(name, pt, b, ln, world[name],
-                                     geo.invert(by_key_world[ln]) @ world[name], locations[name]))
+                                     geo.invert(link_world[ln]) @ world[name], locations[name]))
+    return bodies
+
+
+def _placed_connectors(design: Design, types: dict[str, PartType], connector: PartType,
+                       world: dict[str, np.ndarray], tree: _LinkTree,
+                       groups: dict[BodyKey, BodyKey]) -> list[PlacedBody]:
+    """A connector for each connection, at its first part's port, in that port's link."""
+    link_world = {tree.names[k]: tree.world[k] for k in tree.order}
     connectors = []
     for c in design.connections:
         pt_a = types[c.a.part]
-        ln = link_name[find((c.a.part, _body_of_port(pt_a, c.a.port)))]
+        ln = tree.names[groups[(c.a.part, _body_of_port(pt_a, c.a.port))]]
         T = world[c.a.part] @ pt_a.port(c.a.port).frame()
         connectors.append(PlacedBody(f"{c.a}~{c.b}", connector, connector.bodies[0], ln, T,
-                                     geo.invert(by_key_world[ln]) @ T, c.location))
-    robot = Robot(design, catalogue, links, tuple(joints), tuple(bodies), tuple(connectors), feet,
-                  tuple(n for n, t in types.items() if t.kind is PartKind.LOAD_CELL),
-                  tuple(n for n, t in types.items() if t.kind is PartKind.SERVO), design.root,
-                  tuple(warnings))
-    return robot
+                                     geo.invert(link_world[ln]) @ T, c.location))
+    return connectors
+
+
+def assemble(design: Design, catalogue: Catalogue) -> Robot:
+    """Pose every part and group them into links and joints; raise DesignError."""
+    raise_if_errors(check_references(design, catalogue))
+    types = {p.name: catalogue[p.part_type] for p in design.parts}
+    locations = {p.name: p.location for p in design.parts}
+    connector = catalogue.connector
+    assert connector.length is not None  # the catalogue reader gives every connector a length
+    world, loops = _part_poses(design, types, float(connector.length.value))
+    raise_if_errors(loops + _cut_off(design, set(world)))
+    groups = _rigid_groups(design, types)
+    tree, loops = _link_tree(design, types, world, groups, locations)
+    raise_if_errors(loops)
+    # stand the robot on its lowest foot
+    feet = tuple(n for n, t in types.items() if t.kind is PartKind.FOOT)
+    lift = geo.translation([0, 0, -_ground_height(types, world, feet)])
+    world = {n: lift @ T for n, T in world.items()}
+    tree = replace(tree, world={k: lift @ T for k, T in tree.world.items()})
+    raise_if_errors(_below_feet(types, world, feet, locations))
+    warnings = _feet_off_floor(types, world, feet, locations)
+    links = tuple(Link(tree.names[k], tree.world[k], None if k == tree.root else tree.names[k])
+                  for k in tree.order)
+    return Robot(design, catalogue, links, tree.joints,
+                 tuple(_placed_bodies(types, world, tree, groups, locations)),
+                 tuple(_placed_connectors(design, types, connector, world, tree, groups)), feet,
+                 tuple(n for n, t in types.items() if t.kind is PartKind.LOAD_CELL),
+                 tuple(n for n, t in types.items() if t.kind is PartKind.SERVO), design.root,
+                 tuple(warnings))

@@ -13,41 +13,45 @@ printed-bodies file (``parts/printed.yaml``; :mod:`modkit.catalogue.printed`).
 from __future__ import annotations
 
 import math
-import re
 from dataclasses import dataclass, field
-from enum import Enum
 from pathlib import Path
-from typing import TYPE_CHECKING, Generic, TypeVar, overload
 
 import numpy as np
 
-from modkit.catalogue.shapes import MassProperties, Shape, ShapeKind, mass_properties
+from modkit.catalogue.part_type import (
+    COLOUR,
+    MASS,
+    SIZE,
+    STEM_SEPARATOR,
+    ContactSpec,
+    PartBody,
+    PartKind,
+    PartType,
+    Port,
+    ServoSpec,
+    Sourced,
+    file_stem,
+    read_sourced,
+)
+from modkit.catalogue.printed import PRINTED_KEY, PrintedBodies, read_printed_bodies
+from modkit.catalogue.shapes import Shape, ShapeKind
 from modkit.errors import CatalogueError, Problem, SourceLocation, raise_if_errors
-from modkit.io.schema import NAME, Range, Reader, choices_text, did_you_mean, name_error, quote
+from modkit.io.schema import Range, Reader, choices_text, did_you_mean, name_error, quote
 from modkit.io.userfiles import MAX_YAML_BYTES, UserFileError, read_text
 from modkit.io.yamlsource import SourceMap, YamlSyntaxError, load_yaml
 from modkit.shipped import data_dir
 
-if TYPE_CHECKING:  # the printed bodies' module builds on this one
-    from modkit.catalogue.printed import PrintedBodies
+# The part type and its pieces are defined in modkit.catalogue.part_type, below both readers of
+# a catalogue's files; this module, the catalogue's public face, names them too.
+__all__ = ["BODY_NAMES", "COLOUR", "CONTACT_RANGES", "DIRECTION", "MASS", "MAX_BUILT",
+           "MAX_PART_FILES", "MAX_PORTS", "MAX_SHAPES", "POSITION", "SERVO_RANGES", "SIZE",
+           "STEM_SEPARATOR", "Catalogue", "ContactSpec", "PartBody", "PartKind", "PartType", "Port",
+           "ServoSpec", "Sourced", "default_parts_dir", "file_stem", "load_catalogue"]
 
 
-class PartKind(str, Enum):
-    """What a kit part is: a servo, the connector, a load cell, a foot, a central body (the one
-    with the IMU) or a passive structural part."""
-
-    SERVO = "servo"
-    CONNECTOR = "connector"
-    LOAD_CELL = "load_cell"
-    FOOT = "foot"
-    BODY = "body"
-    STRUCTURE = "structure"
-
-
-# The valid range of every number in a part file (SI units): wide enough for any kit part,
-# narrow enough that a typo (a mass in grams, a gain of 1e12) is caught with its line.
-MASS = Range(1e-4, 10.0, "kg")  # 0.1 g to 10 kg
-SIZE = Range(1e-4, 1.0, "m")  # 0.1 mm to 1 m: shape extents, radii, lengths; connector length
+# The valid range of every other number in a part file (SI units; MASS, SIZE and COLOUR, which
+# the printed-bodies file writes too, are part_type's): wide enough for any kit part, narrow
+# enough that a typo (a gain of 1e12) is caught with its line.
 POSITION = Range(-1.0, 1.0, "m")  # each coordinate of a point in the part frame
 DIRECTION = Range(-100.0, 100.0)  # each coordinate of a direction (normalised after reading)
 SERVO_RANGES = {
@@ -68,153 +72,14 @@ CONTACT_RANGES = {  # MuJoCo's meaning: solref (time constant, damping ratio), s
     "solimp": (Range(0.0, 1.0, closed_low=False), Range(0.0, 1.0, closed_low=False),
                Range(0.0, 1.0, "m", closed_low=False)),
 }
-COLOUR = Range(0.0, 1.0)
 
 MAX_PART_FILES = 200
 MAX_BUILT = 256  # printed part types a catalogue keeps built; then it starts afresh
-STEM_SEPARATOR = "--"  # in a printed part's file stem, before each argument
 MAX_SHAPES = 64  # primitive shapes in one body (the shipped parts use at most 3)
 
 MAX_PORTS = {PartKind.SERVO: 5, PartKind.BODY: 8, PartKind.STRUCTURE: 8,
              PartKind.LOAD_CELL: 2, PartKind.FOOT: 1, PartKind.CONNECTOR: 0}
 BODY_NAMES = {PartKind.SERVO: ("case", "horn"), PartKind.LOAD_CELL: ("top", "bottom")}
-
-
-_V = TypeVar("_V", float, tuple[float, ...])  # a number, or a vector of numbers
-
-
-@dataclass(frozen=True)
-class Sourced(Generic[_V]):
-    """A number (or tuple of numbers) and where it comes from."""
-
-    value: _V
-    source: str
-
-
-@dataclass(frozen=True)
-class Port:
-    """A connector site on a part: frame axes z = normal (outward), x = ref."""
-
-    name: str
-    body: str
-    pos: tuple[float, float, float]
-    normal: tuple[float, float, float]
-    ref: tuple[float, float, float]
-
-    def frame(self) -> np.ndarray:
-        """4x4 pose of the port frame in the part frame."""
-        from modkit.geometry import frame_from_normal_ref, transform
-
-        return transform(frame_from_normal_ref(self.normal, self.ref), self.pos)
-
-
-@dataclass(frozen=True)
-class PartBody:
-    """A rigid piece of a part; servos and load cells have two."""
-
-    name: str
-    mass: Sourced[float]
-    shapes: tuple[Shape, ...]
-    geometry_source: str
-
-    @property
-    def mass_properties(self) -> MassProperties:
-        """Mass (kg), centre of mass (m) and inertia (kg m^2) of this body in its part's frame, its
-        shapes at uniform density; cached."""
-        return mass_properties(self.shapes, float(self.mass.value))
-
-
-@dataclass(frozen=True)
-class ServoSpec:
-    """The revolute joint of a servo: horn relative to case about ``axis``."""
-
-    axis: tuple[float, float, float]
-    point: Sourced[tuple[float, ...]]
-    range: Sourced[tuple[float, ...]]
-    resolution: Sourced[float]
-    stall_torque: Sourced[float]
-    no_load_speed: Sourced[float]
-    kp: Sourced[float]
-    damping: Sourced[float]
-    armature: Sourced[float]
-    frictionloss: Sourced[float]
-    load_friction: Sourced[float] = Sourced(0.0, "not given: no load-dependent friction")
-
-
-@dataclass(frozen=True)
-class ContactSpec:
-    """A foot's MuJoCo contact parameters, each with its source: ``friction`` (sliding, torsional
-    in m, rolling in m), ``solref`` (time constant in s, damping ratio) and ``solimp`` (dmin, dmax,
-    width in m)."""
-
-    friction: Sourced[tuple[float, ...]]
-    solref: Sourced[tuple[float, ...]]
-    solimp: Sourced[tuple[float, ...]]
-
-
-@dataclass(frozen=True)
-class PartType:
-    """One kit part type as its part file describes it: kind, bodies and ports, and what its kind
-    needs: ``servo`` (a servo), ``sensor_body`` and ``sensor_site`` (a load cell), ``imu_body`` and
-    ``imu_site`` (a central body), ``contact`` (a foot), ``length`` (the connector)."""
-
-    name: str
-    kind: PartKind
-    description: str
-    color: tuple[float, float, float, float]
-    bodies: tuple[PartBody, ...]
-    ports: tuple[Port, ...]
-    file: str
-    servo: ServoSpec | None = None
-    sensor_body: str | None = None  # load cell: the body below the sensing plane
-    sensor_site: tuple[float, float, float] | None = None
-    imu_body: str | None = None
-    imu_site: tuple[float, float, float] | None = None
-    contact: ContactSpec | None = None
-    length: Sourced[float] | None = None  # connector only
-
-    @property
-    def mass(self) -> float:
-        """Mass of all the part's bodies together, in kg."""
-        return sum(float(b.mass.value) for b in self.bodies)
-
-    def port(self, name: str) -> Port:
-        """The port called ``name``; raise KeyError if the part has none."""
-        for p in self.ports:
-            if p.name == name:
-                return p
-        raise KeyError(name)
-
-    @property
-    def port_names(self) -> tuple[str, ...]:
-        """The part's port names, in the order its part file lists them."""
-        return tuple(p.name for p in self.ports)
-
-    @property
-    def file_stem(self) -> str:
-        """The name as file and model element names spell it (:func:`file_stem`)."""
-        return file_stem(self.name)
-
-    def body(self, name: str) -> PartBody:
-        """The body called ``name`` (e.g. a servo's ``case`` or ``horn``); raise KeyError if none is."""
-        for b in self.bodies:
-            if b.name == name:
-                return b
-        raise KeyError(name)
-
-
-def file_stem(name: str) -> str:
-    """A part type's ``name`` as file and model element names spell it: a name
-    (:data:`modkit.io.schema.NAME`) as it is; a printed part's, ``printed_ring(ports=6,
-    radius=0.072)``, in letters, digits, '_' and '-' only: ``printed_ring--ports-6--radius-0p072``
-    (each argument after :data:`STEM_SEPARATOR` as name-value, its '.' spelt 'p', a '-' 'm',
-    any other sign '_'). No fixed part's name has the separator (:func:`load_catalogue`)."""
-    if NAME.fullmatch(name):
-        return name
-    spelt = lambda text: re.sub(r"[^A-Za-z0-9_]", "_", text.strip().replace(".", "p").replace("-", "m"))
-    family, _, rest = name.partition("(")
-    arguments = [a.partition("=") for a in rest.rstrip().removesuffix(")").split(",") if a.strip()]
-    return STEM_SEPARATOR.join([spelt(family), *(f"{spelt(k)}-{spelt(v)}" for k, _, v in arguments)])
 
 
 @dataclass(frozen=True)
@@ -360,45 +225,6 @@ def _printed_name_clashes(parts: dict[str, PartType], printed: PrintedBodies) ->
             for p in parts.values() if p.name in families or STEM_SEPARATOR in p.name]
 
 
-@overload
-def _sourced(r: Reader, m: dict, path: tuple, key: str, n: None, valid) -> Sourced[float] | None: ...
-
-
-@overload
-def _sourced(r: Reader, m: dict, path: tuple, key: str, n: int,
-             valid) -> Sourced[tuple[float, ...]] | None: ...
-
-
-def _sourced(r: Reader, m: dict, path: tuple, key: str, n: int | None,
-             valid) -> Sourced[float] | Sourced[tuple[float, ...]] | None:
-    """Read ``{value, source}``; ``n`` is the vector length, None for a scalar; ``valid`` the
-    :class:`Range` of the value (or of each element, or a tuple of one per element)."""
-    raw = r.field(m, path, key, "mapping")
-    if raw is None:
-        return None
-    r.only_keys(raw, path + (key,), ("value", "source"), f"'{key}'")
-    source = r.field(raw, path + (key,), "source", "str")
-    if "value" not in raw:
-        r.problem("missing-field", f"'{key}' needs a 'value'", path + (key,))
-        return None
-    value = raw["value"]
-    vpath = path + (key, "value")
-    if n is None:
-        if not r.check_type(value, "number", vpath, f"'{key}' value") or \
-                not r.check_range(value, valid, vpath, f"'{key}'"):
-            return None
-        return Sourced(float(value), source or "")
-    if not (isinstance(value, list) and len(value) == n and all(
-            isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)):
-        r.problem("wrong-type", f"'{key}' value must be a list of {n} numbers", vpath)
-        return None
-    ranges = valid if isinstance(valid, tuple) else (valid,) * n
-    if not all([r.check_range(v, w, vpath, f"'{key}' element {i + 1}")
-                for i, (v, w) in enumerate(zip(value, ranges))]):
-        return None
-    return Sourced(tuple(float(v) for v in value), source or "")
-
-
 def _vec(r: Reader, m: dict, path: tuple, key: str, unit_length=False):
     """A 3-vector: a position within :data:`POSITION`, or a direction (made unit length)."""
     v = r.field(m, path, key, "vec3")
@@ -460,8 +286,6 @@ def _read_shape(r: Reader, raw, path: tuple) -> Shape | None:
 def _read_file(path: Path, problems: list[Problem]) -> PartType | PrintedBodies | None:
     """One file of a catalogue: a part file, or the printed-bodies file (a mapping of the one
     key ``printed_bodies``); None, with its problems appended to ``problems``, if not valid."""
-    from modkit.catalogue.printed import PRINTED_KEY, read_printed_bodies
-
     file = str(path)
     try:
         data, source = load_yaml(read_text(path, "a part file", MAX_YAML_BYTES), file)
@@ -471,6 +295,163 @@ def _read_file(path: Path, problems: list[Problem]) -> PartType | PrintedBodies 
     if isinstance(data, dict) and PRINTED_KEY in data:
         return read_printed_bodies(data, source, file, problems)
     return _read_part(data, source, file, problems)
+
+
+def _read_colour(r: Reader, data: dict) -> list:
+    """The part's ``color`` (red, green, blue, opacity, each from 0 to 1); the default grey, with
+    a problem, if it is not valid."""
+    color = data.get("color", [0.7, 0.7, 0.7, 1.0])
+    if not (isinstance(color, list) and len(color) == 4 and all(
+            isinstance(c, (int, float)) and not isinstance(c, bool) and c in COLOUR for c in color)):
+        r.problem("wrong-type", f"'color' must be a list of 4 numbers from 0 to 1 (red, green, "
+                  f"blue, opacity), not {quote(color)}", ("color",))
+        color = [0.7, 0.7, 0.7, 1.0]
+    return color
+
+
+def _read_body(r: Reader, bname, raw) -> PartBody | None:
+    """The body ``bname`` (its mass and the primitive shapes of its geometry); None, with its
+    problems, if not valid."""
+    bpath = ("bodies", bname)
+    if not r.check_type(raw, "mapping", bpath, f"body '{bname}'"):
+        return None
+    r.only_keys(raw, bpath, ("mass", "geometry"), f"body '{bname}'")
+    if not r.check_name(bname, bpath, "body name", at_key=True):
+        return None
+    mass = read_sourced(r, raw, bpath, "mass", None, MASS)
+    geo = r.field(raw, bpath, "geometry", "mapping") or {}
+    gsource = r.field(geo, bpath + ("geometry",), "source", "str") or ""
+    raw_shapes = r.field(geo, bpath + ("geometry",), "shapes", "list") or []
+    if len(raw_shapes) > MAX_SHAPES:
+        r.problem("too-many-shapes", f"body '{bname}' has {len(raw_shapes)} shapes; a body may "
+                  f"have at most {MAX_SHAPES}", bpath + ("geometry", "shapes"))
+        return None
+    read = [_read_shape(r, raw_shape, bpath + ("geometry", "shapes", i))
+            for i, raw_shape in enumerate(raw_shapes)]
+    shapes = tuple(s for s in read if s is not None)
+    if not shapes:
+        r.problem("no-shapes", f"body '{bname}' needs at least one shape", bpath)
+        return None
+    if mass is None:
+        return None
+    return PartBody(str(bname), mass, shapes, gsource)
+
+
+def _read_bodies(r: Reader, raw_bodies: dict, kind: PartKind) -> list[PartBody]:
+    """The valid bodies of a part of ``kind``, each body's problems reported, and one if the
+    part does not have the bodies its kind has (:data:`BODY_NAMES`, else exactly one)."""
+    wanted = BODY_NAMES.get(kind)
+    if wanted and set(raw_bodies) != set(wanted):
+        r.problem("bad-bodies", f"a {kind.value} part has the bodies {', '.join(wanted)}", ("bodies",))
+    elif not wanted and len(raw_bodies) != 1:
+        r.problem("bad-bodies", f"a {kind.value} part has exactly one body", ("bodies",))
+    bodies = []
+    for bname, raw in raw_bodies.items():
+        body = _read_body(r, bname, raw)
+        if body is not None:
+            bodies.append(body)
+    return bodies
+
+
+def _read_port(r: Reader, pname, raw, body_names: list[str]) -> Port | None:
+    """The port ``pname``: on one of ``body_names``, its position and a frame of a unit normal
+    and a reference direction perpendicular to it; None, with its problems, if not valid."""
+    ppath = ("ports", pname)
+    if not r.check_name(pname, ppath, "port name", at_key=True) or \
+            not r.check_type(raw, "mapping", ppath, f"port '{pname}'"):
+        return None
+    r.only_keys(raw, ppath, ("body", "pos", "normal", "ref"), f"port '{pname}'")
+    body = r.field(raw, ppath, "body", "str", choices=body_names)
+    pos = _vec(r, raw, ppath, "pos")
+    normal = _vec(r, raw, ppath, "normal", unit_length=True)
+    ref = _vec(r, raw, ppath, "ref", unit_length=True)
+    if None in (body, pos, normal, ref):
+        return None
+    if abs(float(np.dot(normal, ref))) > 1e-6:
+        r.problem("bad-port-frame", f"port '{pname}': 'ref' must be perpendicular to 'normal'",
+                  ppath + ("ref",))
+        return None
+    return Port(str(pname), body, pos, normal, ref)
+
+
+def _read_ports(r: Reader, raw_ports: dict, kind: PartKind, body_names: list[str]) -> list[Port]:
+    """The valid ports of a part of ``kind``, each port's problems reported, and one if it has
+    more than its kind may (:data:`MAX_PORTS`)."""
+    if len(raw_ports) > MAX_PORTS[kind]:
+        r.problem("too-many-ports", f"a {kind.value} part has at most {MAX_PORTS[kind]} ports, "
+                  f"not {len(raw_ports)}", ("ports",))
+    ports = []
+    for pname, raw in raw_ports.items():
+        port = _read_port(r, pname, raw, body_names)
+        if port is not None:
+            ports.append(port)
+    return ports
+
+
+def _read_servo(r: Reader, data: dict, raw_ports: dict) -> ServoSpec | None:
+    """A servo's joint (``servo``: its axis, point and range, and the numbers of
+    :data:`SERVO_RANGES`); None if any is missing or not valid. A servo also needs a port on its
+    horn."""
+    raw = r.field(data, (), "servo", "mapping") or {}
+    sp = ("servo",)
+    axis = _vec(r, raw, sp, "axis", unit_length=True)
+    point = read_sourced(r, raw, sp, "point", 3, SERVO_RANGES["point"])
+    joint_range = read_sourced(r, raw, sp, "range", 2, SERVO_RANGES["range"])
+    scalars = {k: read_sourced(r, raw, sp, k, None, SERVO_RANGES[k]) for k in (
+        "resolution", "stall_torque", "no_load_speed", "kp", "damping", "armature", "frictionloss")}
+    optional = {k: read_sourced(r, raw, sp, k, None, SERVO_RANGES[k]) for k in ("load_friction",)
+                if k in raw}
+    r.only_keys(raw, sp, ("axis", "point", "range") + tuple(scalars) + ("load_friction",), "'servo'")
+    scalars_read = {k: v for k, v in scalars.items() if v is not None}
+    servo = None
+    if joint_range is not None and joint_range.value[0] >= joint_range.value[1]:
+        r.problem("out-of-range", f"'range' is {list(joint_range.value)}: its lower end must be "
+                  "below its upper end", sp + ("range", "value"))
+    elif axis is not None and point is not None and joint_range is not None \
+            and len(scalars_read) == len(scalars):
+        servo = ServoSpec(axis, point, joint_range, **scalars_read,
+                          **{k: v for k, v in optional.items() if v is not None})
+    if raw_ports and not any(isinstance(p, dict) and p.get("body") == "horn"
+                             for p in raw_ports.values()):
+        r.problem("no-horn-port", "a servo needs at least one port on its 'horn' body", ("ports",))
+    return servo
+
+
+def _read_contact(r: Reader, data: dict) -> ContactSpec | None:
+    """A foot's ``contact`` (friction, solref, solimp); None if any is missing or not valid."""
+    raw = r.field(data, (), "contact", "mapping") or {}
+    friction, solref, solimp = (read_sourced(r, raw, ("contact",), k, n, CONTACT_RANGES[k])
+                                for k, n in (("friction", 3), ("solref", 2), ("solimp", 3)))
+    if friction is not None and solref is not None and solimp is not None:
+        return ContactSpec(friction, solref, solimp)
+    return None
+
+
+def _read_kind_data(r: Reader, data: dict, kind: PartKind, raw_ports: dict,
+                    body_names: list[str]) -> dict:
+    """What a part of ``kind`` needs besides bodies and ports, as :class:`PartType`'s keyword
+    arguments: a servo's joint, a load cell's sensing body and site, a central body's IMU, a
+    foot's contact, the connector's length (each left out, or None, if not valid)."""
+    extra: dict = {}
+    if kind is PartKind.SERVO:
+        servo = _read_servo(r, data, raw_ports)
+        if servo is not None:
+            extra["servo"] = servo
+    if kind is PartKind.LOAD_CELL:
+        raw = r.field(data, (), "sensor", "mapping") or {}
+        extra["sensor_body"] = r.field(raw, ("sensor",), "body", "str", choices=body_names)
+        extra["sensor_site"] = _vec(r, raw, ("sensor",), "site")
+    if kind is PartKind.BODY:
+        raw = r.field(data, (), "imu", "mapping") or {}
+        extra["imu_body"] = r.field(raw, ("imu",), "body", "str", choices=body_names)
+        extra["imu_site"] = _vec(r, raw, ("imu",), "pos")
+    if kind is PartKind.FOOT:
+        contact = _read_contact(r, data)
+        if contact is not None:
+            extra["contact"] = contact
+    if kind is PartKind.CONNECTOR:
+        extra["length"] = read_sourced(r, data, (), "length", None, SIZE)
+    return extra
 
 
 def _read_part(data, source: SourceMap, file: str, problems: list[Problem]) -> PartType | None:
@@ -484,113 +465,19 @@ def _read_part(data, source: SourceMap, file: str, problems: list[Problem]) -> P
     name = r.field(data, (), "name", "str")
     kind_text = r.field(data, (), "kind", "str", choices=[k.value for k in PartKind])
     description = r.field(data, (), "description", "str", default="")
-    color = data.get("color", [0.7, 0.7, 0.7, 1.0])
-    if not (isinstance(color, list) and len(color) == 4 and all(
-            isinstance(c, (int, float)) and not isinstance(c, bool) and c in COLOUR for c in color)):
-        r.problem("wrong-type", f"'color' must be a list of 4 numbers from 0 to 1 (red, green, "
-                  f"blue, opacity), not {quote(color)}", ("color",))
-        color = [0.7, 0.7, 0.7, 1.0]
+    color = _read_colour(r, data)
     if name is not None and not r.check_name(name, ("name",), "the part's name"):
         name = None
     if kind_text is None or name is None:
         return None
     kind = PartKind(kind_text)
-
-    bodies = []
     raw_bodies = r.field(data, (), "bodies", "mapping") or {}
-    wanted = BODY_NAMES.get(kind)
-    if wanted and set(raw_bodies) != set(wanted):
-        r.problem("bad-bodies", f"a {kind.value} part has the bodies {', '.join(wanted)}", ("bodies",))
-    elif not wanted and len(raw_bodies) != 1:
-        r.problem("bad-bodies", f"a {kind.value} part has exactly one body", ("bodies",))
-    for bname, raw in raw_bodies.items():
-        bpath = ("bodies", bname)
-        if not r.check_type(raw, "mapping", bpath, f"body '{bname}'"):
-            continue
-        r.only_keys(raw, bpath, ("mass", "geometry"), f"body '{bname}'")
-        if not r.check_name(bname, bpath, "body name", at_key=True):
-            continue
-        mass = _sourced(r, raw, bpath, "mass", None, MASS)
-        geo = r.field(raw, bpath, "geometry", "mapping") or {}
-        gsource = r.field(geo, bpath + ("geometry",), "source", "str") or ""
-        raw_shapes = r.field(geo, bpath + ("geometry",), "shapes", "list") or []
-        if len(raw_shapes) > MAX_SHAPES:
-            r.problem("too-many-shapes", f"body '{bname}' has {len(raw_shapes)} shapes; a body may "
-                      f"have at most {MAX_SHAPES}", bpath + ("geometry", "shapes"))
-            continue
-        read = [_read_shape(r, raw_shape, bpath + ("geometry", "shapes", i))
-                for i, raw_shape in enumerate(raw_shapes)]
-        shapes = tuple(s for s in read if s is not None)
-        if not shapes:
-            r.problem("no-shapes", f"body '{bname}' needs at least one shape", bpath)
-            continue
-        if mass is not None:
-            bodies.append(PartBody(str(bname), mass, shapes, gsource))
+    bodies = _read_bodies(r, raw_bodies, kind)
     # every well-named body, also one with another problem: a port on it gets no second message
     body_names = [str(b) for b in raw_bodies if not name_error(b, "")]
-
-    ports = []
     raw_ports = r.field(data, (), "ports", "mapping", default={}) or {}
-    if len(raw_ports) > MAX_PORTS[kind]:
-        r.problem("too-many-ports", f"a {kind.value} part has at most {MAX_PORTS[kind]} ports, "
-                  f"not {len(raw_ports)}", ("ports",))
-    for pname, raw in raw_ports.items():
-        ppath = ("ports", pname)
-        if not r.check_name(pname, ppath, "port name", at_key=True) or \
-                not r.check_type(raw, "mapping", ppath, f"port '{pname}'"):
-            continue
-        r.only_keys(raw, ppath, ("body", "pos", "normal", "ref"), f"port '{pname}'")
-        body = r.field(raw, ppath, "body", "str", choices=body_names)
-        pos = _vec(r, raw, ppath, "pos")
-        normal = _vec(r, raw, ppath, "normal", unit_length=True)
-        ref = _vec(r, raw, ppath, "ref", unit_length=True)
-        if None in (body, pos, normal, ref):
-            continue
-        if abs(float(np.dot(normal, ref))) > 1e-6:
-            r.problem("bad-port-frame", f"port '{pname}': 'ref' must be perpendicular to 'normal'",
-                      ppath + ("ref",))
-            continue
-        ports.append(Port(str(pname), body, pos, normal, ref))
-
-    extra: dict = {}
-    if kind is PartKind.SERVO:
-        raw = r.field(data, (), "servo", "mapping") or {}
-        sp = ("servo",)
-        axis = _vec(r, raw, sp, "axis", unit_length=True)
-        point = _sourced(r, raw, sp, "point", 3, SERVO_RANGES["point"])
-        joint_range = _sourced(r, raw, sp, "range", 2, SERVO_RANGES["range"])
-        scalars = {k: _sourced(r, raw, sp, k, None, SERVO_RANGES[k]) for k in (
-            "resolution", "stall_torque", "no_load_speed", "kp", "damping", "armature", "frictionloss")}
-        optional = {k: _sourced(r, raw, sp, k, None, SERVO_RANGES[k]) for k in ("load_friction",)
-                    if k in raw}
-        r.only_keys(raw, sp, ("axis", "point", "range") + tuple(scalars) + ("load_friction",), "'servo'")
-        scalars_read = {k: v for k, v in scalars.items() if v is not None}
-        if joint_range is not None and joint_range.value[0] >= joint_range.value[1]:
-            r.problem("out-of-range", f"'range' is {list(joint_range.value)}: its lower end must be "
-                      "below its upper end", sp + ("range", "value"))
-        elif axis is not None and point is not None and joint_range is not None \
-                and len(scalars_read) == len(scalars):
-            extra["servo"] = ServoSpec(axis, point, joint_range, **scalars_read,
-                                       **{k: v for k, v in optional.items() if v is not None})
-        if raw_ports and not any(isinstance(p, dict) and p.get("body") == "horn"
-                                 for p in raw_ports.values()):
-            r.problem("no-horn-port", "a servo needs at least one port on its 'horn' body", ("ports",))
-    if kind is PartKind.LOAD_CELL:
-        raw = r.field(data, (), "sensor", "mapping") or {}
-        extra["sensor_body"] = r.field(raw, ("sensor",), "body", "str", choices=body_names)
-        extra["sensor_site"] = _vec(r, raw, ("sensor",), "site")
-    if kind is PartKind.BODY:
-        raw = r.field(data, (), "imu", "mapping") or {}
-        extra["imu_body"] = r.field(raw, ("imu",), "body", "str", choices=body_names)
-        extra["imu_site"] = _vec(r, raw, ("imu",), "pos")
-    if kind is PartKind.FOOT:
-        raw = r.field(data, (), "contact", "mapping") or {}
-        friction, solref, solimp = (_sourced(r, raw, ("contact",), k, n, CONTACT_RANGES[k])
-                                    for k, n in (("friction", 3), ("solref", 2), ("solimp", 3)))
-        if friction is not None and solref is not None and solimp is not None:
-            extra["contact"] = ContactSpec(friction, solref, solimp)
-    if kind is PartKind.CONNECTOR:
-        extra["length"] = _sourced(r, data, (), "length", None, SIZE)
+    ports = _read_ports(r, raw_ports, kind, body_names)
+    extra = _read_kind_data(r, data, kind, raw_ports, body_names)
     if len(problems) > before:
         return None
     red, green, blue, opacity = (float(c) for c in color)

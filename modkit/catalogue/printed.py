@@ -19,7 +19,7 @@ and the inertia follows from the shapes at uniform density, as for every part.
 A name has one canonical spelling, the part type's name: arguments sorted, defaults filled in,
 numbers by their repr (``printed_ring(ports=6, radius=0.072)``), so that every way of writing one
 part is that one part. Where a name becomes a file or model element name it is spelt with
-letters, digits, '_' and '-' only (:attr:`modkit.catalogue.parts.PartType.file_stem`).
+letters, digits, '_' and '-' only (:attr:`modkit.catalogue.part_type.PartType.file_stem`).
 """
 
 from __future__ import annotations
@@ -32,7 +32,17 @@ from functools import cached_property
 from pathlib import Path
 from typing import Any
 
-from modkit.catalogue.parts import COLOUR, MASS, SIZE, PartBody, PartKind, PartType, Port, Sourced, _sourced
+from modkit.catalogue.part_type import (
+    COLOUR,
+    MASS,
+    SIZE,
+    PartBody,
+    PartKind,
+    PartType,
+    Port,
+    Sourced,
+    read_sourced,
+)
 from modkit.catalogue.shapes import Shape, ShapeKind
 from modkit.errors import ModkitError, Problem
 from modkit.io.schema import NAME, Range, Reader, did_you_mean, excerpt, name_error, quote
@@ -424,11 +434,11 @@ def read_printed_bodies(data: dict, source: SourceMap, file: str,
         r.only_keys(m, path, keys, f"'{section}'")
         for key in keys:
             if key == "mass":
-                values[key] = _sourced(r, m, path, key, None, MASS)
+                values[key] = read_sourced(r, m, path, key, None, MASS)
             elif key in ("battery", "board"):
-                values[key] = _sourced(r, m, path, key, 3, SIZE)
+                values[key] = read_sourced(r, m, path, key, 3, SIZE)
             else:
-                values[key] = _sourced(r, m, path, key, None, _FILE_RANGES[key])
+                values[key] = read_sourced(r, m, path, key, None, _FILE_RANGES[key])
     if len(problems) > before:
         return None
     red, green, blue, opacity = (float(c) for c in color)

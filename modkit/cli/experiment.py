@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 from pathlib import Path
 
+from modkit.cli.options import add_duration, add_seed, add_workers
 from modkit.cli.sweep import add_executor_options, executor_for
 from modkit.io import options as opt
 from modkit.io.options import number, numbers
@@ -21,16 +23,12 @@ def add_arguments(s: argparse.ArgumentParser) -> None:
     """Add ``modkit experiment``'s kind, design and per-kind options to its subparser ``s``."""
     s.add_argument("kind", choices=KINDS, help="what to test")
     s.add_argument("design", help="design file, or the name of a shipped design (`modkit designs`)")
-    s.add_argument("--duration", type=number(float, opt.DURATION), default=60.0,
-                   help="seconds per walk, 1-3600 (default 60)")
-    s.add_argument("--seed", type=number(int, opt.SEED), default=0,
-                   help="fixes the sensor noise and the random initial phases (init: run i uses "
-                   "seed + i; default 0)")
+    add_duration(s, "per walk")
+    add_seed(s, "the sensor noise and the random initial phases (init: run i uses seed + i)")
     s.add_argument("--coefficients", default="learned", metavar="learned|simple|FILE",
                    help="learned by twitching once before the walks (default), simple Tegotae "
                    "(eq. 1), or a JSON file with 'k' such as a learning.json")
-    s.add_argument("--workers", type=number(int, opt.WORKERS), default=None,
-                   help="processes, or with --ray tasks at a time (default: every core)")
+    add_workers(s, "processes, or with --ray tasks at a time (default: every core)")
     add_executor_options(s)
     s.add_argument("-o", "--output", metavar="DIR", help="folder (default runs/<name>-<kind>)")
     s.add_argument("--runs", type=number(int, opt.RUNS), default=10,
@@ -56,21 +54,20 @@ def add_arguments(s: argparse.ArgumentParser) -> None:
 DEFAULT_LENGTH = {"push": 0.3, "block": 3.0}  # s
 
 
-def build_cases(args, compiled, tegotae: tuple) -> list:
-    """The experiment's walks (:class:`~modkit.runs.experiments.Case`), with ``tegotae`` =
-    (K, sigma, label); RunError for bad options."""
+def build_cases(args, compiled, coefficients) -> list:
+    """The experiment's walks (:class:`~modkit.runs.experiments.Case`), each walked with
+    ``coefficients`` (:class:`~modkit.runs.request.Coefficients`); RunError for bad options."""
     import numpy as np
 
     from modkit.runs.experiments import Case
-    from modkit.runs.pipeline import RunError, initial_phases
+    from modkit.runs.inputs import initial_phases
+    from modkit.runs.request import RunError, RunRequest
     from modkit.sim import events as ev
 
     labels = tuple(l.label for l in compiled.limb_map.limbs)
-    K, sigma, label = tegotae
-    k = tuple(map(tuple, np.asarray(K)))
-    zero = tuple(np.zeros(len(labels)))
-    base = dict(design=compiled.robot.design, catalogue=compiled.robot.catalogue, k=k, sigma=sigma,
-                duration=args.duration, seed=args.seed, coefficients=label)
+    base = RunRequest(compiled.robot.design, compiled.robot.catalogue, seed=args.seed,
+                      duration=args.duration, coefficients=coefficients)
+    case = lambda name, **changes: Case(name, dataclasses.replace(base, **changes))
     limbs = tuple(x for x in args.limbs.split(",") if x)
     bad = [l for l in limbs if l not in labels]
     if bad:
@@ -83,41 +80,38 @@ def build_cases(args, compiled, tegotae: tuple) -> list:
             raise RunError(f"--at {args.at:g}" + (f" --for {length:g}" if kind in DEFAULT_LENGTH else "")
                            + f": the event must end within the {args.duration:g} s walk (--duration)")
     if kind == "init":
-        cases = [Case(f"given {p}", initial_phases=tuple(initial_phases(p, labels, args.seed, "--phases")),
-                      **base)
+        return ([case(f"given {p}", start=tuple(initial_phases(p, labels, args.seed, "--phases")))
                  for p in args.phases]
-        cases += [Case(f"random {i}", initial_phases=tuple(initial_phases("random", labels, args.seed + i)),
-                       **{**base, "seed": args.seed + i}) for i in range(args.runs)]
-        return cases
+                + [case(f"random {i}", start=tuple(initial_phases("random", labels, args.seed + i)),
+                        seed=args.seed + i) for i in range(args.runs)])
     if kind == "push":
         force = tuple(args.push_force * np.array(DIRECTIONS[args.direction], dtype=float))
-        return [Case(f"push {args.push_force:g} N {args.direction} for {length:g} s at {args.at:g} s",
-                     initial_phases=zero, events=(ev.Push(args.at, length, force),), **base)]
+        return [case(f"push {args.push_force:g} N {args.direction} for {length:g} s at {args.at:g} s",
+                     events=(ev.Push(args.at, length, force),))]
     if kind == "load":
-        return [Case(f"+{args.mass:g} kg at {args.at:g} s", initial_phases=zero,
-                     events=(ev.ExtraLoad(args.at, args.mass),), **base)]
+        return [case(f"+{args.mass:g} kg at {args.at:g} s", events=(ev.ExtraLoad(args.at, args.mass),))]
     if not limbs and not (kind == "sensor-loss" and args.keep_each) and kind != "sweep":
         raise RunError(f"experiment {kind} needs --limbs (limbs: {', '.join(labels)})")
     if kind == "block":
-        return [Case(f"block {'+'.join(limbs)} for {length:g} s at {args.at:g} s",
-                     initial_phases=zero, events=(ev.BlockLimb(args.at, length, limbs),), **base)]
+        return [case(f"block {'+'.join(limbs)} for {length:g} s at {args.at:g} s",
+                     events=(ev.BlockLimb(args.at, length, limbs),))]
     if kind == "amputate":
-        return [Case(f"amputate {'+'.join(limbs)} at {args.at:g} s", initial_phases=zero,
-                     events=(ev.Amputation(args.at, limbs),), **base)]
+        return [case(f"amputate {'+'.join(limbs)} at {args.at:g} s", events=(ev.Amputation(args.at, limbs),))]
     if kind == "sensor-loss":
         if args.keep_each:
-            return [Case(f"only load cell {keep} kept", initial_phases=zero,
-                         events=(ev.SensorLoss(0.0, tuple(l for l in labels if l != keep)),), **base)
+            return [case(f"only load cell {keep} kept",
+                         events=(ev.SensorLoss(0.0, tuple(l for l in labels if l != keep)),))
                     for keep in labels]
-        return [Case(f"load cells {'+'.join(limbs)} lost at {args.at:g} s", initial_phases=zero,
-                     events=(ev.SensorLoss(args.at, limbs),), **base)]
+        return [case(f"load cells {'+'.join(limbs)} lost at {args.at:g} s",
+                     events=(ev.SensorLoss(args.at, limbs),))]
     omegas, scales = _grid(args)
-    return [Case(f"omega {w:.2f}, sigma x{c:g}", initial_phases=zero,
-                 **{**base, "omega": w, "sigma": sigma * c}) for w in omegas for c in scales]
+    return [case(f"omega {w:.2f}, sigma x{c:g}", omega=w,
+                 coefficients=dataclasses.replace(coefficients, sigma=coefficients.sigma * c))
+            for w in omegas for c in scales]
 
 
 def _grid(args) -> tuple[list[float], list[float]]:
-    from modkit.runs.pipeline import RunError
+    from modkit.runs.request import RunError
 
     try:
         return (numbers(args.omega, opt.OMEGA, "--omega"),
@@ -144,18 +138,21 @@ def sweep_table(outcomes, args) -> list[str]:
 def cmd_experiment(args, out, compiled) -> int:
     """Learn once if need be, run the walks in parallel; write experiment.json, report.md, a gait diagram."""
     from modkit.runs.experiments import EXPERIMENT_FILES, run_cases, write_experiment
-    from modkit.runs.pipeline import coefficients
-    from modkit.sim.learning import learn
+    from modkit.runs.inputs import coefficients, simple_coefficients
+    from modkit.runs.pipeline import learned
+    from modkit.runs.request import Coefficients, RunRequest
 
     folder_path = Path(args.output or Path("runs") / f"{compiled.name}-{args.kind}")
     # bad options, a bad coefficient file, a folder in the way or no Ray: refused before any work
-    given = None if args.coefficients == "learned" else coefficients(args.coefficients, compiled, None)
-    build_cases(args, compiled, given or coefficients("simple", compiled, None))
+    given = coefficients(args.coefficients, compiled)
+    build_cases(args, compiled, given or simple_coefficients(compiled))
     OutputFolder.check(folder_path, f"experiment {args.kind}", force=args.force, writes=EXPERIMENT_FILES)
     runner = executor_for(args)
-    learning = learn(compiled, seed=args.seed, record_history=False,
-                     progress=not args.quiet) if given is None else None
-    cases = build_cases(args, compiled, given or coefficients("learned", compiled, learning))
+    learning = None
+    if given is None:
+        request = RunRequest(compiled.robot.design, compiled.robot.catalogue, seed=args.seed)
+        learning = learned(request, compiled, progress=not args.quiet)
+    cases = build_cases(args, compiled, given if learning is None else Coefficients.learned(learning))
     with runner:
         outcomes = run_cases(cases, executor=runner, progress=not args.quiet)
     extra = {"learned": None if learning is None else {"k": learning.k.tolist(), "sigma": learning.sigma}}

@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from modkit.cli.options import add_cycles, add_duration, add_workers
 from modkit.io import options as opt
 from modkit.io.options import number
 
@@ -53,10 +54,8 @@ def register(sub, parents: list[argparse.ArgumentParser]) -> None:
                    "parameter)")
     s.add_argument("--seeds", type=number(int, opt.RUNS), default=1,
                    help="seeds 0 to N-1 for every combination, 1-1000 (default 1)")
-    s.add_argument("--duration", type=number(float, opt.DURATION), default=60.0,
-                   help="seconds of walking per run, 1-3600 (default 60)")
-    s.add_argument("--cycles", type=number(int, opt.CYCLES), default=5,
-                   help="twitch cycles per direction, 1-100 (default 5)")
+    add_duration(s, "per run")
+    add_cycles(s)
     s.add_argument("--kind", choices=("run", "random"), default="run",
                    help="run: walk from phases 0, as `modkit run` (default); random: from random "
                    "phases drawn from the seed")
@@ -64,8 +63,7 @@ def register(sub, parents: list[argparse.ArgumentParser]) -> None:
                    help="what the report sorts and plots by: forward_speed (default), sideways_speed, "
                    "crab_angle, yaw_rate, radius, convergence_time or distance")
     s.add_argument("-o", "--output", metavar="DIR", help="folder (default runs/<name>-sweep)")
-    s.add_argument("--workers", type=number(int, opt.WORKERS), default=None,
-                   help="processes, or with --ray runs at a time (default: every core)")
+    add_workers(s, "processes, or with --ray runs at a time (default: every core)")
     add_executor_options(s)
     s.set_defaults(func=cmd_sweep)
 

@@ -91,11 +91,16 @@ def _family() -> tuple[dict, dict, dict]:
     return parameters, parameter, repeat
 
 
-def design_schema() -> dict:
-    """The JSON Schema (draft 7) of a design file, as a JSON-ready dict."""
+def _described(name: str, text: str) -> dict:
+    """A reference to definition ``name`` (or a ``${...}``) with a description: draft 7 ignores
+    the siblings of a $ref, so a described reference wraps it."""
+    return _or_template(_ref(name), text)
+
+
+def _sections() -> dict[str, dict]:
+    """The schemas of the sections a design and a sub-assembly share: ``parts``,
+    ``connections``, ``servos`` and ``repeat``."""
     ref = _ref
-    described = lambda name, text: _or_template(ref(name), text)  # draft 7 ignores the siblings
-    # of a $ref, so a described reference wraps it
     parts = {"type": "object", "description": "part instances by name: a part type of the catalogue "
              "(`modkit parts`) or the name of a sub-assembly",
              "propertyNames": _or_template(ref("dotted_name")), "additionalProperties": ref("part_type")}
@@ -107,47 +112,110 @@ def design_schema() -> dict:
     repeat = {"type": "array", "description": "blocks, each written `count` times into the "
               "enclosing parts, connections and servos, with its index `for` in their ${}",
               "items": ref("repeat_block")}
-    parameters, parameter, repeat_block = _family()
-    top = {
+    return {"parts": parts, "connections": connections, "servos": servos, "repeat": repeat}
+
+
+def _top_properties(sections: dict[str, dict], parameters: dict) -> dict:
+    """The keys of a design file (:data:`modkit.design.dsl.TOP_KEYS`) and their schemas."""
+    return {
         "modkit": {"description": "reserved (not read)"},
-        "name": described("name", "the robot's name; the compiled files are named after it"),
+        "name": _described("name", "the robot's name; the compiled files are named after it"),
         "description": {"description": "free text (not read)"},
         "parameters": parameters,
         "forward": {"enum": list(AXES), "default": "+x", "description": "the walking direction, "
                     "in the root part's frame"},
-        "root": described("dotted_name", "the central body (a part of kind body, which carries the "
-                          "IMU); one of `parts`"),
+        "root": _described("dotted_name", "the central body (a part of kind body, which carries the "
+                           "IMU); one of `parts`"),
         "assemblies": {"type": "object", "description": "reusable sub-assemblies (a leg), by name; "
                        "a part whose type is one of these names is a copy of it",
-                       "propertyNames": _or_template(ref("name")), "additionalProperties": ref("assembly")},
-        "parts": parts,
-        "connections": connections,
-        "servos": servos,
-        "repeat": repeat,
+                       "propertyNames": _or_template(_ref("name")), "additionalProperties": _ref("assembly")},
+        **sections,
     }
-    assembly = {
-        "parts": parts,
-        "connections": connections,
+
+
+def _assembly_properties(sections: dict[str, dict]) -> dict:
+    """The keys of a sub-assembly (:data:`modkit.design.dsl.ASSEMBLY_KEYS`) and their schemas."""
+    return {
+        "parts": sections["parts"],
+        "connections": sections["connections"],
         "ports": {"type": "object", "description": "names for the sub-assembly's outer ports, as "
                   "other connections see them: alias -> part.port inside it",
-                  "propertyNames": _or_template(ref("name")), "additionalProperties": described(
+                  "propertyNames": _or_template(_ref("name")), "additionalProperties": _described(
                       "port", "part.port inside it")},
-        "servos": servos,
-        "repeat": repeat,
+        "servos": sections["servos"],
+        "repeat": sections["repeat"],
     }
-    connection = {
-        "from": described("port", "the parent's port, part.port"),
-        "to": described("port", "the child's port, part.port"),
+
+
+def _connection_properties() -> dict:
+    """The keys of one connection and their schemas."""
+    return {
+        "from": _described("port", "the parent's port, part.port"),
+        "to": _described("port", "the child's port, part.port"),
         "turn": {"type": "integer", "enum": list(TURNS), "default": 0, "description": "degrees "
                  "counter-clockwise about the outward normal of the `from` port (the connector "
                  "locks in 90 degree steps)"},
     }
-    override = {
+
+
+def _override_properties() -> dict:
+    """The keys of one servo override and their schemas."""
+    return {
         "role": {"enum": [r.value for r in Role], "description": "lift (moves the foot mostly "
                  "vertically), swing (mostly forward) or other (held at 0 while walking)"},
         "sign": {"type": "integer", "enum": [1, -1], "description": "+1 or -1: the sign that makes "
                  "a positive lift raise the foot and a positive swing move it forward"},
     }
+
+
+def _name_definitions() -> dict:
+    """The definitions of the strings a design names things with: a name, a dotted name, a
+    port, an index, a ``${...}`` template, and a part type."""
+    return {
+        "name": {"type": "string", "pattern": NAME_PATTERN, "description": "letters, digits, "
+                 "'_' and '-', starting with a letter, at most 64 characters"},
+        "dotted_name": {"type": "string", "pattern": DOTTED_PATTERN, "description": "a name, or "
+                        "names joined by dots for a part inside sub-assemblies (leg_fl.hip)"},
+        "port": {"type": "string", "pattern": PORT_PATTERN, "description": "part.port (the part "
+                 "may be dotted; a sub-assembly's port by its alias: leg_fl.mount)"},
+        "index": {"type": "string", "pattern": INDEX_PATTERN, "description": "a parameter's "
+                  "or a repeat index's name: letters, digits and '_', starting with a letter"},
+        "template": {"type": "string", "pattern": TEMPLATE_PATTERN, "description": "a value "
+                     "with ${...} in it: a parameter or an expression over parameters and "
+                     "repeat indices (+ - * / // %), substituted when a member is read"},
+        "part_type": {"anyOf": [*_part_types(), _described("name", "a sub-assembly, or a part type "
+                                                           "of another catalogue"),
+                                {"type": "string", "pattern": CALL_PATTERN, "maxLength": MAX_PART_CALL,
+                                 "description": "a printed part: its family and arguments, "
+                                 "printed_ring(ports=6) (`modkit parts`)"}]},
+    }
+
+
+def _object_definitions(sections: dict[str, dict], parameter: dict, repeat_block: dict) -> dict:
+    """The definitions of the mappings inside a design: a connection, a servo override, a
+    sub-assembly, a parameter and a repeat block."""
+    return {
+        "connection": {"type": "object", "required": ["from", "to"],
+                       "additionalProperties": False, "properties": _connection_properties()},
+        "override": {"type": "object", "additionalProperties": False,
+                     "properties": _override_properties()},
+        "assembly": {"type": "object", "required": ["parts"], "additionalProperties": False,
+                     "properties": _assembly_properties(sections)},
+        "parameter": {"type": "object", "required": ["type", "default"],
+                      "additionalProperties": False, "properties": parameter,
+                      "not": {"required": ["values", "range"]}},
+        "repeat_block": {"type": "object", "required": ["for", "count"],
+                         "additionalProperties": False,
+                         "properties": {**repeat_block, "parts": sections["parts"],
+                                        "connections": sections["connections"],
+                                        "servos": sections["servos"]}},
+    }
+
+
+def design_schema() -> dict:
+    """The JSON Schema (draft 7) of a design file, as a JSON-ready dict."""
+    sections = _sections()
+    parameters, parameter, repeat_block = _family()
     return {
         "$schema": DRAFT,
         "title": "modkit design",
@@ -156,37 +224,9 @@ def design_schema() -> dict:
         "type": "object",
         "required": ["name", "root", "parts"],
         "additionalProperties": False,
-        "properties": top,
-        "definitions": {
-            "name": {"type": "string", "pattern": NAME_PATTERN, "description": "letters, digits, "
-                     "'_' and '-', starting with a letter, at most 64 characters"},
-            "dotted_name": {"type": "string", "pattern": DOTTED_PATTERN, "description": "a name, or "
-                            "names joined by dots for a part inside sub-assemblies (leg_fl.hip)"},
-            "port": {"type": "string", "pattern": PORT_PATTERN, "description": "part.port (the part "
-                     "may be dotted; a sub-assembly's port by its alias: leg_fl.mount)"},
-            "index": {"type": "string", "pattern": INDEX_PATTERN, "description": "a parameter's "
-                      "or a repeat index's name: letters, digits and '_', starting with a letter"},
-            "template": {"type": "string", "pattern": TEMPLATE_PATTERN, "description": "a value "
-                         "with ${...} in it: a parameter or an expression over parameters and "
-                         "repeat indices (+ - * / // %), substituted when a member is read"},
-            "part_type": {"anyOf": [*_part_types(), described("name", "a sub-assembly, or a part type "
-                                                               "of another catalogue"),
-                                    {"type": "string", "pattern": CALL_PATTERN, "maxLength": MAX_PART_CALL,
-                                     "description": "a printed part: its family and arguments, "
-                                     "printed_ring(ports=6) (`modkit parts`)"}]},
-            "connection": {"type": "object", "required": ["from", "to"],
-                           "additionalProperties": False, "properties": connection},
-            "override": {"type": "object", "additionalProperties": False, "properties": override},
-            "assembly": {"type": "object", "required": ["parts"], "additionalProperties": False,
-                         "properties": assembly},
-            "parameter": {"type": "object", "required": ["type", "default"],
-                          "additionalProperties": False, "properties": parameter,
-                          "not": {"required": ["values", "range"]}},
-            "repeat_block": {"type": "object", "required": ["for", "count"],
-                             "additionalProperties": False,
-                             "properties": {**repeat_block, "parts": parts, "connections": connections,
-                                            "servos": servos}},
-        },
+        "properties": _top_properties(sections, parameters),
+        "definitions": {**_name_definitions(),
+                        **_object_definitions(sections, parameter, repeat_block)},
     }
 
 

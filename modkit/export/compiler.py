@@ -25,6 +25,7 @@ from modkit.errors import DesignError, Problem, SourceLocation, deduplicated, ra
 from modkit.export.mjcf import SceneNames, build_spec
 from modkit.export.overlap import find_overlaps
 from modkit.export.urdf import build_urdf, urdf_xml
+from modkit.io import documents
 from modkit.io.outputs import OutputFolder
 
 MESH_DIR = "meshes"
@@ -108,7 +109,7 @@ class CompiledRobot:
         """The content of ``maps.json``: the limb map with its model addresses, the modkit and
         MuJoCo versions, the design and output file names, and the warnings."""
         return {
-            "format": "modkit-maps/2",
+            "format": documents.MAPS,
             "generator": {"modkit": __version__, "mujoco": mujoco.__version__},
             "design": self.robot.design.file,
             **({"parameters": dict(self.robot.design.parameters)}  # a family member's values

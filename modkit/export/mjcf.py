@@ -33,7 +33,7 @@ import numpy as np
 
 from modkit import geometry as geo
 from modkit.assembly.inertia import link_inertial
-from modkit.assembly.robot import PlacedBody, Robot
+from modkit.assembly.robot import Joint, Link, PlacedBody, Robot
 from modkit.catalogue.parts import PartKind
 from modkit.catalogue.shapes import ShapeKind
 
@@ -134,11 +134,11 @@ class SceneNames:
     feet: dict[str, str]  # foot part -> its first collision shape, the rubber half-sphere
 
 
-def build_spec(robot: Robot, mesh_files: dict[str, bytes]) -> tuple[mujoco.MjSpec, SceneNames]:
-    """The MuJoCo scene of ``robot`` and the names of its elements; ``mesh_files`` maps mesh
-    name to STL bytes."""
+def _new_spec(name: str) -> mujoco.MjSpec:
+    """An empty scene called ``name`` with the simulation options (radians, the physics
+    timestep, implicit-fast integration, elliptic cones) and the offscreen rendering's."""
     spec = mujoco.MjSpec()
-    spec.modelname = robot.design.name
+    spec.modelname = name
     spec.compiler.degree = False
     spec.compiler.autolimits = True
     spec.meshdir = "meshes"
@@ -152,7 +152,11 @@ def build_spec(robot: Robot, mesh_files: dict[str, bytes]) -> tuple[mujoco.MjSpe
     spec.visual.global_.offheight = 480
     spec.stat.extent = 0.6
     spec.stat.center = [0, 0, 0.1]
+    return spec
 
+
+def _add_floor(spec: mujoco.MjSpec) -> mujoco.MjsGeom:
+    """The floor, a checkered plane with the floor's friction, and the sun above it."""
     tex = spec.add_texture()
     tex.name = "grid"
     tex.type = mujoco.mjtTexture.mjTEXTURE_2D
@@ -178,49 +182,75 @@ def build_spec(robot: Robot, mesh_files: dict[str, bytes]) -> tuple[mujoco.MjSpe
     light.dir = [0, 0, -1]
     light.type = mujoco.mjtLightType.mjLIGHT_DIRECTIONAL
     light.castshadow = False  # shadows cost most of the offscreen render time on a CPU
+    return floor
 
+
+def _add_hinge(b: mujoco.MjsBody, j: Joint) -> None:
+    """Servo joint ``j``'s hinge on body ``b``: its axis, range, damping, armature and dry
+    friction."""
+    servo = j.servo
+    hinge = b.add_joint()
+    hinge.name = j.name
+    hinge.type = mujoco.mjtJoint.mjJNT_HINGE
+    hinge.axis = j.axis
+    hinge.range = servo.range.value
+    hinge.limited = mujoco.mjtLimited.mjLIMITED_TRUE
+    hinge.damping = [servo.damping.value, 0.0, 0.0]  # MuJoCo 4: linear term first
+    hinge.armature = servo.armature.value
+    hinge.frictionloss = servo.frictionloss.value
+    hinge.info = str(j.location or "")
+
+
+def _add_link_body(spec: mujoco.MjSpec, link: Link, joints: dict[str, Joint],
+                   bodies: dict[str, mujoco.MjsBody]) -> mujoco.MjsBody:
+    """Link ``link``'s body, without its inertia and geoms: the root's in the world with a free
+    joint, any other's in its parent joint's parent body, hanging from a hinge if a servo's."""
+    if link.parent_joint is None:
+        b = spec.worldbody.add_body()
+        b.pos = link.world[:3, 3]
+        b.quat = geo.quat_from_matrix(link.world[:3, :3])
+        fj = b.add_freejoint()
+        fj.name = "root"
+    else:
+        j = joints[link.name]
+        b = bodies[j.parent].add_body()
+        b.pos = j.origin[:3, 3]
+        b.quat = geo.quat_from_matrix(j.origin[:3, :3])
+        b.info = str(j.location or "")
+        if j.revolute:
+            _add_hinge(b, j)
+    b.name = link.name
+    return b
+
+
+def _set_inertia(b: mujoco.MjsBody, placed: tuple[PlacedBody, ...]) -> None:
+    """Body ``b``'s explicit mass, centre of mass and inertia: those of its ``placed`` bodies."""
+    inertial = link_inertial(placed)
+    b.explicitinertial = True
+    b.mass = inertial.mass
+    b.ipos = inertial.com
+    I = inertial.inertia
+    b.fullinertia = [I[0, 0], I[1, 1], I[2, 2], I[0, 1], I[0, 2], I[1, 2]]
+
+
+def _add_links(spec: mujoco.MjSpec, robot: Robot) -> tuple[dict[str, mujoco.MjsBody], set[str]]:
+    """One body per link, parent before child, with its inertia and geoms; the bodies by link
+    name and the names of the meshes their visual geoms use."""
     meshes: set[str] = set()
     bodies: dict[str, mujoco.MjsBody] = {}  # link -> its body in the spec
-    links = list(robot.links)
     joints = {j.child: j for j in robot.joints}
-    for link in links:
-        if link.parent_joint is None:
-            b = spec.worldbody.add_body()
-            b.pos = link.world[:3, 3]
-            b.quat = geo.quat_from_matrix(link.world[:3, :3])
-            fj = b.add_freejoint()
-            fj.name = "root"
-        else:
-            j = joints[link.name]
-            b = bodies[j.parent].add_body()
-            b.pos = j.origin[:3, 3]
-            b.quat = geo.quat_from_matrix(j.origin[:3, :3])
-            b.info = str(j.location or "")
-            if j.revolute:
-                servo = j.servo
-                hinge = b.add_joint()
-                hinge.name = j.name
-                hinge.type = mujoco.mjtJoint.mjJNT_HINGE
-                hinge.axis = j.axis
-                hinge.range = servo.range.value
-                hinge.limited = mujoco.mjtLimited.mjLIMITED_TRUE
-                hinge.damping = [servo.damping.value, 0.0, 0.0]  # MuJoCo 4: linear term first
-                hinge.armature = servo.armature.value
-                hinge.frictionloss = servo.frictionloss.value
-                hinge.info = str(j.location or "")
-        b.name = link.name
+    for link in list(robot.links):
+        b = _add_link_body(spec, link, joints, bodies)
         placed = robot.bodies_in(link.name)
-        inertial = link_inertial(placed)
-        b.explicitinertial = True
-        b.mass = inertial.mass
-        b.ipos = inertial.com
-        I = inertial.inertia
-        b.fullinertia = [I[0, 0], I[1, 1], I[2, 2], I[0, 1], I[0, 2], I[1, 2]]
+        _set_inertia(b, placed)
         for p in placed:
             _add_geoms(b, p, meshes)
         bodies[link.name] = b
+    return bodies, meshes
 
-    root = bodies[robot.links[0].name]
+
+def _add_imu_site(root: mujoco.MjsBody, robot: Robot) -> mujoco.MjsSite:
+    """The IMU's site on the root body, where the root part's catalogue entry puts it."""
     body_part = robot.catalogue[robot.design.part(robot.root_part).part_type]
     imu_body = next(p for p in robot.bodies_of(robot.root_part) if p.body.name == body_part.imu_body)
     imu = root.add_site()
@@ -229,6 +259,11 @@ def build_spec(robot: Robot, mesh_files: dict[str, bytes]) -> tuple[mujoco.MjSpe
     imu.size = [0.006, 0, 0]
     imu.rgba = [0.9, 0.1, 0.1, 1]
     imu.group = 4
+    return imu
+
+
+def _add_tracking_camera(root: mujoco.MjsBody) -> None:
+    """The camera ``track``, following the root body from :data:`CAMERA_OFFSET`."""
     cam = root.add_camera()
     cam.name = "track"
     cam.mode = mujoco.mjtCamLight.mjCAMLIGHT_TRACKCOM
@@ -236,6 +271,11 @@ def build_spec(robot: Robot, mesh_files: dict[str, bytes]) -> tuple[mujoco.MjSpe
     cam.quat = geo.quat_from_matrix(_look_at(CAMERA_OFFSET))
     cam.fovy = 45
 
+
+def _add_load_cells(spec: mujoco.MjSpec, robot: Robot,
+                    bodies: dict[str, mujoco.MjsBody]) -> dict[str, str]:
+    """Each load cell's site on its sensing link and its 3-axis force sensor there; the
+    sensors' names by cell."""
     forces: dict[str, str] = {}
     for cell in robot.load_cells:
         site = bodies[robot.sensing_link(cell)].add_site()
@@ -248,6 +288,11 @@ def build_spec(robot: Robot, mesh_files: dict[str, bytes]) -> tuple[mujoco.MjSpe
         s.objtype = mujoco.mjtObj.mjOBJ_SITE
         s.objname = site.name
         forces[cell] = s.name
+    return forces
+
+
+def _add_imu_sensors(spec: mujoco.MjSpec, robot: Robot, imu: mujoco.MjsSite) -> dict[str, str]:
+    """The gyro, accelerometer and world-frame orientation at the IMU site; their names by kind."""
     imu_sensors: dict[str, str] = {}
     for name, kind in (("gyro", mujoco.mjtSensor.mjSENS_GYRO),
                        ("accelerometer", mujoco.mjtSensor.mjSENS_ACCELEROMETER),
@@ -258,7 +303,12 @@ def build_spec(robot: Robot, mesh_files: dict[str, bytes]) -> tuple[mujoco.MjSpe
         s.objtype = mujoco.mjtObj.mjOBJ_SITE
         s.objname = imu.name
         imu_sensors[name] = s.name
+    return imu_sensors
 
+
+def _add_servos(spec: mujoco.MjSpec, robot: Robot) -> None:
+    """Each servo's position actuator, force limited to its stall torque and commanded within
+    its range, and its ``jointpos`` sensor."""
     for j in robot.revolute_joints:
         servo = j.servo
         a = servo_actuator(spec, j.name, servo, j.name,
@@ -272,18 +322,40 @@ def build_spec(robot: Robot, mesh_files: dict[str, bytes]) -> tuple[mujoco.MjSpe
         s.objtype = mujoco.mjtObj.mjOBJ_JOINT
         s.objname = j.name
 
+
+def _add_meshes(spec: mujoco.MjSpec, meshes: set[str], mesh_files: dict[str, bytes]) -> None:
+    """The ``meshes`` the geoms use, by name, with their STL bytes as in-memory assets."""
     for name in sorted(meshes):
         m = spec.add_mesh()
         m.name = name
         m.file = f"{name}.stl"
     spec.assets = {f"{name}.stl": mesh_files[name] for name in sorted(meshes)}
 
+
+def _add_neutral_key(spec: mujoco.MjSpec, robot: Robot) -> None:
+    """The keyframe ``neutral``: the root link where assembly put it, every joint and control at 0."""
     key = spec.add_key()
     key.name = "neutral"
     root_world = robot.links[0].world
     n_hinge = len(robot.revolute_joints)
     key.qpos = [*root_world[:3, 3], *geo.quat_from_matrix(root_world[:3, :3]), *([0.0] * n_hinge)]
     key.ctrl = [0.0] * n_hinge
+
+
+def build_spec(robot: Robot, mesh_files: dict[str, bytes]) -> tuple[mujoco.MjSpec, SceneNames]:
+    """The MuJoCo scene of ``robot`` and the names of its elements; ``mesh_files`` maps mesh
+    name to STL bytes."""
+    spec = _new_spec(robot.design.name)
+    floor = _add_floor(spec)
+    bodies, meshes = _add_links(spec, robot)
+    root = bodies[robot.links[0].name]
+    imu = _add_imu_site(root, robot)
+    _add_tracking_camera(root)
+    forces = _add_load_cells(spec, robot, bodies)
+    imu_sensors = _add_imu_sensors(spec, robot, imu)
+    _add_servos(spec, robot)
+    _add_meshes(spec, meshes, mesh_files)
+    _add_neutral_key(spec, robot)
     servos = [j.name for j in robot.revolute_joints]
     feet = {f: shape_geom_name(f, robot.bodies_of(f)[0].body.name, 0) for f in robot.feet}
     return spec, SceneNames(floor.name, root.name, {s: s for s in servos}, {s: s for s in servos},

@@ -11,6 +11,13 @@ import math
 
 from modkit.io.schema import Range, quote
 
+# The defaults every command and settings dataclass takes (modkit.sim.walking.WalkSettings,
+# modkit.runs.request, the sweep's RunSettings, the command line's options): here, in a module
+# that loads nothing, so that asking the command line for help stays quick.
+WALK_SECONDS = 60.0  # s of walking
+TWITCH_CYCLES = 5  # twitch cycles per direction (controller.twitch.TwitchProtocol's too: a test checks)
+DEFAULT_SEED = 0  # fixes every random choice
+
 DURATION = Range(1.0, 3600.0, "s")  # a walk
 EVENT_TIME = Range(0.0, 3600.0, "s")  # checked again against the walk's duration
 EVENT_LENGTH = Range(0.0, 3600.0, "s", closed_low=False)

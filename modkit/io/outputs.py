@@ -40,9 +40,10 @@ from pathlib import Path
 
 from modkit._version import __version__
 from modkit.errors import ModkitError, one_line
+from modkit.io import documents
 
 MANIFEST = "modkit-manifest.json"
-MANIFEST_FORMAT = "modkit-manifest/2"  # /1 listed no inode and time: its files are not provably ours
+MANIFEST_FORMAT = documents.MANIFEST  # /1 listed no inode and time: its files are not provably ours
 LOCK = ".modkit-lock"
 TMP_PREFIX = ".modkit-tmp-"
 # a temporary file's whole name, as tempfile.mkstemp makes it: the prefix, 8 of its characters and
@@ -374,10 +375,11 @@ class OutputFolder:
         """Write ``text`` to output ``rel`` as UTF-8, as :meth:`write_bytes` does; return its path."""
         return self.write_bytes(rel, text.encode("utf-8"))
 
-    def write_json(self, rel: str, doc) -> Path:
-        """Write ``doc`` to output ``rel`` as indented JSON; return its path. Raise ValueError for a
-        NaN or infinite number."""
-        return self.write_text(rel, json.dumps(doc, indent=1, allow_nan=False) + "\n")
+    def write_json(self, rel: str, doc, finite: bool = True) -> Path:
+        """Write ``doc`` to output ``rel`` as modkit writes every JSON document
+        (:func:`modkit.io.documents.dumps`); return its path. Raise ValueError for a NaN or
+        infinite number when ``finite``."""
+        return self.write_text(rel, documents.dumps(doc, finite))
 
     def place(self, rel: str, written: Path) -> Path:
         """Put ``written``, a file another process wrote for output ``rel`` under a temporary
@@ -453,7 +455,7 @@ class OutputFolder:
                "generator": {"modkit": __version__},
                "files": [e.to_dict() for e in self._entries.values()]}
         with atomic_path(self.path / MANIFEST) as tmp:
-            tmp.write_text(json.dumps(doc, indent=1) + "\n", encoding="utf-8")
+            tmp.write_text(documents.dumps(doc, finite=False), encoding="utf-8")
 
     def _release(self) -> None:
         for target in [t for t, (owner, _) in _PENDING.items() if owner is self]:

@@ -1,7 +1,7 @@
 """The directions figure: for each commanded direction (a heading, or a turn in place), how far
 and which way each limb's swing servo swings, drawn on a top view of the feet, beside the one
 Tegotae matrix K (eq. 8) that every direction shares; laid out in inches and drawn once, as it is
-saved, as :mod:`modkit.report.figures` lays out and draws its figures.
+saved, with the drawing kit :mod:`modkit.report.drawing`.
 
 The shares are those of :mod:`controller.steering`: the smallest signed shares e of eq. (4)'s
 amplitude whose pushes, each limb's learned push direction u_i and its lever (p_i x u_i)_z about
@@ -21,27 +21,27 @@ import numpy as np
 
 from modkit.controller.errors import ControllerError
 from modkit.controller.steering import LimbPushes
-from modkit.report.figures import (
+from modkit.report.drawing import (
     BAR_PAD,
     BAR_WIDTH,
     EDGE,
     LABEL_PAD,
     TICKS,
     Drawn,
-    _cell_labels,
-    _colorbar,
-    _figure,
-    _finish,
-    _heatmap,
-    _place_heatmap,
-    _rect,
-    _save,
-    _text_size,
-    _title_space,
-    limb_layout,
+    cell_labels,
+    colorbar,
+    figure,
+    finish,
+    heatmap,
+    limb_colours,
+    place_heatmap,
     readable_text_colour,
+    rect,
+    save,
+    text_size,
+    title_space,
 )
-from modkit.report.walk_figures import _limb_colours
+from modkit.report.figures import limb_layout
 
 TURN_NAMES = {1: "left", -1: "right"}
 PANEL_WIDTH = 2.45  # in: one direction's top view
@@ -201,7 +201,7 @@ def _least_crowded(candidates: Sequence, obstacles: Sequence, bounds) -> int:
 def directions_figure(directions: Directions, path: Path) -> Path:
     """The directions figure of ``directions`` saved to ``path``: a top view per direction with
     each limb's swing share as an arrow from its foot, and the shared K (eq. 8)."""
-    return _save(_draw_directions(directions), path)
+    return save(_draw_directions(directions), path)
 
 
 DISC = 190.0  # pt^2: a foot's disc (scatter's size)
@@ -225,7 +225,7 @@ def _draw_shares(ax, shares: np.ndarray, feet: np.ndarray, starts: np.ndarray, e
     disc = 0.5 * math.sqrt(DISC) / 72 + 2 / 72  # in: a disc's radius and a gap
     for share, foot, start, end in zip(shares, to_in(feet), to_in(starts), to_in(ends)):
         text = f"{share:+.2f}"
-        w, h = _text_size([text], SHARE_SIZE)
+        w, h = text_size([text], SHARE_SIZE)
         step = end - start
         length = float(np.hypot(*step))
         if length > 0.01:
@@ -263,7 +263,7 @@ def _draw_direction(ax, d: Directions, panel: DirectionPanel, xy: np.ndarray, le
     ax.annotate("front", (x1, centre[1]), xytext=(0, 1.5), textcoords="offset points", ha="right",
                 va="bottom", fontsize=6, color="0.55")
     fig = ax.figure
-    front_w, front_h = _text_size(["front"], 6)
+    front_w, front_h = text_size(["front"], 6)
     right, axis_y = ax.transData.transform((x1, centre[1])) / fig.dpi
     blocked = [(right - front_w, axis_y, right, axis_y + front_h + 2 / 72)]
     big: dict[str, Any] = dict(color="0.8", zorder=1, shrinkA=0, shrinkB=0)
@@ -293,8 +293,8 @@ def _draw_direction(ax, d: Directions, panel: DirectionPanel, xy: np.ndarray, le
             blocked.append((p[0] - 0.02, p[1] - 0.02, p[0] + 0.02, p[1] + 0.02))
     _draw_shares(ax, panel.shares, xy, starts, ends, blocked)
     ax.scatter(xy[:, 0], xy[:, 1], s=DISC, c=fill, zorder=3, linewidths=0)
-    _cell_labels(ax, list(d.labels), xy, [readable_text_colour(to_rgba(c)) for c in fill], 6.0,
-                 weight="bold", zorder=3.5)
+    cell_labels(ax, list(d.labels), xy, [readable_text_colour(to_rgba(c)) for c in fill], 6.0,
+                weight="bold", zorder=3.5)
     commanded = panel.title == d.commanded
     if commanded:
         ax.add_patch(Rectangle((0.0, 0.0), 1.0, 1.0, transform=ax.transAxes, fc="#fdf5dc", ec=COMMANDED,
@@ -308,7 +308,7 @@ def _view(xy: np.ndarray, length: float, width: float
     """A top view ``width`` in wide of the feet ``xy`` with their full shares' arrows (``length``)
     round them and a share's number beyond: its x and y limits (one scale on both) and its
     height (in), within 0.55 to 1.3 of its width."""
-    room = _text_size(["+0.00"], SHARE_SIZE)[0] + 5 / 72  # in: a number past an arrow's tip
+    room = text_size(["+0.00"], SHARE_SIZE)[0] + 5 / 72  # in: a number past an arrow's tip
     low, high = xy.min(axis=0) - length, xy.max(axis=0) + length
     extent = high - low
     height = float(np.clip(extent[1] / extent[0] * (width - 2 * room) + 2 * room, 0.55 * width, 1.3 * width))
@@ -329,32 +329,32 @@ def _draw_directions(d: Directions) -> Drawn:
     labels, n = list(d.labels), len(d.labels)
     layout = limb_layout(labels, d.feet or None)
     xy = np.array([layout[label] for label in labels])
-    colours = _limb_colours(labels)
+    colours = limb_colours(labels)
     length = full_share_length(xy)
     xlim, ylim, panel_h = _view(xy, length, PANEL_WIDTH)
     cols = _columns(len(d.panels))
     rows = math.ceil(len(d.panels) / cols)
     gap, row_gap = 0.15, 0.12  # in
-    title_h = _title_space(PANEL_TITLE)
+    title_h = title_space(PANEL_TITLE)
     # K at the right: its row names, the matrix about square, its colour bar and the bar's labels
     rows_k = [f"lift {label}" for label in labels]
     cols_k = [f"load\n{label}" for label in (d.cells or labels)]
     side = min(3.2, max(1.7, 0.34 * n + 0.5))
-    names_w = TICKS + _text_size(rows_k, 7)[0]
-    names_h = TICKS + _text_size(cols_k, 7)[1]
-    bar_labels = TICKS + _text_size(["−1.0"], 7)[0] + LABEL_PAD + _text_size(["k"], 7)[1]
+    names_w = TICKS + text_size(rows_k, 7)[0]
+    names_h = TICKS + text_size(cols_k, 7)[1]
+    bar_labels = TICKS + text_size(["−1.0"], 7)[0] + LABEL_PAD + text_size(["k"], 7)[1]
     block = side / (1 - BAR_WIDTH - BAR_PAD) + bar_labels
     grid_w = cols * PANEL_WIDTH + (cols - 1) * gap
     grid_h = rows * (title_h + panel_h) + (rows - 1) * row_gap
-    k_title = _title_space(9)
+    k_title = title_space(9)
     width = EDGE + grid_w + 0.45 + names_w + block + EDGE
     height = EDGE + max(grid_h, k_title + side + names_h) + EDGE
-    fig = _figure(width, height)
+    fig = figure(width, height)
     top = height - EDGE
     for k, panel in enumerate(d.panels):
         r, c = divmod(k, cols)
-        ax = fig.add_axes(_rect(fig, EDGE + c * (PANEL_WIDTH + gap),
-                                top - (r + 1) * (title_h + panel_h) - r * row_gap, PANEL_WIDTH, panel_h))
+        ax = fig.add_axes(rect(fig, EDGE + c * (PANEL_WIDTH + gap),
+                               top - (r + 1) * (title_h + panel_h) - r * row_gap, PANEL_WIDTH, panel_h))
         ax.set_xlim(*xlim)
         ax.set_ylim(*ylim)
         ax.set_aspect("equal", "datalim")
@@ -362,13 +362,13 @@ def _draw_directions(d: Directions) -> Drawn:
         _draw_direction(ax, d, panel, xy, length, colours)
     heat = fig.add_axes((0.0, 0.0, 1.0, 1.0))
     vmax = float(np.max(np.abs(d.K))) or 1.0
-    image = _heatmap(heat, d.K, rows_k, cols_k, "K, eq. (8): the same for every direction", fmt="{:+.2f}",
-                     vmax=vmax, fontsize=7.0 if n <= 6 else 6.0)
+    image = heatmap(heat, d.K, rows_k, cols_k, "K, eq. (8): the same for every direction", fmt="{:+.2f}",
+                    vmax=vmax, fontsize=7.0 if n <= 6 else 6.0)
     heat.tick_params(axis="x", rotation=0)
-    bar = _colorbar(image, "k_ij (normalised)" if math.isclose(vmax, 1.0) else "k_ij")
+    bar = colorbar(image, "k_ij (normalised)" if math.isclose(vmax, 1.0) else "k_ij")
     left_k = EDGE + grid_w + 0.45 + names_w
-    _place_heatmap(heat, bar, left_k, top - k_title - side, width - EDGE, top - k_title)
-    return _finish(fig, *_directions_text(d, length / (float(np.max(np.ptp(xy, axis=0))) or 1.0)))
+    place_heatmap(heat, bar, left_k, top - k_title - side, width - EDGE, top - k_title)
+    return finish(fig, *_directions_text(d, length / (float(np.max(np.ptp(xy, axis=0))) or 1.0)))
 
 
 def _directions_text(d: Directions, full: float) -> tuple[str, str]:

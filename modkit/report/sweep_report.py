@@ -1,6 +1,6 @@
 """The report of a sweep (``modkit sweep``): ``sweep.md`` with the table sorted by the chosen
 metric, the settings, each combination's mean over its seeds, and two figures, laid out in
-inches and drawn once, as :mod:`modkit.report.figures` lays out and draws its figures:
+inches and drawn once, with the drawing kit :mod:`modkit.report.drawing`:
 
 * the metric over each setting: one panel a setting, its values along x, the mean over the
   seeds with bars of one standard deviation (a line for each combination of the other
@@ -23,21 +23,21 @@ from pathlib import Path
 import numpy as np
 
 from modkit.io.outputs import OutputFolder
-from modkit.report.figures import (
+from modkit.report.drawing import (
     EDGE,
     LABEL_PAD,
     TICKS,
     Drawn,
-    _cell_labels,
-    _figure,
-    _finish,
-    _legend_height,
-    _rect,
-    _save,
-    _text_size,
-    _title_space,
-    _ylabel_space,
+    cell_labels,
+    figure,
+    finish,
+    legend_height,
     readable_text_colour,
+    rect,
+    save,
+    text_size,
+    title_space,
+    ylabel_space,
 )
 from modkit.report.tables import markdown_table
 
@@ -140,7 +140,7 @@ def metric_figure(rows: Sequence[Mapping], names: Sequence[str], metric: str, pa
     """The metric over each setting (a panel each; one panel over the seeds when there are no
     settings) of a sweep of ``family``: the mean over the seeds of the runs that walked, bars of
     one standard deviation, every run a dot."""
-    return _save(_draw_metric_figure(rows, names, metric, family), path)
+    return save(_draw_metric_figure(rows, names, metric, family), path)
 
 
 def _draw_metric_figure(rows: Sequence[Mapping], names: Sequence[str], metric: str,
@@ -159,14 +159,14 @@ def _draw_metric_figure(rows: Sequence[Mapping], names: Sequence[str], metric: s
             lines = [(g, [r for r in rows if _combination(r, others) == g]) for g in groups]
         plan.append((name, _values_of(rows, name) if name else ["all runs"], lines))
     panel_w, gap = 2.9, 0.35
-    columns = [1 if _text_size([label for label, _ in lines], 7)[0] > panel_w / 2 - 0.3 else 2
+    columns = [1 if text_size([label for label, _ in lines], 7)[0] > panel_w / 2 - 0.3 else 2
                for _, _, lines in plan]
-    legend_h = max(_legend_height(math.ceil(len(lines) / c), 7) for (_, _, lines), c in zip(plan, columns))
-    rotated = any(_text_size(xs, 8)[0] * len(xs) > 0.85 * panel_w for _, xs, _ in plan)
-    ticks = TICKS + (max(_text_size(xs, 8)[0] for _, xs, _ in plan) if rotated else _text_size(["0"], 8)[1])
+    legend_h = max(legend_height(math.ceil(len(lines) / c), 7) for (_, _, lines), c in zip(plan, columns))
+    rotated = any(text_size(xs, 8)[0] * len(xs) > 0.85 * panel_w for _, xs, _ in plan)
+    ticks = TICKS + (max(text_size(xs, 8)[0] for _, xs, _ in plan) if rotated else text_size(["0"], 8)[1])
     width = max(4.6, 0.9 + panel_w * len(panels) + gap * (len(panels) - 1))
-    height = EDGE + _title_space(9) + 2.4 + ticks + 0.1 + legend_h + EDGE
-    fig = _figure(width, height)
+    height = EDGE + title_space(9) + 2.4 + ticks + 0.1 + legend_h + EDGE
+    fig = figure(width, height)
     axes = [fig.add_axes((0.1 + k * 0.9 / len(panels), 0.2, 0.8 / len(panels), 0.7))
             for k in range(len(panels))]
     handles = []
@@ -199,11 +199,11 @@ def _draw_metric_figure(rows: Sequence[Mapping], names: Sequence[str], metric: s
     for ax in axes[1:]:
         ax.tick_params(axis="y", labelleft=False)
     bottom = EDGE + legend_h + 0.1 + ticks
-    top = height - EDGE - _title_space(9)
-    left = EDGE + _ylabel_space(axes[0], 8, 9)
+    top = height - EDGE - title_space(9)
+    left = EDGE + ylabel_space(axes[0], 8, 9)
     panel = (width - EDGE - left - gap * (len(axes) - 1)) / len(axes)
     for k, (ax, (_, _, lines)) in enumerate(zip(axes, plan)):
-        ax.set_position(_rect(fig, left + k * (panel + gap), bottom, panel, top - bottom))
+        ax.set_position(rect(fig, left + k * (panel + gap), bottom, panel, top - bottom))
         ax.legend(handles[k], [label for label, _ in lines], fontsize=7, loc="upper center", ncol=columns[k],
                   frameon=False, bbox_to_anchor=(0.5, -(ticks + 0.05) / (top - bottom)), borderaxespad=0.0)
     n_seeds = len({r["seed"] for r in rows})
@@ -218,7 +218,7 @@ def _draw_metric_figure(rows: Sequence[Mapping], names: Sequence[str], metric: s
                + (f"{failed} run{'s' if failed != 1 else ''} that fell or failed "
                   f"{'are' if failed != 1 else 'is'} left out (see the gait map). " if failed else "")
                + ("A straight walk's radius is infinite and not drawn." if metric == "radius" else ""))
-    return _finish(fig, title, caption.strip())
+    return finish(fig, title, caption.strip())
 
 
 # --- the gait map --------------------------------------------------------------------------------
@@ -228,7 +228,7 @@ def gait_map(rows: Sequence[Mapping], names: Sequence[str], path: Path, family: 
     """A cell for each combination of the settings of a sweep of ``family`` (rows: every setting
     but the last, columns: the last one's values), coloured by the gait most of its seeds ended
     in, with that gait and how many of the seeds ended in it."""
-    return _save(_draw_gait_map(rows, names, family), path)
+    return save(_draw_gait_map(rows, names, family), path)
 
 
 def _draw_gait_map(rows: Sequence[Mapping], names: Sequence[str], family: str = "sweep") -> Drawn:
@@ -250,16 +250,16 @@ def _draw_gait_map(rows: Sequence[Mapping], names: Sequence[str], family: str = 
                 (gait, count), = Counter(gait_label(r) for r in mine).most_common(1)
                 cells.append((i, j, gait, count, len(mine)))
     short = {g: g.split(" ")[0] for g in ordered}  # the name alone, where a gait has one
-    cell_w = max(0.9, _text_size(list(short.values()), 6.5)[0] + 0.2)
+    cell_w = max(0.9, text_size(list(short.values()), 6.5)[0] + 0.2)
     cell_h = 0.48
     row_labels = lines if down else [""]
-    label_w = _text_size(row_labels, 7.5)[0] + (
-        _text_size([", ".join(down)], 8)[1] + LABEL_PAD if down else 0)
+    label_w = text_size(row_labels, 7.5)[0] + (
+        text_size([", ".join(down)], 8)[1] + LABEL_PAD if down else 0)
     width = max(4.6, EDGE * 2 + TICKS + label_w + cell_w * len(cols))
     legend_rows = math.ceil(len(ordered) / 2)
-    x_labels = TICKS + _text_size(["0"], 7.5)[1] + (LABEL_PAD + _text_size(["x"], 8)[1] if across else 0)
-    height = EDGE * 2 + cell_h * len(lines) + x_labels + 0.15 + _legend_height(legend_rows, 7)
-    fig = _figure(width, height)
+    x_labels = TICKS + text_size(["0"], 7.5)[1] + (LABEL_PAD + text_size(["x"], 8)[1] if across else 0)
+    height = EDGE * 2 + cell_h * len(lines) + x_labels + 0.15 + legend_height(legend_rows, 7)
+    fig = figure(width, height)
     ax = fig.add_axes((0.1, 0.1, 0.8, 0.8))
     from matplotlib.colors import to_rgba
     from matplotlib.patches import Patch, Rectangle
@@ -273,7 +273,7 @@ def _draw_gait_map(rows: Sequence[Mapping], names: Sequence[str], family: str = 
         centres += [(j, i - 0.16), (j, i + 0.2)]
         inks += [ink, ink]
     if texts:
-        _cell_labels(ax, texts, centres, inks, 6.5)
+        cell_labels(ax, texts, centres, inks, 6.5)
     ax.set_xlim(-0.5, len(cols) - 0.5)
     ax.set_ylim(len(lines) - 0.5, -0.5)
     ax.set_xticks(range(len(cols)), cols, fontsize=7.5)
@@ -286,10 +286,10 @@ def _draw_gait_map(rows: Sequence[Mapping], names: Sequence[str], family: str = 
     if down:
         ax.set_ylabel(", ".join(down), fontsize=8)
     w, h = fig.get_size_inches()
-    legend_h = _legend_height(legend_rows, 7)
+    legend_h = legend_height(legend_rows, 7)
     bottom = EDGE + legend_h + 0.15 + x_labels
     left = EDGE + TICKS + label_w
-    ax.set_position(_rect(fig, left, bottom, cell_w * len(cols), cell_h * len(lines)))
+    ax.set_position(rect(fig, left, bottom, cell_w * len(cols), cell_h * len(lines)))
     fig.legend([Patch(facecolor=colour[g], edgecolor="0.6", lw=0.5) for g in ordered], ordered, fontsize=7,
                loc="lower center", ncol=2, frameon=False, bbox_to_anchor=(0.5, EDGE / h))
     seeds = len({r["seed"] for r in rows})
@@ -299,7 +299,7 @@ def _draw_gait_map(rows: Sequence[Mapping], names: Sequence[str], family: str = 
                " its colour is the gait most of them ended in (the groups of limbs in phase, in the "
                "paper's notation, and the gait's name where it has one: the legend), and k/n says how "
                "many of the n seeds ended in it. Grey: the walk fell or failed.")
-    return _finish(fig, title, caption)
+    return finish(fig, title, caption)
 
 
 # --- sweep.md -----------------------------------------------------------------------------------

@@ -2,7 +2,7 @@
 (paper Fig. 7/8), the body's path (with what it was commanded to follow, :class:`Course`) and
 the feet's loads, each with a caption that says how to read it and, where it is about limbs, a
 top view of which limb is where (:func:`modkit.report.figures.limb_map`); laid out in inches
-and drawn once, as it is saved, as :mod:`modkit.report.figures` lays out and draws its figures."""
+and drawn once, as it is saved, with the drawing kit :mod:`modkit.report.drawing`."""
 
 from __future__ import annotations
 
@@ -14,37 +14,33 @@ import numpy as np
 
 from modkit import controller
 from modkit.controller.gait import label_order
-from modkit.report.figures import (
+from modkit.report.drawing import (
     EDGE,
     LABEL_PAD,
     TICKS,
     TITLE_SIZE,
     Drawn,
-    _cell_labels,
-    _figure,
-    _finish,
-    _legend_height,
-    _rect,
-    _save,
-    _text_size,
-    _title_space,
-    _xlabel_space,
-    _xtick_overhang,
-    _ylabel_space,
-    _ytick_width,
-    limb_map,
-    locations,
+    cell_labels,
+    figure,
+    finish,
+    legend_height,
+    limb_colours,
+    rect,
+    save,
+    text_size,
+    title_space,
+    xlabel_space,
+    xtick_overhang,
+    ylabel_space,
+    ytick_width,
 )
+from modkit.report.figures import limb_map, locations
 from modkit.sim.events import first_event_time
 from modkit.sim.walking import stance_threshold
 
 GROUP_COLOURS = ("#1b9e77", "#d95f02", "#7570b3", "#e7298a", "#66a61e", "#e6ab02", "#a6761d", "#666666")
 LINE_STYLES = (("-", 3.4), ("--", 2.4), ("-.", 1.7), (":", 1.4), ("-", 1.0), ("--", 0.9), (":", 0.8))
 BELOW_ZERO = math.radians(22.5)  # an unwrapped relative phase ends in [-22.5, 337.5) degrees
-
-
-def _limb_colours(labels) -> dict[str, str]:
-    return {label: f"C{i % 10}" for i, label in enumerate(labels)}
 
 
 def group_colours(groups, labels) -> dict[str, str]:
@@ -72,18 +68,34 @@ def relative_phases_unwrapped(record) -> np.ndarray:
 def phase_plot(record, summary, path: Path, feet=None) -> Path:
     """Each limb's phase minus the first limb's (degrees, unwrapped) over the walk, with the
     convergence time dashed; the last cycle's phases on a clock; which limb is where."""
-    return _save(_draw_phase_plot(record, summary, feet), path)
+    return save(_draw_phase_plot(record, summary, feet), path)
 
 
 def _draw_phase_plot(record, summary, feet=None) -> Drawn:
+    labels, ref = record.limbs, record.limbs[0]
+    colours = limb_colours(labels)
+    rel = np.degrees(relative_phases_unwrapped(record))
+    fig = figure(11, 4.4)
+    ax = fig.add_axes((0.1, 0.2, 0.6, 0.7))
+    clock = fig.add_axes((0.8, 0.6, 0.15, 0.3), projection="polar")
+    ends, placed = _draw_relative_phases(ax, record, summary, rel, colours)
+    _draw_phase_clock(clock, labels, ends, colours)
+    body = fig.add_axes((0.8, 0.1, 0.15, 0.3))
+    limb_map(body, labels, feet, colours=colours, highlight=(ref,))
+    _place_phase_plot(ax, clock, body, len(labels), [", ".join(n) for _, n in placed])
+    return finish(fig, *_phase_plot_text(record, summary))
+
+
+def _draw_relative_phases(ax, record, summary, rel: np.ndarray, colours
+                          ) -> tuple[np.ndarray, list[tuple[float, list[str]]]]:
+    """Each limb's phase relative to the first (``rel``, (T, n_limbs) degrees, unwrapped) as a
+    line into ``ax``, the limbs named at the right where their lines end (those within 12 degrees
+    of one another together), the convergence time dashed and the time from it shaded. Returns
+    the last cycle's mean of each line and the names at the right ((degrees, limbs), lowest
+    first)."""
     from matplotlib.ticker import MultipleLocator
 
     labels, ref = record.limbs, record.limbs[0]
-    colours = _limb_colours(labels)
-    rel = np.degrees(relative_phases_unwrapped(record))
-    fig = _figure(11, 4.4)
-    ax = fig.add_axes((0.1, 0.2, 0.6, 0.7))
-    clock = fig.add_axes((0.8, 0.6, 0.15, 0.3), projection="polar")
     ax.plot(record.times, rel[:, 0], color="0.5", lw=0.8, label=f"{ref} (the reference)")
     for k, i in enumerate(range(1, len(labels))):
         style, width = LINE_STYLES[k % len(LINE_STYLES)]
@@ -111,6 +123,12 @@ def _draw_phase_plot(record, summary, feet=None) -> Drawn:
     ax.set_xlabel("time (s)")
     ax.set_ylabel(f"phase relative to {ref} (deg, unwrapped)")
     ax.set_xlim(record.times[0], record.times[-1])
+    return ends, placed
+
+
+def _draw_phase_clock(clock, labels, ends: np.ndarray, colours) -> None:
+    """The last cycle's phases relative to the first limb (``ends``, degrees) on the polar axes
+    ``clock``: 0 at the top, counter-clockwise, each limb a spoke of its own length."""
     clock.set_theta_zero_location("N")
     clock.set_theta_direction(1)
     final = np.radians(ends)
@@ -123,27 +141,36 @@ def _draw_phase_plot(record, summary, feet=None) -> Drawn:
     clock.set_rticks([])
     clock.set_ylim(0, 1.3 + 0.15 * len(labels))
     clock.set_xticks(np.radians([0, 90, 180, 270]), ["0°", "90°", "180°", "270°"], fontsize=7)
-    clock.set_title(f"last cycle, relative to {ref}", fontsize=7.5)
-    body = fig.add_axes((0.8, 0.1, 0.15, 0.3))
-    limb_map(body, labels, feet, colours=colours, highlight=(ref,))
-    # the phases at the left, the legend under them; the clock over the body at the right
+    clock.set_title(f"last cycle, relative to {labels[0]}", fontsize=7.5)
+
+
+def _place_phase_plot(ax, clock, body, limbs: int, end_labels: list[str]) -> None:
+    """Lay the phase plot out in inches: the phases ``ax`` at the left, the names of their ends
+    (``end_labels``) at its right, the legend under it; the ``clock`` over the ``body`` (the top
+    view) at the right."""
+    fig = ax.figure
     width, height = fig.get_size_inches()
-    ncol = min(4, len(labels) + 1)
+    ncol = min(4, limbs + 1)
     legend_rows = math.ceil(len(ax.get_legend_handles_labels()[1]) / ncol)
-    below = _xlabel_space() + 0.05
-    bottom = EDGE + _legend_height(legend_rows, 7) + below
+    below = xlabel_space() + 0.05
+    bottom = EDGE + legend_height(legend_rows, 7) + below
     column = 2.0  # in: the clock and the body
-    theta = _text_size(["0°"], 7)[1] + 0.05  # a label round the clock and its gap
-    clock_top = height - EDGE - _title_space(7.5) - theta
+    theta = text_size(["0°"], 7)[1] + 0.05  # a label round the clock and its gap
+    clock_top = height - EDGE - title_space(7.5) - theta
     side = 1.25  # in: the clock's box
-    right = width - EDGE - column - 0.25 - 4 / 72 - _text_size([", ".join(n) for _, n in placed], 7)[0]
-    left = EDGE + _ylabel_space(ax)
-    ax.set_position(_rect(fig, left, bottom, right - left, clock_top - bottom))
+    right = width - EDGE - column - 0.25 - 4 / 72 - text_size(end_labels, 7)[0]
+    left = EDGE + ylabel_space(ax)
+    ax.set_position(rect(fig, left, bottom, right - left, clock_top - bottom))
     ax.legend(fontsize=7, ncol=ncol, loc="upper center", frameon=False,
               bbox_to_anchor=(0.5, -below / (clock_top - bottom)))
-    clock.set_position(_rect(fig, width - EDGE - column, clock_top - side, column, side))
-    body_top = clock_top - side - theta - _title_space(7) - 0.15
-    body.set_position(_rect(fig, width - EDGE - column, bottom, column, body_top - bottom))
+    clock.set_position(rect(fig, width - EDGE - column, clock_top - side, column, side))
+    body_top = clock_top - side - theta - title_space(7) - 0.15
+    body.set_position(rect(fig, width - EDGE - column, bottom, column, body_top - bottom))
+
+
+def _phase_plot_text(record, summary) -> tuple[str, str]:
+    """The phase plot's title (the gait and when it locked) and caption."""
+    ref = record.limbs[0]
     gait = summary.gait if summary is not None else "?"
     name = (controller.gait_name(summary.groups, summary.relative_phases, record.settings.gait_tolerance)
             if summary is not None else None)
@@ -162,7 +189,7 @@ def _draw_phase_plot(record, summary, feet=None) -> Drawn:
                f"Top right: the last cycle's phases on a clock, 0° at the top, counter-clockwise "
                "(the radius only keeps the limbs apart). Bottom right: where each limb is, in the "
                "lines' colours.")
-    return _finish(fig, title, caption)
+    return title, caption
 
 
 def _stance_bars(ax, t, N, labels, threshold, a, b, title, event=None, colours=None, order=None) -> None:
@@ -187,7 +214,7 @@ def _stance_bars(ax, t, N, labels, threshold, a, b, title, event=None, colours=N
 def gait_diagram(record, summary, path: Path, span: float = 8.0, feet=None) -> Path:
     """Stance (loaded foot) as bars coloured by the gait's groups, at the start and at the end
     of the walk (Fig. 7/8), with each limb's duty factor and place on the body."""
-    return _save(_draw_gait_diagram(record, summary, span, feet), path)
+    return save(_draw_gait_diagram(record, summary, span, feet), path)
 
 
 def _draw_gait_diagram(record, summary, span: float = 8.0, feet=None) -> Drawn:
@@ -200,7 +227,7 @@ def _draw_gait_diagram(record, summary, span: float = 8.0, feet=None) -> Drawn:
     name = controller.gait_name(summary.groups, summary.relative_phases, record.settings.gait_tolerance)
     windows = [((t[0], min(t[-1], t[0] + span)), "start of the walk"),
                ((max(t[0], t[-1] - span), t[-1]), f"end: {name + ' ' if name else ''}{summary.gait}")]
-    fig = _figure(11.5, 0.38 * len(labels) + 1.6)
+    fig = figure(11.5, 0.38 * len(labels) + 1.6)
     axes = [fig.add_axes((k / 3, 0.1, 0.3, 0.8)) for k in range(3)]
     for ax, ((a, b), title) in zip(axes[:2], windows):
         _stance_bars(ax, t, N, labels, threshold, a, b, title, colours=colours, order=order)
@@ -214,14 +241,14 @@ def _draw_gait_diagram(record, summary, span: float = 8.0, feet=None) -> Drawn:
     limb_map(axes[2], labels, feet, colours=colours, title="groups on the body")
     # start and end 1 : 1, the body 0.42, the duty factors between end and body
     width, height = fig.get_size_inches()
-    left, bottom, top = EDGE + TICKS + _text_size(names, 7.5)[0], EDGE + _xlabel_space(), height - EDGE
-    duty_space = TICKS + _text_size(duty, 7.5)[0] + LABEL_PAD + _text_size(["duty factor"], 7.5)[1]
+    left, bottom, top = EDGE + TICKS + text_size(names, 7.5)[0], EDGE + xlabel_space(), height - EDGE
+    duty_space = TICKS + text_size(duty, 7.5)[0] + LABEL_PAD + text_size(["duty factor"], 7.5)[1]
     gap, map_gap = 0.4, 0.3
     panel = (width - EDGE - left - gap - duty_space - map_gap) / 2.42
     for k, ax in enumerate(axes[:2]):
-        ax.set_position(_rect(fig, left + k * (panel + gap), bottom, panel, top - _title_space(9) - bottom))
-    axes[2].set_position(_rect(fig, width - EDGE - 0.42 * panel, bottom, 0.42 * panel,
-                               top - _title_space(7) - bottom))
+        ax.set_position(rect(fig, left + k * (panel + gap), bottom, panel, top - title_space(9) - bottom))
+    axes[2].set_position(rect(fig, width - EDGE - 0.42 * panel, bottom, 0.42 * panel,
+                              top - title_space(7) - bottom))
     title = f"{record.design}: gait diagram, {record.mode} K"
     caption = (f"Each row is a limb; a bar where its foot is loaded (stance: its load cell's normal "
                f"force above {threshold:.2g} N, 5 % of an equal share of the weight), a gap where it "
@@ -230,7 +257,7 @@ def _draw_gait_diagram(record, summary, span: float = 8.0, feet=None) -> Drawn:
                "phases; middle: the last. Duty factor, at the right: the fraction of the time each "
                "foot is in stance, from convergence on (above 50 %: more feet on the ground than in "
                "the air, on average).")
-    return _finish(fig, title, caption)
+    return finish(fig, title, caption)
 
 
 @dataclass(frozen=True, eq=False)
@@ -279,7 +306,7 @@ def path_plot(record, summary, path: Path, course: Course | None = None) -> Path
     """The body's path on the ground (x, y in m, ground truth), titled with its forward speed and
     radius of curvature; with a ``course``, the commanded path over it (the waypoints or the
     heading) and the speed along the command."""
-    return _save(_draw_path_plot(record, summary, course), path)
+    return save(_draw_path_plot(record, summary, course), path)
 
 
 def _draw_commanded(ax, course: Course, xy: np.ndarray) -> None:
@@ -304,12 +331,12 @@ def _draw_commanded(ax, course: Course, xy: np.ndarray) -> None:
         ax.update_datalim([p - WAYPOINT_TOLERANCE, p + WAYPOINT_TOLERANCE])
     ax.scatter(points[:, 0], points[:, 1], s=110, c="white", edgecolors="0.35", linewidths=1.0, zorder=3.5,
                label=f"waypoint, reached within its {100 * WAYPOINT_TOLERANCE:.0f} cm ring")
-    _cell_labels(ax, [str(k + 1) for k in range(len(points))], points, ["0.15"] * len(points), 6.5,
-                 weight="bold", zorder=3.6)
+    cell_labels(ax, [str(k + 1) for k in range(len(points))], points, ["0.15"] * len(points), 6.5,
+                weight="bold", zorder=3.6)
 
 
 def _draw_path_plot(record, summary, course: Course | None = None) -> Drawn:
-    fig = _figure(5.5, 5)
+    fig = figure(5.5, 5)
     ax = fig.add_axes((0.15, 0.2, 0.8, 0.75))
     xy = record.body[:, :2]
     ax.plot(xy[:, 0], xy[:, 1], lw=1.2, color="C0", label="body centre")
@@ -326,14 +353,14 @@ def _draw_path_plot(record, summary, course: Course | None = None) -> Drawn:
     ax.grid(color="0.92", lw=0.6)
     # the path over the legend; its y ticks as they are once the limits hold the aspect
     width, height = fig.get_size_inches()
-    below = _xlabel_space() + 0.05
+    below = xlabel_space() + 0.05
     entries = len(ax.get_legend_handles_labels()[1])
-    bottom = EDGE + _legend_height(math.ceil(entries / 2), 7) + below
-    top = height - EDGE - 0.5 * _text_size(["0"], 10)[1]  # the top tick label reaches above the axes
-    ax.set_position(_rect(fig, 0.8, bottom, width - 0.8 - EDGE, top - bottom))  # a first guess
+    bottom = EDGE + legend_height(math.ceil(entries / 2), 7) + below
+    top = height - EDGE - 0.5 * text_size(["0"], 10)[1]  # the top tick label reaches above the axes
+    ax.set_position(rect(fig, 0.8, bottom, width - 0.8 - EDGE, top - bottom))  # a first guess
     ax.apply_aspect()
-    left = EDGE + _ylabel_space(ax)
-    ax.set_position(_rect(fig, left, bottom, width - EDGE - _xtick_overhang(ax) - left, top - bottom))
+    left = EDGE + ylabel_space(ax)
+    ax.set_position(rect(fig, left, bottom, width - EDGE - xtick_overhang(ax) - left, top - bottom))
     ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -below / (top - bottom)), ncol=2,
               frameon=False)
     r = summary.radius_of_curvature
@@ -346,10 +373,10 @@ def _draw_path_plot(record, summary, course: Course | None = None) -> Drawn:
                    f"it turns, over the thick part (from convergence on); the path there, averaged over "
                    f"each stride, fits {radius} (a straight walk gives hundreds of metres, a tight circle "
                    "a few).")
-        return _finish(fig, title, caption)
+        return finish(fig, title, caption)
     titles, caption = _commanded_text(record, summary, course, radius, curvature)
-    fits = [t for t in titles if _text_size([t], TITLE_SIZE)[0] <= 0.98 * width]
-    return _finish(fig, fits[0] if fits else titles[-1], caption)
+    fits = [t for t in titles if text_size([t], TITLE_SIZE)[0] <= 0.98 * width]
+    return finish(fig, fits[0] if fits else titles[-1], caption)
 
 
 def _commanded_text(record, summary, course: Course, radius: str, curvature: str
@@ -394,18 +421,18 @@ def _commanded_text(record, summary, course: Course, radius: str, curvature: str
 
 def forces_plot(record, path: Path, feet=None) -> Path:
     """Each limb's load-cell normal force (N) over the last 6 s of the walk, one row per limb."""
-    return _save(_draw_forces_plot(record, feet), path)
+    return save(_draw_forces_plot(record, feet), path)
 
 
 def _draw_forces_plot(record, feet=None) -> Drawn:
     labels = list(record.limbs)
     order = sorted(labels, key=label_order)
     where = locations(labels, feet)
-    colours = _limb_colours(labels)
+    colours = limb_colours(labels)
     threshold = stance_threshold(record.normal_forces)
     w = record.times >= record.times[-1] - 6.0
     top = float(np.max(record.normal_forces[w])) if w.any() else 1.0
-    fig = _figure(8, 0.75 * len(order) + 1.2)
+    fig = figure(8, 0.75 * len(order) + 1.2)
     axes = fig.subplots(len(order), 1, sharex=True, squeeze=False)
     for ax, label in zip(axes[:, 0], order):
         i = labels.index(label)
@@ -417,22 +444,22 @@ def _draw_forces_plot(record, feet=None) -> Drawn:
     axes[-1, 0].set_xlabel("time (s)")
     # one row a limb, 0.2 in apart; the limbs' names, unturned, left of their tick labels
     width, height = fig.get_size_inches()
-    low, high, gap = EDGE + _xlabel_space(7), height - EDGE, 0.2  # in
+    low, high, gap = EDGE + xlabel_space(7), height - EDGE, 0.2  # in
     row = (high - low - gap * (len(order) - 1)) / len(order)
     for k, ax in enumerate(axes[:, 0]):  # the rows' heights set their y ticks
-        ax.set_position(_rect(fig, 1.0, high - row - k * (row + gap), width - 1.0 - EDGE, row))
-    left = EDGE + max(TICKS + _ytick_width(ax, 7) + LABEL_PAD + _text_size([ax.get_ylabel()], 7)[0]
+        ax.set_position(rect(fig, 1.0, high - row - k * (row + gap), width - 1.0 - EDGE, row))
+    left = EDGE + max(TICKS + ytick_width(ax, 7) + LABEL_PAD + text_size([ax.get_ylabel()], 7)[0]
                       for ax in axes[:, 0])
-    right = width - EDGE - _xtick_overhang(axes[-1, 0], 7)
+    right = width - EDGE - xtick_overhang(axes[-1, 0], 7)
     for k, ax in enumerate(axes[:, 0]):
-        ax.set_position(_rect(fig, left, high - row - k * (row + gap), right - left, row))
+        ax.set_position(rect(fig, left, high - row - k * (row + gap), right - left, row))
     title = f"{record.design}: each foot's load (normal force, N), the last 6 s"
     caption = (f"One row per limb, all on the same scale (0 to {1.1 * top:.2g} N). The normal force "
                "N is the force along the load cell's up axis (tared in the air at the neutral pose): "
                "a foot carrying weight reads several newtons, a foot in the air about 0; dotted, the "
                f"stance threshold ({threshold:.2g} N) of the gait diagram. Short spikes are feet "
                "touching down.")
-    return _finish(fig, title, caption)
+    return finish(fig, title, caption)
 
 
 def walk_figures(record, summary, folder, prefix: str = "walk", feet=None,
@@ -456,15 +483,15 @@ def experiment_figure(outcome, path: Path, span: float = 8.0) -> Path:
             else (max(t[0], t[-1] - span), t[-1]))
     threshold = stance_threshold(N)
     labels = list(outcome.limbs)
-    fig = _figure(9, 0.35 * len(labels) + 1.2)
+    fig = figure(9, 0.35 * len(labels) + 1.2)
     ax = fig.add_subplot()
     after = outcome.result.after.gait if outcome.result.after else "?"
     _stance_bars(ax, t, N, labels, threshold, a, b, f"{outcome.case.name}: after the event, {after}", at,
                  order=sorted(labels, key=label_order))
     width, height = fig.get_size_inches()
-    left, bottom = EDGE + TICKS + _ytick_width(ax), EDGE + _xlabel_space()
-    top, right = height - EDGE - _title_space(9), width - EDGE - _xtick_overhang(ax)
-    ax.set_position(_rect(fig, left, bottom, right - left, top - bottom))
+    left, bottom = EDGE + TICKS + ytick_width(ax), EDGE + xlabel_space()
+    top, right = height - EDGE - title_space(9), width - EDGE - xtick_overhang(ax)
+    ax.set_position(rect(fig, left, bottom, right - left, top - bottom))
     caption = (f"Black: the foot loaded (normal force above {threshold:.2g} N); white: in the air. "
                + ("Red line: the event." if at is not None else "The last seconds of the walk."))
-    return _save(_finish(fig, f"{outcome.case.name}: gait diagram", caption), path)
+    return save(finish(fig, f"{outcome.case.name}: gait diagram", caption), path)

@@ -12,59 +12,48 @@ worker process compiles a design once (:func:`modkit.runs.worker.process_worker`
 
 from __future__ import annotations
 
-import json
-import math
 from collections.abc import Sequence
-from dataclasses import asdict, dataclass, field, fields
-from pathlib import Path, PurePath
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from modkit.catalogue.parts import Catalogue, load_catalogue
-from modkit.design.dsl import load_design
+from modkit.catalogue.parts import Catalogue
 from modkit.design.graph import Design
+from modkit.io import documents
 from modkit.io.outputs import OutputFolder
 from modkit.progress import Progress
-from modkit.report.tables import markdown_row, markdown_table
 from modkit.runs.executor import Executor, ProcessExecutor
+from modkit.runs.pipeline import execute
+from modkit.runs.request import RunRequest
 from modkit.runs.worker import process_worker
 from modkit.sim import events as ev
-from modkit.sim.learning import OMEGA, versions
+from modkit.sim.learning import versions
 from modkit.sim.steering import followed
-from modkit.sim.walking import WalkSettings, WalkSummary, summarize, walk, walk_failure
+from modkit.sim.walking import WalkRecord, WalkSummary, summarize, walk_failure
 
 
 @dataclass(frozen=True)
 class Case:
-    """One walk of an experiment: the resolved design (a design file given is read here), K
-    (None: a hard-coded gait with ``initial_phases`` as its offsets), sigma, the initial phases
-    (rad, limb order), the duration (s), seed, events, omega (rad/s), the coefficients' label, a
-    report group, where it is sent: a ``heading`` (degrees) or a ``turn`` ("left", "right"),
-    walked with the swing servos' signed shares ``swing_drive`` (limb order,
-    :mod:`modkit.sim.steering`), and the part catalogue (None given: the shipped one, read here)."""
+    """One walk of an experiment: its name, what it runs (a :class:`~modkit.runs.request.RunRequest`
+    with its coefficients given, or a hard-coded gait, and its design and catalogue read: a
+    worker elsewhere needs no file) and the group it is reported in."""
 
     name: str
-    design: Design  # resolved: a worker needs no file
-    k: tuple | None  # None: hard-coded gait
-    sigma: float
-    initial_phases: tuple[float, ...]
-    duration: float
-    seed: int = 0
-    events: tuple = ()
-    omega: float = OMEGA
-    coefficients: str = "learned"
+    request: RunRequest
     group: str = ""
-    heading: float | None = None
-    turn: str | None = None
-    swing_drive: tuple[float, ...] | None = None
-    catalogue: Catalogue | None = None  # None given: the shipped catalogue, read once, here
 
     def __post_init__(self):
-        if isinstance(self.design, (str, PurePath)):
-            object.__setattr__(self, "design", load_design(self.design))
-        if self.catalogue is None:
-            object.__setattr__(self, "catalogue", load_catalogue())
+        if self.request.learns:
+            raise ValueError(f"case {self.name!r}: an experiment's walks share coefficients learned once")
+        if not isinstance(self.request.design, Design) or not isinstance(self.request.catalogue, Catalogue):
+            object.__setattr__(self, "request", self.request.resolved())
+
+    @property
+    def events(self) -> tuple:
+        """What perturbs the walk (:mod:`modkit.sim.events`)."""
+        return self.request.events
 
 
 @dataclass(frozen=True)
@@ -107,36 +96,52 @@ class CaseResult:
 @dataclass(frozen=True, eq=False)
 class Outcome:
     """A case's result (gait before and after its first event, re-convergence time, failure)
-    and what its walk recorded for the figures: times, phases, normal forces, body path."""
+    and its walk's record, for the figures."""
 
     case: Case
     result: CaseResult
-    times: np.ndarray = field(repr=False)
-    phases: np.ndarray = field(repr=False)
-    normal_forces: np.ndarray = field(repr=False)
-    body: np.ndarray = field(repr=False)
-    limbs: tuple[str, ...] = ()
+    record: WalkRecord = field(repr=False)
+
+    @property
+    def limbs(self) -> tuple[str, ...]:
+        """The walk's limbs, in the controller's order."""
+        return self.record.limbs
+
+    @property
+    def times(self) -> np.ndarray:
+        """The walk's control ticks (s)."""
+        return self.record.times
+
+    @property
+    def phases(self) -> np.ndarray:
+        """Each limb's phase at each tick (rad; ticks x limbs)."""
+        return self.record.phases
+
+    @property
+    def body(self) -> np.ndarray:
+        """The body's position at each tick (m; ticks x 3, ground truth)."""
+        return self.record.body
+
+    @property
+    def normal_forces(self) -> np.ndarray:
+        """Each limb's own load cell's normal force at each tick (N; ticks x limbs)."""
+        return self.record.normal_forces
 
 
 def run_case(case: Case) -> Outcome:
-    """One walk, analysed before and after its first event (top level: it runs in workers, each
-    compiling a design once)."""
-    _, compiled = process_worker().compiled(case.design, case.catalogue)
-    settings = WalkSettings(duration=case.duration, omega=case.omega, seed=case.seed)
-    fixed = np.array(case.initial_phases) if case.k is None else None
-    record = walk(compiled, None if case.k is None else np.array(case.k), case.sigma,
-                  np.array(case.initial_phases), settings,
-                  mode="fixed" if fixed is not None else case.coefficients,
-                  fixed_offsets=fixed, events=case.events,
-                  swing_drive=None if case.swing_drive is None else np.array(case.swing_drive))
-    lost = {l for e in case.events if isinstance(e, ev.Amputation) for l in e.limbs}
+    """One walk through the pipeline (:func:`modkit.runs.pipeline.execute`), analysed before and
+    after its first event (top level: it runs in workers, each compiling a design once)."""
+    request = case.request
+    _, compiled = process_worker().compiled(request.design, request.catalogue)
+    record = execute(request, compiled).record
+    lost = {l for e in request.events if isinstance(e, ev.Amputation) for l in e.limbs}
     remaining = tuple(l for l in record.limbs if l not in lost)
-    t_event = ev.first_event_time(case.events)
+    t_event = ev.first_event_time(request.events)
     failure = record.failure
     before = after = reconvergence = command = None
     if t_event is not None and len(record.times) and t_event >= record.times[-1] - record.cycle:
         failure = failure or (
-            f"the event at {t_event:g} s leaves less than a cycle of the {case.duration:g} s walk")
+            f"the event at {t_event:g} s leaves less than a cycle of the {request.duration:g} s walk")
     elif len(record.times) > 10:
         if t_event is not None and t_event >= record.cycle:  # a cycle to classify
             before = summarize(record, end=t_event)
@@ -144,12 +149,11 @@ def run_case(case: Case) -> Outcome:
         failure = failure or walk_failure(record, after)
         if t_event is not None and after.convergence_time is not None:
             reconvergence = after.convergence_time - t_event
-        if case.heading is not None:
-            command = followed(after, case.heading)
+        if request.command.heading is not None:
+            command = followed(after, request.command.heading)
     result = CaseResult(case.name, case.group, failure, record.wall_time, before, after, reconvergence,
                         command)
-    return Outcome(case, result, record.times, record.phases, record.normal_forces, record.body,
-                   record.limbs)
+    return Outcome(case, result, record)
 
 
 def run_cases(cases: Sequence[Case], workers: int | None = None, executor: Executor | None = None,
@@ -173,12 +177,21 @@ def run_cases(cases: Sequence[Case], workers: int | None = None, executor: Execu
 
 
 def case_document(case: Case) -> dict:
-    """``case`` as a JSON-ready dict: its design by its file, each event with its ``kind`` (its
-    class name); the catalogue left out (a run's versions and options name it)."""
-    d = {f.name: getattr(case, f.name) for f in fields(case) if f.name not in ("design", "catalogue")}
-    d["design"] = str(case.design.file)
-    d["events"] = [{"kind": type(e).__name__, **asdict(e)} for e in case.events]
-    return {f.name: d[f.name] for f in fields(case) if f.name in d}
+    """``case`` as a JSON-ready dict: its name, the coefficients' K, sigma and label (a
+    hard-coded gait: no K, label ``fixed``), the initial phases, duration, seed, each event with
+    its ``kind`` (its class name), omega, group, where it was sent and its design by its file;
+    the catalogue left out (a run's versions and options name it)."""
+    r = case.request
+    n = len(r.coefficients.k) if r.coefficients is not None else len(r.gait.offsets)  # type: ignore[union-attr]
+    return {"name": case.name, "design": str(r.design.file),  # type: ignore[union-attr]
+            "k": None if r.coefficients is None else r.coefficients.k.tolist(),
+            "sigma": 0.0 if r.coefficients is None else r.coefficients.sigma,
+            "initial_phases": r.initial_phases(n).tolist(),
+            "duration": r.duration, "seed": r.seed,
+            "events": [{"kind": type(e).__name__, **asdict(e)} for e in r.events],
+            "omega": r.omega,
+            "coefficients": r.gait.label if r.gait is not None else r.coefficients.label,  # type: ignore[union-attr]
+            "group": case.group, "heading": r.command.heading, "turn": r.command.turn}
 
 
 EXPERIMENT_FILES = ("experiment.json", "report.md", "event_gait_diagram.png")  # write_experiment's
@@ -187,25 +200,15 @@ EXPERIMENT_FILES = ("experiment.json", "report.md", "event_gait_diagram.png")  #
 def write_experiment(folder: OutputFolder, kind: str, design: str | Path, outcomes: list[Outcome],
                      extra: dict | None = None, notes: Sequence[str] = ()) -> Path:
     """``experiment.json``, the first case's gait diagram and ``report.md`` (with ``notes``
-    at its end), in that order, into ``folder``."""
+    at its end, :func:`modkit.report.experiment_report.experiment_markdown`), in that order,
+    into ``folder``."""
+    from modkit.report.experiment_report import experiment_markdown
     from modkit.report.walk_figures import experiment_figure
 
-    doc = {"format": "modkit-experiment/1", "kind": kind, "design": design,
+    doc = {"format": documents.EXPERIMENT, "kind": kind, "design": design,
            "cases": [{"case": case_document(o.case), **o.result.to_dict()} for o in outcomes],
            "versions": versions(), **(extra or {})}
-    folder.write_text("experiment.json", json.dumps(doc, indent=1, default=float) + "\n")
+    folder.write_json("experiment.json", doc, finite=False)
     figure = experiment_figure(outcomes[0], folder.path_for("event_gait_diagram.png"))
-    lines = [f"# modkit experiment {kind}: {Path(design).stem}", "",
-             *markdown_table(["case", "gait before", "gait after", "(re)convergence s",
-                              "speed cm/s", "crab angle deg", "yaw rate deg/s", "radius m"], [])]
-    for o in outcomes:
-        r, a = o.result, o.result.after
-        radius = None if a is None else a.radius_of_curvature
-        lines.append(markdown_row([r.name, r.before.gait if r.before else "-", a.gait if a else "-",
-                                   "-" if r.convergence is None else f"{r.convergence:.1f}",
-                                   f"{(a.speed if a else 0) * 100:.2f}",
-                                   f"{a.crab_angle:+.1f}" if a else "-", f"{a.yaw_rate:+.1f}" if a else "-",
-                                   "inf" if radius is None or math.isinf(radius) else f"{radius:.1f}"])
-                     + (f" stopped: {r.failure}" if r.failure else ""))
-    lines += ["", f"![gait diagram]({figure.name})", "", *notes]
-    return folder.write_text("report.md", "\n".join(lines) + "\n")
+    text = experiment_markdown(kind, Path(design).stem, [o.result for o in outcomes], figure.name, notes)
+    return folder.write_text("report.md", text)

@@ -1,271 +1,213 @@
-"""``modkit walk`` and ``modkit run``: coefficients, initial phases, the walk and its report."""
+"""The one run pipeline: a :class:`~modkit.runs.request.RunRequest` executed, learning by twitching
+if it must and then walking, into an outcome, and into an output folder when one is given.
+
+``modkit run`` and ``modkit walk``, a sweep's runs (:mod:`modkit.runs.worker`), an experiment's
+cases (:mod:`modkit.runs.experiments`) and ``modkit reproduce`` all call :func:`execute`; the twitch
+session (:func:`learned`) and the walk (:func:`walked`) are called nowhere else, so that the same
+request gives the same walk to the last bit whichever of them asked for it.
+"""
 
 from __future__ import annotations
 
-import json
-import math
-from dataclasses import asdict, dataclass
-from pathlib import Path
+import dataclasses
+import hashlib
+import time
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from modkit import controller
+from modkit.catalogue.parts import Catalogue
+from modkit.design.graph import Design
+from modkit.digest import digest
 from modkit.errors import ModkitError
-from modkit.export.compiler import CompiledRobot
-from modkit.io.options import MAX_WAYPOINTS, PHASE, WAYPOINT, numbers
-from modkit.io.outputs import OutputFolder, OutputRefused
-from modkit.io.schema import Range, excerpt, quote
-from modkit.io.userfiles import read_json
-from modkit.report.tables import markdown_table
-from modkit.sim.learning import OMEGA, LearningResult, versions
-from modkit.sim.steering import REACHED
-from modkit.sim.walking import WalkRecord, WalkSummary
+from modkit.export.compiler import CompiledRobot, compile_design
+from modkit.io import documents
+from modkit.io.outputs import OutputFolder, Status
+from modkit.io.schema import excerpt
+from modkit.runs.request import Coefficients, Command, RunError, RunRequest
+from modkit.sim.learning import LearningResult, learn, versions
+from modkit.sim.walking import WalkRecord, WalkSummary, judged, walk
 
 RUN_FILES = ("summary.json", "report.md", "design.png")  # what every walk and run writes
-WALK_FORMAT = "modkit-walk/2"  # summary.json of a walk or run: a status, and a failure when it failed
-NAMED_GAITS = {"trot": controller.TROT, "tripod": controller.TRIPOD, "bipod": controller.BIPOD}
 
 
-class RunError(ModkitError):
-    """Bad inputs to a walk, run or experiment (options, coefficient file, phases), or a stage
-    of a run that failed; the command line reports it in one message and exits 1."""
-    pass
+@dataclass(frozen=True, eq=False)
+class RunOutcome:
+    """What a run did: its request and compiled robot, what it learned (None when it was given
+    its coefficients or walked a hard-coded gait), the coefficients it walked with, the walk's
+    record, its summary (None when it failed) and why it failed, the navigator that steered it
+    through waypoints, its ``summary.json`` document and the wall seconds of each stage."""
 
-
-def coefficients(mode: str, compiled: CompiledRobot, learning: LearningResult | None):
-    """(K, sigma, label) for ``learned``, ``simple`` or a JSON file with ``k`` (and ``sigma``)."""
-    m = compiled.limb_map
-    n, cells, own = len(m.limbs), len(m.load_cells), m.own_cells()
-    if mode == "learned":
-        if learning is None:
-            raise RunError("learned coefficients need a learning result")
-        return learning.k, learning.sigma, "learned"
-    if mode == "simple":  # eq. (1): each limb's own cell only (the one nearest its foot)
-        K = np.hstack([controller.simple_tegotae(n), np.zeros((n, cells - n))])
-        return K, controller.sigma_from_k(K, OMEGA, m.weight, own), "simple"
-    path = Path(mode)
-    labels = [l.label for l in m.limbs]
-    shape = f"{n}x{cells}" + ("" if cells == n else f" (limbs x load cells: {', '.join(m.cell_labels)})")
-    expected = (f"expected 'learned', 'simple', or a JSON file with 'k', a {shape} list of "
-                f"numbers within {K_ENTRY}, for the limbs {', '.join(labels)} (e.g. a learning.json)")
-    doc = read_json(path, "a coefficient file")
-    if not isinstance(doc, dict) or "k" not in doc:
-        raise RunError(f"{path}: {expected}")
-    if not _is_matrix(doc["k"], n, cells):
-        raise RunError(f"{path}: 'k' must be a {shape} matrix of numbers within {K_ENTRY}: "
-                       f"{m.robot} has {n} limbs ({', '.join(labels)})")
-    K = np.array(doc["k"], dtype=float)
-    limbs = doc.get("limbs", labels)
-    if not (isinstance(limbs, list) and all(isinstance(x, str) for x in limbs)):
-        raise RunError(f"{path}: 'limbs' must be a list of limb labels such as "
-                       f"{', '.join(labels)}, not {quote(limbs)}")
-    if limbs != labels:
-        raise RunError(f"{path}: 'k' is for the limbs {excerpt(', '.join(limbs))}, "
-                       f"but {m.robot} has {', '.join(labels)}")
-    sigma = doc.get("sigma")
-    if sigma is None:  # section IV's sigma from the file's K, which must allow one
-        try:
-            sigma = controller.sigma_from_k(K, OMEGA, m.weight, own)
-        except controller.ControllerError as exc:
-            raise RunError(f"{path}: has no 'sigma', and its 'k' gives none (section IV): {exc}; "
-                           "give 'sigma'") from None
-        if sigma not in SIGMA:
-            raise RunError(f"{path}: has no 'sigma', and the one its 'k' gives (section IV) is "
-                           f"{quote(sigma)}; valid: {SIGMA}; give 'sigma'")
-    if isinstance(sigma, bool) or not isinstance(sigma, (int, float)) or sigma not in SIGMA:
-        raise RunError(f"{path}: 'sigma' is {quote(sigma)}; valid: {SIGMA}")
-    return K, float(sigma), f"file {excerpt(path.name)}"  # printable: it titles figures
-
-
-K_ENTRY = Range(-100.0, 100.0)  # a learned K is normalised to [-1, 1] (eq. 8); room for others
-SIGMA = Range(0.0, 1e4)  # feedback strength, eq. (3); the shipped robots learn about 1-10
-
-
-def _is_matrix(value, n: int, columns: int) -> bool:
-    """``value`` is an ``n`` x ``columns`` list of lists of numbers within :data:`K_ENTRY`."""
-    return isinstance(value, list) and len(value) == n and all(
-        isinstance(row, list) and len(row) == columns and all(
-            not isinstance(x, bool) and isinstance(x, (int, float)) and x in K_ENTRY for x in row)
-        for row in value)
-
-
-def initial_phases(spec: str, labels: tuple[str, ...], seed: int,
-                   option: str = "--init") -> np.ndarray:
-    """``zero``, ``random`` (seeded), a named gait (``trot``, ``tripod``, ``bipod``) or
-    comma-separated phases in radians, one per limb in the paper's counter-clockwise order."""
-    n = len(labels)
-    if spec == "zero":
-        return np.zeros(n)
-    if spec == "random":
-        return np.random.default_rng(seed).uniform(0.0, 2 * math.pi, n)
-    if spec in NAMED_GAITS:
-        return fixed_offsets(spec, labels)
-    try:
-        values = numbers(spec, PHASE, option, n)
-    except ValueError:
-        raise RunError(f"{option} {quote(spec)}: expected zero, random, {', '.join(NAMED_GAITS)}, or "
-                       f"{n} comma-separated phases in radians ({PHASE}) for the limbs "
-                       f"{', '.join(labels)}") from None
-    return np.array(values)
-
-
-def fixed_offsets(gait: str, labels: tuple[str, ...]) -> np.ndarray:
-    """The phase offsets (rad) of a hard-coded gait: ``trot``, ``tripod``, ``bipod`` or
-    phases as :func:`initial_phases` reads them (e.g. comma-separated radians); RunError if the
-    robot lacks the named gait's limbs or the phases are bad."""
-    if gait in NAMED_GAITS:
-        try:
-            return controller.gait_offsets(labels, NAMED_GAITS[gait])
-        except controller.ControllerError:
-            raise RunError(f"the {gait} gait needs the limbs "
-                           f"{', '.join(sorted(l for g in NAMED_GAITS[gait] for l in g))}; this robot "
-                           f"has {', '.join(labels)}") from None
-    return initial_phases(gait, labels, 0, "--fixed")
-
-
-def path_length(record: WalkRecord) -> float:
-    """The length of the body's path (m), sampled once a gait cycle: the body's sway within a
-    stride, to and fro, is not walking."""
-    every = max(1, round(record.cycle / float(record.times[1] - record.times[0])))
-    points = np.vstack([record.body[::every, :2], record.body[-1:, :2]])
-    return float(np.sum(np.hypot(*np.diff(points, axis=0).T)))
-
-
-@dataclass(frozen=True)
-class Command:
-    """Where a walk is sent: a ``heading`` (degrees from the design's forward axis,
-    counter-clockwise seen from above) or a ``turn`` in place (``left`` or ``right``); neither:
-    along the forward axis with the limb map's swing signs."""
-
-    heading: float | None = None
-    turn: str | None = None
-    waypoints: tuple[tuple[float, float], ...] | None = None  # (forward, left) m from the start
+    request: RunRequest
+    compiled: CompiledRobot
+    learning: LearningResult | None
+    coefficients: Coefficients | None
+    record: WalkRecord = field(repr=False)
+    summary: WalkSummary | None
+    failure: str | None
+    navigator: object | None
+    document: dict = field(repr=False)
+    wall: dict = field(default_factory=dict)  # stage -> wall s
 
     @property
-    def given(self) -> bool:
-        """Whether a direction (or a path) was commanded."""
-        return self.heading is not None or self.turn is not None or self.waypoints is not None
+    def simulated(self) -> dict[str, float]:
+        """The simulated seconds of each stage."""
+        walking = float(self.record.times[-1]) if len(self.record.times) else 0.0
+        return ({"learning": self.learning.simulated_time} if self.learning else {}) | {"walking": walking}
 
-    def navigator(self, compiled: CompiledRobot, learning: LearningResult):
-        """The :class:`modkit.sim.steering.Navigator` of the waypoints (None without them)."""
-        from modkit.sim.steering import Navigator, pushes
-
-        if self.waypoints is None:
-            return None
-        return Navigator(pushes(compiled, learning.jacobian), np.asarray(compiled.limb_map.forward),
-                         self.waypoints)
-
-    def drive(self, compiled: CompiledRobot, learning: LearningResult) -> np.ndarray:
-        """The swing servos' signed shares for this command (:mod:`modkit.sim.steering`)."""
-        from modkit.sim.steering import drive
-
-        return drive(compiled, learning.jacobian, self.heading, self.turn)
-
-    def path_measures(self, record: WalkRecord, navigator) -> dict:
-        """How a walk through waypoints went: each waypoint, when it was reached and how near
-        (m), how far the body ended from where it started (m) and the length of its path (m,
-        :func:`path_length`)."""
-        reached = navigator.reached
-        return {"command": {"waypoints": [list(p) for p in self.waypoints or ()]},
-                "waypoints": [{"at": list(p),
-                               "reached_at": round(reached[i][0], 2) if i < len(reached) else None,
-                               "distance": round(reached[i][1], 4) if i < len(reached) else None}
-                              for i, p in enumerate(self.waypoints or ())],
-                "end_from_start": float(np.hypot(*(record.body[-1, :2] - record.body[0, :2]))),
-                "path_length": path_length(record)}
-
-    def measures(self, record: WalkRecord, summary: WalkSummary) -> dict:
-        """How the walk followed the command (:func:`modkit.sim.steering.followed`)."""
-        from modkit.sim.steering import followed
-
-        return {"command": {"heading": self.heading, "turn": self.turn},
-                **(followed(summary, self.heading) if self.heading is not None else {})}
+    @property
+    def record_digest(self) -> str:
+        """SHA-256 of what the walk recorded (times, phases, loads, the body's path and heading):
+        equal for two runs only if they walked alike to the last bit."""
+        return record_digest(self.record)
 
 
-def course(command: Command, record: WalkRecord, doc: dict, navigator=None):
-    """The :class:`modkit.report.walk_figures.Course` of a commanded walk for its path plot (in
-    the world, as the body's path is), from its summary ``doc``; None without a command."""
-    from modkit.report.walk_figures import Course
-    from modkit.sim.steering import axis_direction
-
-    if not command.given:
-        return None
-    if command.waypoints is not None:
-        targets = navigator.targets if navigator is not None else None
-        n = len(command.waypoints)
-        return Course(f"{n} waypoint{'s' if n != 1 else ''}", waypoints=targets)
-    if command.turn is not None:
-        return Course(f"turn {command.turn}")
-    return Course(f"heading {command.heading:g} deg",
-                  heading=axis_direction(record, doc.get("measured_from", 0.0))
-                  + math.radians(command.heading or 0.0),
-                  along=doc.get("speed_along_command"))
+def record_digest(record: WalkRecord) -> str:
+    """SHA-256 (hex) of a walk record's times, phases, normal forces, body path and heading."""
+    h = hashlib.sha256()
+    for a in (record.times, record.phases, record.normal_forces, record.body, record.heading):
+        h.update(np.ascontiguousarray(a, dtype=float).tobytes())
+    return h.hexdigest()
 
 
-def directions(compiled: CompiledRobot, learning: LearningResult, command: Command = Command()):
-    """The :class:`modkit.report.direction_figures.Directions` of a learned robot: the headings
-    0, 90, 180 and 270 degrees, the commanded one if it is another, and both turns; the
-    commanded direction's panel highlighted."""
-    from modkit.report.direction_figures import Directions, direction_panels
-    from modkit.report.figures import foot_layout
-    from modkit.sim.steering import pushes
-
-    p = pushes(compiled, learning.jacobian)
-    headings = [0.0, 90.0, 180.0, 270.0]
-    heading = None if command.heading is None else command.heading % 360
-    if heading is not None and heading not in headings:
-        headings.append(heading)
-    panels = direction_panels(p, headings)
-    commanded = (f"heading {heading:g} deg" if heading is not None
-                 else f"turn {command.turn}" if command.turn is not None else None)
-    titles = {panel.title for panel in panels}
-    limbs = compiled.limb_map.limbs
-    return Directions(compiled.name, tuple(l.label for l in limbs), foot_layout(compiled), p.force,
-                      tuple(l.swing or "-" for l in limbs), tuple(l.lift or "-" for l in limbs),
-                      learning.k, learning.sigma, panels, commanded if commanded in titles else None,
-                      learning.cells if len(learning.cells) > len(limbs) else ())
+def design_key(design: Design, catalogue: Catalogue) -> str:
+    """The digest of what a compiled design depends on: the resolved design and its file's name,
+    the catalogue, and the printed bodies the design uses (:mod:`modkit.digest`)."""
+    printed = catalogue.printed_parts(p.part_type for p in design.parts)
+    return digest(design, design.file, catalogue, *((printed,) if printed else ()))
 
 
-def waypoints(text: str) -> tuple[tuple[float, float], ...]:
-    """``--waypoints``: ``x,y;x,y;...``, metres forward and to the left of where the walk starts
-    (in the frame the robot starts in); RunError for anything else."""
-    points = text.split(";")
+def compiled_for(request: RunRequest) -> tuple[str, CompiledRobot]:
+    """(:func:`design_key`, compiled robot) of the request's design and catalogue, compiled now."""
+    resolved = request.resolved()
+    design, catalogue = resolved.design, resolved.catalogue
+    assert isinstance(design, Design) and isinstance(catalogue, Catalogue)  # as resolved() makes them
+    return design_key(design, catalogue), compile_design(design, catalogue)
+
+
+def learned(request: RunRequest, compiled: CompiledRobot, progress: bool = False) -> LearningResult:
+    """Twitch every servo of ``compiled`` as the request's learning settings say (paper III-B)
+    and learn the Jacobian, the limb assignment and K (eq. 6-8)."""
+    s = request.learning
+    return learn(compiled, seed=request.seed, protocol=s.protocol, progress=progress,
+                 record_history=s.history, soft=s.soft)
+
+
+def walked(request: RunRequest, compiled: CompiledRobot, coefficients: Coefficients | None,
+           progress: bool = False) -> tuple[WalkRecord, object | None]:
+    """Walk ``compiled`` as the request says, with ``coefficients`` (eq. 3-5; None: the request's
+    hard-coded gait): (the record, the navigator of its waypoints or None)."""
+    n = len(compiled.limb_map.limbs)
+    phases, settings = request.initial_phases(n), request.walk_settings
+    if request.gait is not None:
+        return walk(compiled, None, 0.0, phases, settings, mode="fixed", fixed_offsets=phases,
+                    progress=progress, keep_qpos=request.frames, events=request.events), None
+    if coefficients is None:
+        raise RunError("a walk with the Tegotae controller needs coefficients")
+    command, jacobian = request.command, coefficients.jacobian
+    navigator = drive = None
+    if command.given:
+        if jacobian is None:
+            raise RunError("a commanded direction needs coefficients learned by twitching: the "
+                           "direction comes from the twitches' Jacobian")
+        navigator = command.navigator(compiled, jacobian) if command.waypoints else None
+        drive = command.drive(compiled, jacobian) if navigator is None else None
+    body = None if request.hold_body else coefficients.body_coupling
+    record = walk(compiled, coefficients.k, coefficients.sigma, phases, settings, mode=coefficients.label,
+                  progress=progress, keep_qpos=request.frames, events=request.events,
+                  swing_drive=drive, navigator=navigator, body_coupling=body)
+    return record, navigator
+
+
+def execute(request: RunRequest, compiled: CompiledRobot | None = None, folder: OutputFolder | None = None,
+            *, progress: bool = False, drawing=None, model: bool = False) -> RunOutcome:
+    """Run ``request``: compile its design (unless ``compiled`` is given), learn by twitching if
+    it has no coefficients, walk, judge the walk and make its ``summary.json`` document. With a
+    ``folder``, write the run into it as it goes (:func:`write_run`): ``model/`` when ``model``,
+    ``learning.json``, the figures (drawn by ``drawing``, a :class:`modkit.report.background.Drawing`),
+    the video, ``summary.json`` and ``report.md``; a run that an error or an interrupt stops
+    leaves a summary that says so."""
+    if compiled is None:
+        compiled = compiled_for(request)[1]
+    if folder is None:
+        return _execute(request, compiled, progress)
+    return _execute_into(request, compiled, folder, drawing, progress, model)
+
+
+def _execute(request: RunRequest, compiled: CompiledRobot, progress: bool, on_stage=None,
+             on_learning=None) -> RunOutcome:
+    """Learn if need be, walk and judge: the run without files. ``on_stage`` hears of each
+    stage as it begins, ``on_learning`` of what the twitching learned before the walk begins."""
+    wall: dict[str, float] = {}
+    start = time.perf_counter()
+    learning = None
+    coefficients = request.coefficients
+    if request.learns:
+        if on_stage is not None:
+            on_stage("learning by twitching")
+        learning = learned(request, compiled, progress)
+        coefficients = Coefficients.learned(learning)
+        wall["learning"] = time.perf_counter() - start
+        if on_learning is not None:
+            on_learning(learning)
+    if on_stage is not None:
+        on_stage("walking")
+    walk_start = time.perf_counter()
+    record, navigator = walked(request, compiled, coefficients, progress)
+    summary, failure = judged(record)
+    label = request.gait.label if request.gait is not None else coefficients.label  # type: ignore[union-attr]
+    doc = walk_document(record, summary, label, failure, request.command, navigator)
+    wall["walking"] = time.perf_counter() - walk_start
+    return RunOutcome(request, compiled, learning, coefficients, record, summary, failure, navigator,
+                      doc, wall)
+
+
+def _execute_into(request: RunRequest, compiled: CompiledRobot, folder: OutputFolder, drawing,
+                  progress: bool, model: bool) -> RunOutcome:
+    """:func:`_execute` with its files written into ``folder`` as the stages go
+    (:mod:`modkit.runs.run_files`)."""
+    from modkit.runs.run_files import RunFiles
+
+    files = RunFiles(folder, drawing, compiled, progress)
+    stages = ["writing the model"]
     try:
-        if not 1 <= len(points) <= MAX_WAYPOINTS:
-            raise ValueError
-        pairs = tuple(tuple(numbers(p, WAYPOINT, "--waypoints", 2)) for p in points)
-    except ValueError:
-        raise RunError(f"--waypoints {quote(text)}: expected 1 to {MAX_WAYPOINTS} points x,y "
-                       f"separated by ';', metres forward and to the left of the start, each "
-                       f"number within {WAYPOINT} (e.g. '1,0;1,1;0,1;0,0', a 1 m square)") from None
-    if all(math.hypot(x, y) < REACHED for x, y in pairs):  # reached before the first step
-        raise RunError(f"--waypoints {quote(text)}: every point is within {REACHED * 100:.0f} cm of "
-                       "the start, where a point counts as reached, so the walk would end before "
-                       "it began; give a point farther away (e.g. '1,0;0,0', there and back)")
-    return tuple((x, y) for x, y in pairs)
+        files.start(model)
+        outcome = _execute(request, compiled, progress, stages.append, files.learned)
+        files.finish(outcome)
+        return outcome
+    except BaseException as exc:
+        if folder.status is not Status.RUNNING:  # it had finished: its summary stands
+            raise
+        status = Status.INTERRUPTED if isinstance(exc, KeyboardInterrupt) else Status.FAILED
+        summary = folder.write_json("summary.json", stopped_document(compiled, status.value, stages[-1], exc))
+        if isinstance(exc, ModkitError):  # e.g. the robot fell while twitching
+            folder.finish(Status.FAILED)
+            raise RunError(f"{compiled.name}: {stages[-1]} failed: {exc} (summary: {summary})") from None
+        raise
 
 
 def walk_document(record: WalkRecord, summary: WalkSummary | None, coefficient_label: str,
                   failure: str | None = None, command: Command = Command(), navigator=None) -> dict:
     """The walk's ``summary.json``: its status, and the gait (its name too: ``gait_name``, None
     for no named gait) and speed only when it walked; when it failed, what happened and when
-    instead. Numbers are rounded here, at the JSON boundary (:func:`json_numbers`), and the
-    report and the table read these same values."""
-    walked = {}
+    instead. Numbers are rounded here, at the JSON boundary (:func:`modkit.io.documents.walk_numbers`),
+    and the report and the table read these same values."""
+    walked_doc = {}
     if summary is not None and failure is None:
-        walked = summary.to_dict()
-        walked["gait_name"] = controller.gait_name(summary.groups, summary.relative_phases,
-                                                   record.settings.gait_tolerance)
+        walked_doc = summary.to_dict()
+        walked_doc["gait_name"] = controller.gait_name(summary.groups, summary.relative_phases,
+                                                       record.settings.gait_tolerance)
         if navigator is not None:
-            walked.update(command.path_measures(record, navigator))
+            walked_doc.update(command.path_measures(record, navigator))
         elif command.given:
-            walked.update(command.measures(record, summary))
-    return json_numbers({
-        "format": WALK_FORMAT,
+            walked_doc.update(command.measures(record, summary))
+    return documents.walk_numbers({
+        "format": documents.WALK,
         "status": "failed" if failure else "complete",
         "design": record.design,
         "coefficients": coefficient_label,
-        **walked,
+        **walked_doc,
         "failure": None if failure is None else {  # the time when the simulation stopped
             "reason": failure, "time": record.failure_time if record.failure else None},
         "limbs": list(record.limbs),
@@ -273,564 +215,17 @@ def walk_document(record: WalkRecord, summary: WalkSummary | None, coefficient_l
         "body_coupling": None if record.body_coupling is None else record.body_coupling.tolist(),
         "sigma": record.sigma,
         "initial_phases": record.initial_phases.tolist(),
-        "settings": asdict(record.settings),
+        "settings": dataclasses.asdict(record.settings),
         "simulated_time": float(record.times[-1]) if len(record.times) else 0.0,
         "wall_time": record.wall_time,
         "versions": versions(),
     })
 
 
-MEASURED_DIGITS = 4  # significant digits of a measured time, speed, length or radius in summary.json
-INPUT_DIGITS = 6  # of K, sigma, the initial phases and the settings (as given, without float noise)
-PHASE_DECIMALS = 3  # rad: relative phases (0.06 degrees)
-DUTY_DECIMALS = 3
-
-
-def significant(x: float, digits: int) -> float:
-    """``x`` rounded to ``digits`` significant digits (0, infinities and NaN unchanged)."""
-    if x == 0.0 or not math.isfinite(x):
-        return x
-    return round(x, digits - 1 - math.floor(math.log10(abs(x))))
-
-
-def wrapped_phase(phi: float, decimals: int = PHASE_DECIMALS) -> float:
-    """A phase (rad) wrapped into [0, 2 pi) and rounded to ``decimals``; a phase that rounds to
-    2 pi is 0.0 (6.2826 is written 0.0, as the table's 0 degrees)."""
-    value = round(float(np.mod(phi, 2 * math.pi)), decimals)
-    return 0.0 if value >= round(2 * math.pi, decimals) else value + 0.0
-
-
-def _rounded(value, digits: int):
-    """Every float in ``value`` (dicts and lists inside too) to ``digits`` significant digits."""
-    if isinstance(value, bool) or value is None:
-        return value
-    if isinstance(value, float):
-        return significant(value, digits)
-    if isinstance(value, dict):
-        return {k: _rounded(v, digits) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_rounded(v, digits) for v in value]
-    return value
-
-
-def json_numbers(doc: dict) -> dict:
-    """A walk's summary document with its numbers rounded as :func:`walk_document` writes them:
-    measured times, speeds, lengths and radii to 4 significant digits, duty factors to 3
-    decimals, relative phases wrapped into [0, 2 pi) to 3 decimals, K, sigma, the initial
-    phases and the settings to 6 significant digits, the wall time to 3."""
-    out = dict(doc)
-    for key in ("convergence_time", "speed", "radius_of_curvature", "distance", "measured_from",
-                "simulated_time", "sideways_speed", "crab_angle", "yaw_rate"):
-        if isinstance(out.get(key), float):
-            out[key] = significant(out[key], MEASURED_DIGITS)
-    if isinstance(out.get("wall_time"), float):
-        out["wall_time"] = significant(out["wall_time"], 3)
-    if isinstance(out.get("duty_factors"), dict):
-        out["duty_factors"] = {k: round(v, DUTY_DECIMALS) for k, v in out["duty_factors"].items()}
-    if isinstance(out.get("relative_phases"), dict):
-        out["relative_phases"] = {k: wrapped_phase(v) for k, v in out["relative_phases"].items()}
-    if isinstance(out.get("failure"), dict) and isinstance(out["failure"].get("time"), float):
-        out["failure"] = {**out["failure"], "time": significant(out["failure"]["time"], MEASURED_DIGITS)}
-    for key in ("k", "sigma", "initial_phases", "settings"):
-        if key in out:
-            out[key] = _rounded(out[key], INPUT_DIGITS)
-    return out
-
-
 def stopped_document(compiled: CompiledRobot, status: str, stage: str, exc: BaseException) -> dict:
     """The ``summary.json`` of a run that did not come to its end: while ``stage``, ``exc``."""
-    return {"format": WALK_FORMAT, "status": status, "design": compiled.name,
+    return {"format": documents.WALK, "status": status, "design": compiled.name,
             "failure": {"reason": f"{status} while {stage}: "
                         f"{excerpt(str(exc) or type(exc).__name__, 300)}",
                         "time": getattr(exc, "time", None)},
             "versions": versions()}
-
-
-def make_video(compiled: CompiledRobot, record: WalkRecord, folder: OutputFolder,
-               progress: bool = False, navigator=None) -> tuple[Path | None, str]:
-    """Render ``walk.mp4`` into ``folder`` (time, gait, phases and the feet in stance drawn on
-    it, and the ``navigator``'s waypoints on the floor: :mod:`modkit.report.video`), with a
-    progress bar when ``progress``: (its path, ""), or (None, why not) when no frames were
-    recorded, a file of the user's has that name or no video could be made."""
-    from modkit.report.video import NoVideo, render_walk
-
-    if record.qpos is None or len(record.qpos) < 2:
-        return None, "no frames were recorded"
-    try:
-        target = folder.path_for("walk.mp4")
-    except OutputRefused as exc:  # a file of the user's by that name: kept, no video
-        return None, exc.reason
-    try:
-        marks = None
-        if navigator is not None and navigator.targets is not None:
-            times = [t for t, _ in navigator.reached]
-            marks = (navigator.targets, tuple(times[i] if i < len(times) else None
-                                              for i in range(len(navigator.targets))))
-        return render_walk(compiled, record, target, progress=progress, waypoints=marks), ""
-    except NoVideo as exc:
-        return None, str(exc)
-
-
-def _fmt(x, unit="", digits=1, scale=1.0):
-    """A number of the summary table: ``x * scale`` with ``digits`` decimals and ``unit``;
-    "not converged" for None, "straight (inf)" for an infinite radius."""
-    if x is None:
-        return "not converged"
-    if isinstance(x, float) and math.isinf(x):
-        return "straight (inf)"
-    return f"{x * scale:.{digits}f}{unit}"
-
-
-def _degrees(phi: float) -> int:
-    """A phase (rad) as whole degrees in [0, 360), as the table shows it."""
-    return round(math.degrees(phi)) % 360
-
-
-def _phase_text(phases: dict) -> str:
-    """Each limb's final phase minus the first limb's, in degrees: "R2 0, R1 180, ..."."""
-    return ", ".join(f"{limb} {_degrees(p)}" for limb, p in phases.items())
-
-
-def _gait_text(doc: dict) -> str:
-    """The gait's name and notation: "trot (R1L2)(R2L1)", or "(R1)(R2L1L2) (no named gait)"."""
-    name = doc.get("gait_name")
-    return f"{name} {doc['gait']}" if name else f"{doc['gait']} (no named gait)"
-
-
-def summary_rows(doc: dict) -> list[tuple[str, str]]:
-    """The (label, value) rows of a complete walk's summary table: gait (named), phases (deg),
-    convergence time (s), speed (cm/s), radius of curvature and distance (m), duty factors,
-    coefficients, sigma, simulated and wall time."""
-    return [
-        ("gait", _gait_text(doc)),
-        ("phases (deg)", _phase_text(doc["relative_phases"])),
-        ("convergence time", _fmt(doc["convergence_time"], " s")),
-        ("speed (forward)", _fmt(doc["speed"], " cm/s", 2, 100)),
-        ("speed (sideways)", _fmt(doc.get("sideways_speed", 0.0), " cm/s", 2, 100)),
-        ("crab angle", _crab_text(doc.get("crab_angle", 0.0))),
-        ("yaw rate", _fmt(doc.get("yaw_rate", 0.0), " deg/s", 1)),
-        ("radius of curvature", _fmt(doc["radius_of_curvature"] if doc["radius_of_curvature"]
-                                     is not None else math.inf, " m")),
-        ("start to end", _fmt(doc["distance"], " m", 2)),
-        *_command_rows(doc),
-        ("duty factors", ", ".join(f"{l} {100 * d:.0f} %" for l, d in doc["duty_factors"].items())),
-        ("coefficients", doc["coefficients"]),
-        ("sigma", f"{doc['sigma']:.3g}"),
-        ("simulated / wall time", f"{doc['simulated_time']:.0f} s / {doc['wall_time']:.1f} s"),
-    ]
-
-
-def _crab_text(angle: float) -> str:
-    """A crab angle (degrees) as the summary table says it: which side of the forward axis."""
-    if abs(angle) < 0.05:
-        return "0.0 deg (along the forward axis)"
-    return f"{angle:+.1f} deg (to the {'left' if angle > 0 else 'right'} of the forward axis)"
-
-
-def _command_rows(doc: dict) -> list[tuple[str, str]]:
-    """The summary rows of a commanded direction (:meth:`Command.measures`), if there was one."""
-    command = doc.get("command")
-    if not command:
-        return []
-    if "waypoints" in command:
-        done = [w for w in doc["waypoints"] if w["reached_at"] is not None]
-        return [("waypoints reached", f"{len(done)} of {len(doc['waypoints'])}"
-                 + (f", the last at {done[-1]['reached_at']:.0f} s" if done else "")),
-                ("path length", _fmt(doc["path_length"], " m", 2)),
-                ("end, from the start", _fmt(doc["end_from_start"], " m", 2))]
-    rows = [("command", f"heading {command['heading']:g} deg" if command["heading"] is not None
-             else f"turn {command['turn']} in place")]
-    if "heading_error" in doc:
-        rows += [("heading error", _fmt(doc["heading_error"], " deg", 1)),
-                 ("speed along the command", _fmt(doc["speed_along_command"], " cm/s", 2, 100)),
-                 ("drift across it", _fmt(doc["drift"], " cm/s", 2, 100))]
-    return rows
-
-
-def failure_text(doc: dict) -> str:
-    """What happened to a failed walk, and when (the reason says when)."""
-    return doc["failure"]["reason"]
-
-
-# What the report calls good or short (estimates, stated in the report's words where used)
-QUICK_CYCLES = 5.0  # converged within this many cycles of the drive: quickly
-SLOW_CYCLES = 15.0  # beyond this: slowly
-STRAIGHT_TURN = math.radians(10)  # heading turned less than this over the walk: straight
-CURVED_TURN = math.radians(45)  # more than this: walks in a curve
-BARELY_LIFTS = 0.95  # duty factor above which a foot hardly leaves the ground
-MOSTLY_AIRBORNE = 0.25  # duty factor below which a foot hardly carries any load
-SLOW_SPEED = 0.01  # m/s: slower than this hardly walks
-CRAB = 5.0  # degrees: a walk this far off its forward axis is said, in the report, to crab
-CRABS = 15.0  # degrees: and this far, it falls short (as a commanded walk's OFF_HEADING)
-OFF_HEADING = 15.0  # degrees: a commanded walk further off its heading than this misses it (issue 13's bar)
-SLOW_TURN = 5.0  # degrees/s: a commanded turn slower than this hardly turns
-LINEAR_R = 0.9  # the two twitch directions' weights correlate at least this much: a linear response
-DIFFERENT_R = 0.5  # below this they differ
-NEAR_TIE = 1.05  # eq. (7) won by less than this factor: a near tie
-SLIP = 0.01  # m: feet that slid further than this while twitching
-
-
-def _limb_places(compiled: CompiledRobot) -> dict[str, str]:
-    """Each limb's place on the body in words, from its label or (radial designs) its foot."""
-    from modkit.report.figures import foot_layout, locations
-
-    labels = [l.label for l in compiled.limb_map.limbs]
-    return locations(labels, foot_layout(compiled))
-
-
-def _named(labels, places: dict[str, str]) -> str:
-    """A group of limbs located: "R1 (front right) with L2 (rear left)"; "A, B and C together"."""
-    named = [f"{l} ({places[l]})" if places.get(l) else l for l in labels]
-    return " with ".join(named) if len(named) == 2 else _and(named) + " together"
-
-
-def _and(items: list[str]) -> str:
-    """"a", "a and b", "a, b and c"."""
-    return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]
-
-
-def _group_lags(doc: dict) -> list[float]:
-    """The gaps (rad) between the gait's groups' mean phases, round the circle in phase order."""
-    phases = doc["relative_phases"]
-    means = sorted(float(controller.circular_mean(np.array([phases[l] for l in g]))) for g in doc["groups"])
-    return [float(np.mod(b - a, 2 * math.pi)) for a, b in zip(means, means[1:] + [means[0] + 2 * math.pi])]
-
-
-def _nearest_gait_text(doc: dict) -> str:
-    """Which named gait the phases came nearest, and what kept them from it."""
-    tolerance = doc["settings"]["gait_tolerance"]
-    match = controller.closest_named_gait(doc["relative_phases"])
-    if match is None:
-        return "This body has no named gait but a pronk or a wave to compare with."
-    notation = "".join("(" + "".join(g) + ")" for g in match.groups)
-    if match.furthest is not None and match.apart > tolerance:
-        a, b = match.furthest
-        why = (f"{a} and {b} would move together in it, but ended {math.degrees(match.apart):.0f}° "
-               f"apart (limbs within {math.degrees(tolerance):.0f}° form a group)")
-    else:
-        why = (f"its groups would be evenly spaced round the cycle, but are up to "
-               f"{math.degrees(match.spacing_error):.0f}° off")
-    return f"The closest is the {match.name}, {notation}: {why}."
-
-
-def _results(doc: dict, compiled: CompiledRobot, places: dict[str, str]) -> tuple[list[str], list[str]]:
-    """The results paragraph of a walk that walked, and what fell short of it (bullets)."""
-    s = doc["settings"]
-    cycle = 2 * math.pi / s["omega"]
-    name = doc.get("gait_name")
-    groups = [g for g in doc["groups"] if len(g) > 1]
-    alone = [g[0] for g in doc["groups"] if len(g) == 1]
-    robot = compiled.name
-    short: list[str] = []
-    if len(doc["groups"]) == 1:
-        together = "all limbs move together"
-    else:
-        parts = [_named(g, places) for g in groups]
-        if alone:
-            parts.append(_and([f"{l} ({places[l]})" if places.get(l) else l for l in alone])
-                         + (" each move alone" if len(alone) > 1 else " moves alone"))
-        together = "; ".join(parts)
-        if name:
-            lags = _group_lags(doc)
-            together += (f", the groups {_and(sorted({f'{math.degrees(x):.0f}°' for x in lags}))} "
-                         "apart in phase")
-    if name:
-        text = f"The {robot} walked a **{name}** gait, {doc['gait']}: {together}."
-    else:
-        text = f"The {robot} walked **no named gait**: {doc['gait']}, {together}."
-        short.append("**No named gait.** " + _nearest_gait_text(doc))
-    conv = doc["convergence_time"]
-    if conv is None:
-        text += (" The phases never locked: the limbs' phase differences were still changing in the "
-                 f"last {s['convergence_hold_cycles']} cycles, so this gait is a snapshot of the end.")
-        short.append(f"**No convergence.** The phase differences did not stay within "
-                     f"{s['convergence_tolerance']:g} rad of their final values for "
-                     f"{s['convergence_hold_cycles']} cycles before the end; a longer walk may settle.")
-    else:
-        n = conv / cycle
-        pace = "quickly" if n <= QUICK_CYCLES else "slowly" if n > SLOW_CYCLES else "steadily"
-        text += (f" The phases locked {pace}, after {conv:.1f} s ({n:.1f} cycles of the {cycle:.1f} s "
-                 f"drive), and held to the end of the {doc['simulated_time']:.0f} s walk.")
-        if n > SLOW_CYCLES:
-            short.append(f"**Slow convergence.** {n:.0f} cycles before the phases locked (quick is "
-                         f"within {QUICK_CYCLES:.0f}).")
-    if doc.get("command"):
-        said, missed = _command_text(doc)
-        text += said
-        short += missed
-    else:
-        text += _straight_text(doc, cycle, short)
-    duty = doc["duty_factors"]
-    low, high = min(duty.values()), max(duty.values())
-    text += (f" Each foot was on the ground {100 * low:.0f}-{100 * high:.0f} % of the time (duty "
-             "factors, in the tables)"
-             + (", more than half, so more feet carry the robot than are in the air." if low > 0.5 else "."))
-    for l, d in duty.items():
-        if d >= BARELY_LIFTS:
-            short.append(f"**{l} hardly lifts.** Its foot is loaded {100 * d:.0f} % of the time.")
-        elif d <= MOSTLY_AIRBORNE:
-            short.append(f"**{l} hardly carries load.** Its foot is loaded only {100 * d:.0f} % of the time.")
-    return [text, ""], short
-
-
-def _straight_text(doc: dict, cycle: float, short: list[str]) -> str:
-    """The report's sentence on how fast and how straight a walk without a command went; what
-    fell short of it goes into ``short``."""
-    speed, crab = doc["speed"], doc.get("crab_angle", 0.0)
-    direction = "forward" if speed >= 0 else "backward"
-    text = (f" From then on it walked {abs(speed) * 100:.2f} cm/s {direction} "
-            f"({abs(speed) * cycle * 100:.1f} cm a cycle)")
-    if abs(crab) >= CRAB:
-        text += (f", {abs(crab):.0f} degrees to the {'left' if crab > 0 else 'right'} of its "
-                 f"forward axis ({abs(doc.get('sideways_speed', 0.0)) * 100:.2f} cm/s sideways),")
-        if abs(crab) >= CRABS:
-            short.append(f"**Crabs.** It walks {abs(crab):.0f} degrees to the "
-                         f"{'left' if crab > 0 else 'right'} of its forward axis (within {CRABS:g} "
-                         "counts as along it): its limbs' pushes do not line up with the axis; "
-                         "`--heading` sends it along a chosen direction.")
-    radius = doc["radius_of_curvature"]
-    walked = abs(speed) * (doc["simulated_time"] - doc["measured_from"])  # m, from convergence on
-    turn = 0.0 if radius is None else walked / radius
-    if radius is None:
-        text += " in a straight line."
-    else:
-        shape = ("so it walks straight" if turn < STRAIGHT_TURN else
-                 "a gentle curve" if turn < CURVED_TURN else "it walks in a curve, not straight")
-        text += (f" on a path of radius {radius:.3g} m: over the {walked:.2f} m it walked from then "
-                 f"on, its heading turned about {math.degrees(turn):.0f}°, {shape}.")
-    if speed < 0:
-        short.append("**Backward.** It walked backward, against the design's forward axis: the swing "
-                     "servos' signs or the limbs' phase order run it the other way.")
-    elif speed < SLOW_SPEED:
-        short.append(f"**Hardly walks.** {speed * 100:.2f} cm/s forward is less than "
-                     f"{SLOW_SPEED * 100:.0f} cm/s.")
-    if radius is not None and turn >= CURVED_TURN:
-        short.append(f"**Not straight.** A radius of {radius:.3g} m: the heading turned "
-                     f"{math.degrees(turn):.0f}° over the walk (straight: under "
-                     f"{math.degrees(STRAIGHT_TURN):.0f}°); unequal limbs or an asymmetric gait steer it.")
-    return text
-
-
-def _command_text(doc: dict) -> tuple[str, list[str]]:
-    """The report's sentence on how a commanded walk followed its command (heading, turn or
-    waypoints), and what fell short of it."""
-    command, short = doc["command"], []
-    if "waypoints" in command:
-        points, done = doc["waypoints"], [w for w in doc["waypoints"] if w["reached_at"] is not None]
-        text = (f" Sent through {len(points)} waypoint{'s' if len(points) != 1 else ''}, it reached "
-                f"{len(done)}"
-                + (f", the last at {done[-1]['reached_at']:.0f} s" if done else "")
-                + f", after a path of {doc['path_length']:.2f} m, and ended "
-                f"{doc['end_from_start'] * 100:.0f} cm from where it started.")
-        if len(done) < len(points):
-            short.append(f"**Waypoints missed.** {len(points) - len(done)} of {len(points)} were not "
-                         "reached before the walk's end; a longer walk may reach them.")
-        return text, short
-    if command.get("turn"):
-        rate, sign = doc["yaw_rate"], 1 if command["turn"] == "left" else -1
-        text = (f" Commanded to turn {command['turn']} in place, it turned {abs(rate):.1f}°/s "
-                + ("that way" if sign * rate > 0 else "the other way") + ".")
-        if sign * rate < SLOW_TURN:
-            short.append(f"**Hardly turns.** {sign * rate:.1f}°/s {command['turn']} (under "
-                         f"{SLOW_TURN:g}°/s).")
-        return text, short
-    error = doc["heading_error"]
-    text = (f" Commanded to walk at {command['heading']:g}° from its forward axis, it walked "
-            f"{doc['speed_along_command'] * 100:.2f} cm/s along the command, {abs(error):.1f}° "
-            f"{'to the left' if error > 0 else 'to the right'} of it (drifting "
-            f"{abs(doc['drift']) * 100:.2f} cm/s), turning {doc['yaw_rate']:.1f}°/s.")
-    if abs(error) > OFF_HEADING:
-        short.append(f"**Off its heading.** {error:+.1f}° from the command (within {OFF_HEADING:g}° "
-                     "counts as on it): its limbs' pushes that way do not add up to a straight walk.")
-    if doc["speed_along_command"] < SLOW_SPEED:
-        short.append(f"**Hardly walks that way.** {doc['speed_along_command'] * 100:.2f} cm/s along the "
-                     f"command is less than {SLOW_SPEED * 100:.0f} cm/s.")
-    return text, short
-
-
-def _learning_text(learning: LearningResult, places: dict[str, str]) -> tuple[list[str], list[str]]:
-    """The report's account of the twitching: eq. (7), the two directions, slip, K; and what
-    fell short of it."""
-    n = len(learning.motors)
-    agree, in_limbs = learning.found, learning.limb_motors
-    margins = learning.own_cell_margin
-    short: list[str] = []
-    lines = [f"{learning.simulated_time:.0f} s of twitching simulated in {learning.wall_time:.1f} s; "
-             f"eta = {learning.eta:.3g}.", ""]
-    wrong = [j for j, ok in enumerate(learning.agreement) if ok is False]
-    found = [m for m in range(n) if learning.agreement[m]]
-    body = [learning.motors[m] for m in range(n) if learning.agreement[m] is None]
-    text = (f"**Limb assignment, eq. (7): {agree}/{in_limbs} motors on their own limb.** Eq. (7) puts "
-            "each motor on the limb whose load cell its twitch moves most; a motor put on its own limb "
-            "means the twitching found, from the sensors alone, which servo drives which leg."
-            + (f" {_and(body)} belong{'s' if len(body) == 1 else ''} to no limb (a body servo): "
-               "not counted." if body else ""))
-    if agree == in_limbs:
-        tie = [learning.motors[j] for j in found if margins[j] < NEAR_TIE]
-        text += " All were found: the body's structure was recovered"
-        if tie:
-            text += (f", but {_and(tie)} won by less than {100 * (NEAR_TIE - 1):.0f} % over another cell, "
-                     "a near tie that another floor or friction could tip")
-            short.append(f"**Near tie in eq. (7).** {_and(tie)} found their own limb by less than "
-                         f"{100 * (NEAR_TIE - 1):.0f} %.")
-        text += "."
-    else:
-        roles: dict[str, list[str]] = {}
-        for j in wrong:
-            roles.setdefault(learning.motor_roles[j], []).append(learning.motors[j])
-        missed = "; ".join(f"{len(v)} {role} servo(s) ({', '.join(v)})" for role, v in roles.items())
-        reach = [100 * margins[j] for j in wrong if not math.isnan(margins[j])]
-        near = (f", their own cell reaching {min(reach):.0f}-{max(reach):.0f} % of the strongest other"
-                if reach else "")
-        text += (f" {in_limbs - agree} were put on another limb: {missed}{near}. A twitch that moves every "
-                 "foot's load about alike (a lift twitch rocks the whole body on its feet) leaves "
-                 "eq. (7) to small differences.")
-        short.append(f"**Eq. (7) found {agree}/{in_limbs}.** {missed} were put on another limb{near}. This "
-                     "does not change the walk: K (eq. 8) takes each limb's lift servo from the "
-                     "compiled robot, not from eq. (7).")
-    lines += [text, ""]
-    by_role = ", ".join(f"{role} servos {r:.2f}" for role, r in learning.direction_agreement_by_role.items())
-    low = {role: r for role, r in learning.direction_agreement_by_role.items() if r < DIFFERENT_R}
-    drift = 1000 * float(learning.foot_drift.max())
-    text = (f"**The two twitch directions** (+ and -) should see the same weights for a linear "
-            "response (r = 1): their load-cell weights correlate with r = "
-            f"{learning.direction_agreement:.2f} "
-            f"({by_role}); r of {LINEAR_R} or more is a linear response, below {DIFFERENT_R} the "
-            f"directions differ. The feet slid at most {drift:.1f} mm while twitching"
-            + (" (little: the twitches went into the body, not into slip)." if drift <= 1000 * SLIP
-               else ", enough that part of the twitches went into slip."))
-    lines += [text, ""]
-    for role, r in low.items():
-        short.append(f"**The {role} twitches are not linear** (r = {r:.2f}): "
-                     + ("a lifted foot leaves the ground after a few degrees one way and its load "
-                        "stops changing, while the other way presses it down."
-                        if role == "lift" else "the two directions' responses differ."))
-    if learning.unmoved_twitches:
-        verb = "was" if len(learning.one_way) == 1 else "were"
-        one_way = (f" {', '.join(learning.one_way)} never moved so and {verb} learned from the other "
-                   "direction alone." if learning.one_way else "")
-        short.append(f"**{learning.unmoved_twitches} twitches did not move their servo the commanded way** "
-                     "(read back, their net motion was nil or the other way: a small ramp that a loaded "
-                     f"servo's compliance and gearbox absorb) and were left out.{one_way}")
-    if drift > 1000 * SLIP:
-        short.append(f"**Feet slid {drift:.1f} mm while twitching** (more than {1000 * SLIP:.0f} mm): "
-                     "the weights partly measure slip.")
-    extra = len(learning.cells) > len(learning.limbs)
-    lines += ["**K, eq. (8)**, normalised to [-1, 1]: row i is limb i's lift servo, column j limb "
-              "j's load cell; k_ij < 0 when lifting limb i unloads limb j too (k_ii < 0 always), "
-              "k_ij > 0 when limb j takes up the load. The diagonal, a limb's own load, is the "
-              f"largest entry in {learning.own_largest} of {len(learning.limbs)} rows. sigma = "
-              f"{learning.sigma:.3g} scales the feedback against the drive (eq. 3)."
-              + (" The columns after the limbs' own cells are the robot's other load cells, each "
-                 "by its part's name; a limb's entries on all its own cells take the diagonal's "
-                 "place." if extra else ""), "",
-              *markdown_table(["limb", *learning.cells],
-                              ([f"{l} ({places[l]})" if places.get(l) else l, *(f"{x:+.2f}" for x in row)]
-                               for l, row in zip(learning.limbs, learning.k)))]
-    for motor, row in zip(learning.body_motors, learning.body_coupling):
-        lines += ["", f"**Body servo {motor}** (of no limb): its twitches moved the limbs' loads so "
-                  "that it is driven, unless `--hold-body` holds it at 0, with theta = A sum_i c_i "
-                  "sin(phi_i) (A = 20 degrees; it unloads the limbs in swing): c = "
-                  + ", ".join(f"{l} {c:+.2f}" for l, c in zip(learning.limbs, row)) + "."]
-    return lines, short
-
-
-FIGURE_NOTES = {
-    "walk_phases": "each limb's phase relative to the first, unwrapped: flat lines are locked phases",
-    "walk_gait_diagram": "stance (foot loaded) of each limb at the start and the end, coloured by group",
-    "walk_path": "the body's path seen from above (and the commanded one, if there was a command)",
-    "walk_forces": "each foot's load over the last 6 s",
-    "fig2a_twitch": "one twitch: the commanded and the measured servo angle, the load and the IMU",
-    "fig2b_convergence": "each motor's weight on its own limb's load cell after each twitch cycle",
-    "fig3_jacobian": "the learned Jacobian, both twitch directions, per sensor group",
-    "fig4_limb_assignment": "eq. (7): which load cell each motor moves most",
-    "fig5_tegotae": "K of eq. (8), and what it means on the body",
-    "directions": "each limb's push and its swing servo's share for each direction, beside the one K",
-}
-
-
-def _figures(paths: list[Path]) -> list[str]:
-    return [f"![{p.stem}]({p.name})\n*{FIGURE_NOTES.get(p.stem, p.stem)}*\n" for p in paths]
-
-
-def write_report(folder: OutputFolder, compiled: CompiledRobot, learning: LearningResult | None,
-                 doc: dict, walk_figs: list[Path], learn_figs: list[Path], video: Path | None,
-                 no_video_reason: str, picture: list[str] | None = None) -> Path:
-    """Write ``report.md`` into ``folder`` and return its path, read like a results section:
-    the design's picture (``design.png``; a note when it cannot be rendered), where each limb
-    is, what emerged (the gait named, how quickly it locked, speed, straightness, duty factors)
-    or why the walk failed, what fell short and why, the video or why none, the figures, the
-    learning (eq. (7) and what it means, the two twitch directions, K of eq. (8)) when there
-    was one, and the parameters and versions."""
-    m = compiled.limb_map
-    places = _limb_places(compiled)
-    lines = [f"# modkit run: {m.robot}", "",
-             f"{len(m.limbs)} limbs, {len(m.servos)} servos, {m.mass:.3f} kg. "
-             f"Design: `{compiled.robot.design.file}`.", ""]
-    if picture is None:
-        from modkit.report.background import Drawing
-
-        with Drawing(folder, background=False) as drawing:
-            picture = drawing.result(drawing.submit("design picture", compiled))
-    lines += picture
-    complete = doc["status"] != "failed"
-    duty = doc.get("duty_factors") or {} if complete else {}
-    phases = doc.get("relative_phases") or {} if complete else {}
-    lines += ["Limbs (labels front to back on each side; the paper's index counter-clockwise from "
-              "behind):", "",
-              *markdown_table(["limb", "where", "paper index", "lift servo", "swing servo",
-                               "phase (deg)", "duty factor"],
-                              ([l.label, places.get(l.label) or "-", l.ccw_index, l.lift or "-",
-                                l.swing or "-",
-                                _degrees(phases[l.label]) if l.label in phases else "-",
-                                f"{100 * duty[l.label]:.0f} %" if l.label in duty else "-"]
-                               for l in m.limbs)), ""]
-    short: list[str] = []
-    if not complete:
-        lines += ["## The walk failed", "", failure_text(doc) + ".", "",
-                  f"Coefficients: {doc['coefficients']}; sigma {doc['sigma']:.3g}; "
-                  f"{doc['simulated_time']:.1f} s simulated. No gait or speed is given for a "
-                  "walk that failed.", ""]
-    else:
-        results, short = _results(doc, compiled, places)
-        lines += _emerged(doc, results)
-    learned, learn_short = _learning_text(learning, places) if learning is not None else ([], [])
-    lines += ["## What fell short", ""]
-    if not complete:
-        lines += ["- **The walk failed** (above): nothing it would have measured can be judged."]
-    lines += [f"- {item}" for item in short + learn_short] or (
-        [] if not complete else ["Nothing: every check of this report passed (a named gait, locked "
-                                 "phases, forward and straight, every foot lifting, eq. (7) all found)."])
-    lines += [""]
-    if video is not None:
-        lines += [f"Video: [{video.name}]({video.name})", ""]
-    else:
-        lines += [f"No video: {no_video_reason}", ""]
-    lines += _figures(walk_figs)
-    if learning is not None:
-        lines += ["## Learning by twitching", "", *learned, "", *_figures(learn_figs)]
-    lines += ["## Parameters and versions", "", "```json",
-              json.dumps({"settings": doc["settings"], "initial_phases": doc["initial_phases"],
-                          "versions": doc["versions"]}, indent=1), "```", ""]
-    return folder.write_text("report.md", "\n".join(lines))
-
-
-def _emerged(doc: dict, results: list[str] | None = None) -> list[str]:
-    """The report's "What emerged": the results in words, the summary table and what its
-    numbers mean."""
-    s = doc["settings"]
-    return ["## What emerged", "", *(results or []), *markdown_table(["", ""], summary_rows(doc)),
-            "", "Convergence time: the earliest time after which every pairwise phase difference, "
-            f"averaged over each cycle (circular mean), stays within {s['convergence_tolerance']:g} "
-            f"rad of its average over the last cycle for the rest of the walk, at least "
-            f"{s['convergence_hold_cycles']} cycles. Speed and radius of curvature (least-squares "
-            "circle through the body's path averaged over each stride) are measured from "
-            "convergence on (or over the second half of the walk if it never converged); speed "
-            "is along the body's forward axis as it turns. Phases: each limb's phase minus the "
-            "first limb's, averaged over the last cycle. Duty factor: the fraction of the time a "
-            "foot is loaded, from convergence on. The gait's name follows its groups of limbs in "
-            "phase (within the gait tolerance, "
-            f"{s['gait_tolerance']:g} rad) and their even spacing: trot (diagonal pairs), pace "
-            "(same-side pairs), bound (front and rear pairs), pronk (all together), tripod (two "
-            "triples), bipod (three right-left pairs), wave (three or more groups stepping in turn from "
-            "back to front, one foot a side at a time).", ""]

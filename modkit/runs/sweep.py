@@ -39,17 +39,20 @@ from modkit.design.dsl import load_design
 from modkit.design.graph import Design
 from modkit.digest import digest
 from modkit.errors import DesignError, ModkitError, Problem
+from modkit.io import documents
+from modkit.io.options import TWITCH_CYCLES, WALK_SECONDS
 from modkit.io.outputs import OutputFolder, Status
 from modkit.io.schema import NAME_RULE, name_error, quote
 from modkit.progress import Progress
 from modkit.report.sweep_report import METRICS, write_sweep_report
 from modkit.runs.executor import Executor, ProcessExecutor
-from modkit.runs.worker import RunRequest, process_worker
+from modkit.runs.request import LearningSettings, RunRequest
+from modkit.runs.worker import process_worker
 from modkit.signals import signals_held
 from modkit.sim.learning import versions
 
-SWEEP_FORMAT = "modkit-sweep/1"  # sweep.json
-RECORD_FORMAT = "modkit-sweep-run/1"  # runs/<key>.json
+SWEEP_FORMAT = documents.SWEEP  # sweep.json
+RECORD_FORMAT = documents.SWEEP_RUN  # runs/<key>.json
 KIND = "sweep"  # of the output folder
 SWEEP_FILES = ("sweep.csv", "sweep.jsonl", "sweep.json", "sweep.md")  # what every sweep writes
 RUNS = "runs"  # the records' folder in the output
@@ -57,6 +60,7 @@ KINDS = {"run": "zero", "random": "random"}  # what a run does -> where its walk
 MAX_RECORD_BYTES = 1_000_000
 MAX_RUNS = 100_000
 KEY = re.compile(r"[0-9a-f]{64}")
+PIPELINE = 2  # the run pipeline's revision, in every run's key: 2 drives the body servos as `modkit run` does
 
 # the table's columns after one column per parameter, in this order
 COLUMNS = ("seed", "key", "design", "gait", "gait_name", "convergence_time", "forward_speed",
@@ -83,9 +87,9 @@ class RunSettings:
     for ``duration`` seconds from phases 0 (``kind`` "run", as ``modkit run``) or from random
     phases drawn from the seed (``kind`` "random")."""
 
-    duration: float = 60.0  # s of walking
+    duration: float = WALK_SECONDS  # s of walking
     kind: str = "run"
-    cycles: int = 5
+    cycles: int = TWITCH_CYCLES
 
     def __post_init__(self):
         if self.kind not in KINDS:
@@ -190,11 +194,12 @@ def run_key(design: Design, catalogue: Catalogue, parameters: Sequence[tuple[str
     """The digest (SHA-256, hex) of what decides a run's result: the resolved design and
     catalogue as they compare (not their files' layout) with the printed bodies the design uses
     (the catalogue's digest leaves their data out), the raw settings, the seed, the run
-    settings, and the versions of modkit and of MuJoCo (the physics)."""
+    settings, the versions of modkit and of MuJoCo (the physics) and the pipeline's revision
+    (:data:`PIPELINE`)."""
     return digest({"design": design, "catalogue": catalogue,
                    "printed": catalogue.printed_parts(p.part_type for p in design.parts),
                    "parameters": dict(parameters),
-                   "seed": seed, "settings": settings, "modkit": __version__,
+                   "seed": seed, "settings": settings, "modkit": __version__, "pipeline": PIPELINE,
                    "mujoco": versions()["mujoco"]})
 
 
@@ -232,8 +237,8 @@ def plan(sweep: Sweep, catalogue: Catalogue | None = None) -> tuple[SweepRun, ..
     runs = []
     for combo, design in designs:
         for seed in range(sweep.seeds):
-            request = RunRequest(design, seed=seed, duration=sweep.settings.duration, catalogue=parts,
-                                 cycles=sweep.settings.cycles, start=start)
+            request = RunRequest(design, catalogue=parts, seed=seed, duration=sweep.settings.duration,
+                                 learning=LearningSettings(cycles=sweep.settings.cycles), start=start)
             runs.append(SweepRun(combo, seed, run_key(design, parts, combo, seed, sweep.settings),
                                  sweep.settings, request))
     return tuple(runs)

@@ -21,35 +21,11 @@ from pathlib import Path
 import numpy as np
 
 from modkit.catalogue.parts import Catalogue, load_catalogue
-from modkit.controller.twitch import TwitchProtocol
 from modkit.design.dsl import load_design
 from modkit.design.graph import Design
-from modkit.digest import digest
 from modkit.export.compiler import CompiledRobot, compile_design
-from modkit.runs.pipeline import initial_phases
-from modkit.sim.learning import learn
-from modkit.sim.walking import WalkSettings, judged, walk
-
-START = ("zero", "random")  # a run's initial phases: all 0, or random, drawn from the seed
-
-
-@dataclass(frozen=True)
-class RunRequest:
-    """One run: a design (a file, or a design built in memory), the seed, the walk's length (s),
-    optionally a catalogue (a folder, or one read already) other than the shipped one, the twitch
-    cycles per direction, and where the walk starts: phases 0, or random ones drawn from the
-    seed (as ``modkit walk --init random --seed S``)."""
-
-    design: str | Path | Design
-    seed: int = 0
-    duration: float = 60.0  # s of walking
-    catalogue: str | Catalogue | None = None
-    cycles: int = TwitchProtocol().cycles
-    start: str = "zero"
-
-    def __post_init__(self):
-        if self.start not in START:
-            raise ValueError(f"start {self.start!r}: expected one of {', '.join(START)}")
+from modkit.runs.pipeline import design_key, execute
+from modkit.runs.request import RunRequest
 
 
 @dataclass(frozen=True, eq=False)
@@ -67,6 +43,7 @@ class RunResult:
     failure: str | None
     simulated: dict = field(default_factory=dict)  # stage -> simulated s
     wall: dict = field(default_factory=dict)  # stage -> wall s
+    record_digest: str = ""  # of the walk's record (modkit.runs.pipeline.record_digest)
 
 
 class Worker:
@@ -80,13 +57,12 @@ class Worker:
         self.compiles = 0  # how many designs this worker compiled
 
     def compiled(self, design: str | Path | Design,
-                 catalogue: str | Catalogue | None = None) -> tuple[str, CompiledRobot]:
+                 catalogue: str | Path | Catalogue | None = None) -> tuple[str, CompiledRobot]:
         """(digest, compiled robot) of ``design`` with ``catalogue`` (a folder, or one read
         already; None: the shipped one), compiled the first time."""
         resolved = design if isinstance(design, Design) else load_design(design)
         parts = catalogue if isinstance(catalogue, Catalogue) else load_catalogue(catalogue)
-        printed = parts.printed_parts(p.part_type for p in resolved.parts)
-        key = digest(resolved, resolved.file, parts, *((printed,) if printed else ()))
+        key = design_key(resolved, parts)
         with self._lock:
             hit = self._models.get(key)
             if hit is None:
@@ -98,24 +74,18 @@ class Worker:
         return key, hit
 
     def run(self, request: RunRequest) -> RunResult:
-        """Compile (once), learn by twitching and walk from phases 0 (or the seed's random
-        phases), as ``modkit run`` does."""
+        """Compile (once), learn by twitching and walk as the request says, through the one
+        pipeline (:func:`modkit.runs.pipeline.execute`), as ``modkit run`` does."""
         start = time.perf_counter()
         key, compiled = self.compiled(request.design, request.catalogue)
         compiled_at = time.perf_counter()
-        learning = learn(compiled, seed=request.seed, protocol=TwitchProtocol(cycles=request.cycles),
-                         record_history=False)
-        learned_at = time.perf_counter()
-        phases = initial_phases(request.start, learning.limbs, request.seed)
-        record = walk(compiled, learning.k, learning.sigma, phases,
-                      WalkSettings(duration=request.duration, seed=request.seed))
-        summary, failure = judged(record)
-        return RunResult(compiled.name, key, request.seed, learning.k, float(learning.sigma),
-                         None if summary is None else summary.to_dict(), failure,
-                         {"learning": learning.simulated_time,
-                          "walking": float(record.times[-1]) if len(record.times) else 0.0},
-                         {"compile": compiled_at - start, "learning": learned_at - compiled_at,
-                          "walking": time.perf_counter() - learned_at})
+        outcome = execute(request, compiled)
+        k = outcome.coefficients.k if outcome.coefficients is not None else np.zeros((0, 0))
+        return RunResult(compiled.name, key, request.seed, k,
+                         float(outcome.coefficients.sigma) if outcome.coefficients else 0.0,
+                         None if outcome.summary is None else outcome.summary.to_dict(), outcome.failure,
+                         outcome.simulated, {"compile": compiled_at - start, **outcome.wall},
+                         outcome.record_digest)
 
     def run_many(self, requests: Sequence[RunRequest], threads: int = 1) -> list[RunResult]:
         """Every request, in the order given, on ``threads`` threads."""

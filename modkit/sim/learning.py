@@ -21,6 +21,7 @@ import numpy as np
 
 from modkit import controller
 from modkit._version import __version__
+from modkit.assembly.limbs import LimbMap
 from modkit.controller import tegotae
 from modkit.controller.probing import TwitchLearning, TwitchRoutine
 from modkit.controller.servo import HOLDING, RECENTRING, TWITCH_MOVING, TWITCH_SOFT, ComplianceSetting
@@ -37,7 +38,7 @@ LEARNING_FLOOR_FRICTION = 2.0  # estimate: rubber feet on anti-slip rubber mats
 # friction is much stiffer than the soft normal contact: the splay of the legs as the robot
 # settles is locked in as a tangential preload (median 0.8 of the normal force) and twitches push
 # feet to the edge of the friction cone; with MuJoCo's default 1 the preload relaxes as the robot
-# settles (median 0.15). Measured on the quadruped, see the README.
+# settles (median 0.15). Measured on the quadruped, see docs/physics.md.
 LEARNING_IMPRATIO = 1.0
 OMEGA = tegotae.OMEGA  # rad/s, the paper's descending drive, for sigma (section IV)
 
@@ -195,19 +196,10 @@ def learning_settings(protocol: TwitchProtocol = TwitchProtocol(), seed: int = 0
                            impratio=LEARNING_IMPRATIO, seed=seed)
 
 
-def learn(compiled: CompiledRobot, seed: int = 0, protocol: TwitchProtocol = TwitchProtocol(),
-          settings: RuntimeSettings | None = None, progress: bool = False,
-          record_history: bool = True, soft: ComplianceSetting = TWITCH_SOFT) -> LearningResult:
-    """Twitch every servo of ``compiled`` in simulation and learn from it.
-
-    ``settings`` replaces the learning runtime as a whole: without it, the floor friction and
-    impratio above and the control period of ``protocol``. ``soft`` is the compliance of the
-    servos that do not twitch while one does (the robots': ``controller.servo.TWITCH_SOFT``)."""
-    settings = settings or learning_settings(protocol, seed)
-    start = time.perf_counter()
-    sim = Simulation(compiled, settings)  # refuses a limb without lift, swing or load cell
-    m = compiled.limb_map
-    routine = TwitchRoutine(protocol, sim.n_motors, soft)
+def _twitch_all(sim: Simulation, routine: TwitchRoutine, progress: bool) -> np.ndarray:
+    """Run the twitching ``routine`` on ``sim`` to its end; return the slip: how far each foot
+    moved (m, in the floor's plane) from where it stood when the first twitch began, seen at
+    the neutral pose before each twitch and after the last."""
     bar = Progress(routine.total_ticks, "twitching", progress)
     frame = sim.reset()
     at_rest = set(routine.ramp_start_ticks)
@@ -223,11 +215,16 @@ def learn(compiled: CompiledRobot, seed: int = 0, protocol: TwitchProtocol = Twi
             bar.update(tick)
     bar.update(routine.total_ticks)
     feet_at_rest.append(sim.foot_positions)
-    # slip: how far each foot moved from where it stood when the first twitch began
-    foot_drift = np.max(np.linalg.norm((np.array(feet_at_rest) - feet_at_rest[0])[:, :, :2], axis=2),
-                        axis=0)
+    return np.max(np.linalg.norm((np.array(feet_at_rest) - feet_at_rest[0])[:, :, :2], axis=2),
+                  axis=0)
+
+
+def _learned(routine: TwitchRoutine, record_history: bool, m: LimbMap,
+             protocol: TwitchProtocol) -> TwitchLearning:
+    """What ``routine`` learned (eq. (6)); a ControllerError naming the servos of ``m`` that no
+    twitch moved, and how to move them, if there are such."""
     try:
-        learning = routine.learn(record_history=record_history)
+        return routine.learn(record_history=record_history)
     except controller.ControllerError as exc:
         if exc.quantity != "twitching" or not isinstance(exc.value, list):
             raise
@@ -236,6 +233,55 @@ def learn(compiled: CompiledRobot, seed: int = 0, protocol: TwitchProtocol = Twi
             "twitching", f"{m.robot}'s servos {', '.join(names)} did not move in either direction "
             f"in any twitch of {math.degrees(protocol.amplitude):.3g} deg, so nothing can be learned "
             "of them", expected="a larger twitch amplitude (learn --amplitude DEG; default 8.2)") from None
+
+
+def _lift_motors(m: LimbMap, motors: list[str]) -> list[int]:
+    """Each limb's lift servo, as a motor index."""
+    lift: list[int] = []
+    for l in m.limbs:
+        assert l.lift is not None and l.load_cell is not None  # Simulation() refuses a limb without
+        lift.append(motors.index(l.lift))
+    return lift
+
+
+def _agreement_by_role(w_neg: np.ndarray, w_pos: np.ndarray, layout: SensorLayout,
+                       both_ways: list[int], m: LimbMap) -> dict:
+    """:func:`direction_agreement` over the servos of each role the robot has (learned in both
+    directions), by role."""
+    return {role.value: direction_agreement(w_neg, w_pos, layout,
+                                            [i for i in both_ways if m.servos[i].role == role])
+            for role in Role if any(s.role == role for s in m.servos)}
+
+
+def _learning_parameters(protocol: TwitchProtocol, settings: RuntimeSettings,
+                         soft: ComplianceSetting, sim: Simulation) -> dict:
+    """What the learning ran with: the protocol, the runtime, the servos' compliance settings,
+    and the model's impratio and physics timestep."""
+    return {"protocol": dataclasses.asdict(protocol),
+            "runtime": dataclasses.asdict(settings),
+            "compliance": {"holding": dataclasses.asdict(HOLDING),
+                           "twitching": dataclasses.asdict(TWITCH_MOVING),
+                           "soft": dataclasses.asdict(soft),
+                           "recentring": dataclasses.asdict(RECENTRING)},
+            "impratio": float(sim.model.opt.impratio),
+            "physics_timestep": float(sim.model.opt.timestep)}
+
+
+def learn(compiled: CompiledRobot, seed: int = 0, protocol: TwitchProtocol = TwitchProtocol(),
+          settings: RuntimeSettings | None = None, progress: bool = False,
+          record_history: bool = True, soft: ComplianceSetting = TWITCH_SOFT) -> LearningResult:
+    """Twitch every servo of ``compiled`` in simulation and learn from it.
+
+    ``settings`` replaces the learning runtime as a whole: without it, the floor friction and
+    impratio above and the control period of ``protocol``. ``soft`` is the compliance of the
+    servos that do not twitch while one does (the robots': ``controller.servo.TWITCH_SOFT``)."""
+    settings = settings or learning_settings(protocol, seed)
+    start = time.perf_counter()
+    sim = Simulation(compiled, settings)  # refuses a limb without lift, swing or load cell
+    m = compiled.limb_map
+    routine = TwitchRoutine(protocol, sim.n_motors, soft)
+    foot_drift = _twitch_all(sim, routine, progress)
+    learning = _learned(routine, record_history, m, protocol)
     W = learning.jacobian.jacobian
     w_neg, w_pos = learning.jacobian.w_negative, learning.jacobian.w_positive
     one_way = {j for j, _ in learning.one_way}
@@ -245,10 +291,7 @@ def learn(compiled: CompiledRobot, seed: int = 0, protocol: TwitchProtocol = Twi
     limbs = [l.label for l in m.limbs]
     motors = [s.name for s in m.servos]
     assignment = controller.limb_assignment(W, layout.load_cell_rows)  # eq. (7), over every cell
-    lift: list[int] = []
-    for l in m.limbs:
-        assert l.lift is not None and l.load_cell is not None  # Simulation() refuses a limb without
-        lift.append(motors.index(l.lift))
+    lift = _lift_motors(m, motors)
     # the "z" of eq. (8): each cell's axis that points up at the neutral pose
     normal_rows = tuple(3 * i + c.up_axis for i, c in enumerate(cells))
     own = m.own_cells()
@@ -266,10 +309,7 @@ def learn(compiled: CompiledRobot, seed: int = 0, protocol: TwitchProtocol = Twi
         w_negative=learning.jacobian.w_negative, w_positive=learning.jacobian.w_positive,
         jacobian=W, impact=assignment.impact,
         direction_agreement=direction_agreement(w_neg, w_pos, layout, both_ways),
-        direction_agreement_by_role={
-            role.value: direction_agreement(w_neg, w_pos, layout,
-                                            [i for i in both_ways if m.servos[i].role == role])
-            for role in Role if any(s.role == role for s in m.servos)},
+        direction_agreement_by_role=_agreement_by_role(w_neg, w_pos, layout, both_ways, m),
         foot_drift=foot_drift,
         assigned_limb=tuple(cells[i].limb for i in assignment.load_cell_of_motor),
         structural_limb=tuple(s.limb for s in m.servos),
@@ -278,14 +318,7 @@ def learn(compiled: CompiledRobot, seed: int = 0, protocol: TwitchProtocol = Twi
         k_raw=coefficients.raw, k=coefficients.normalized,
         body_motors=tuple(motors[i] for i in body), body_coupling=coupling,
         sigma=sigma, omega=OMEGA, eta=learning.eta, weight=m.weight,
-        parameters={"protocol": dataclasses.asdict(protocol),
-                    "runtime": dataclasses.asdict(settings),
-                    "compliance": {"holding": dataclasses.asdict(HOLDING),
-                                   "twitching": dataclasses.asdict(TWITCH_MOVING),
-                                   "soft": dataclasses.asdict(soft),
-                                   "recentring": dataclasses.asdict(RECENTRING)},
-                    "impratio": float(sim.model.opt.impratio),
-                    "physics_timestep": float(sim.model.opt.timestep)},
+        parameters=_learning_parameters(protocol, settings, soft, sim),
         seed=seed, versions=versions(), simulated_time=sim.time,
         wall_time=time.perf_counter() - start, learning=learning, routine=routine,
         unmoved_twitches=len(learning.unmoved),

@@ -154,25 +154,50 @@ class Simulation:
         compiled.limb_map.require_drivable(compiled.robot.design.location)
         self.compiled = compiled
         self.settings = settings
-        # whole physics steps to a control period, none longer than the compiled timestep
+        self._build_model()
+        self.limb_map = compiled.limb_map
+        self.n_motors = len(self.limb_map.servos)
+        self._index_servos()
+        force_ids = [compiled.index.forces[c.part] for c in self.limb_map.load_cells]
+        self._index_load_cells(force_ids)
+        self._index_imu_and_feet()
+        self._index_force_history(force_ids)
+        self._warnings = [self.data.warning[w] for w in (mujoco.mjtWarning.mjWARN_BADQACC,
+                                                         mujoco.mjtWarning.mjWARN_BADQPOS,
+                                                         mujoco.mjtWarning.mjWARN_BADQVEL)]
+        self._cell_rows = np.arange(len(self.cells))
+        self._noise_scale = np.concatenate([np.full(3 * len(self.cells), settings.load_cell_noise),
+                                            np.full(3, settings.gyro_noise),
+                                            np.full(3, settings.accelerometer_noise)])
+        self._bind_data_views()
+        self._min_upright = math.cos(self.settings.fall_tilt)
+        self.reset()
+
+    def _build_model(self) -> None:
+        """The runtime model (:func:`runtime_model`) with the settings' control period split into
+        whole physics steps, none longer than the compiled timestep, the floor friction and
+        impratio if they are set; and its data."""
+        compiled, settings = self.compiled, self.settings
         self.substeps = max(1, math.ceil(settings.control_dt / compiled.model.opt.timestep - 1e-9))
         self.model = runtime_model(compiled, self.substeps)
         m = self.model
         m.opt.timestep = settings.control_dt / self.substeps
-        index = compiled.index
         if settings.floor_friction is not None:
-            m.geom_friction[index.floor, 0] = settings.floor_friction
+            m.geom_friction[compiled.index.floor, 0] = settings.floor_friction
         if settings.impratio is not None:
             m.opt.impratio = settings.impratio
         self.data = mujoco.MjData(m)
-        lm = compiled.limb_map
-        self.limb_map = lm
-        self.n_motors = len(lm.servos)
+
+    def _index_servos(self) -> None:
+        """Each servo's actuators (the pull and push of its compliance model), joint address and
+        range, and its catalogue numbers (resolution, stall torque, friction); the compliance
+        state, none applied yet."""
+        m, index, lm = self.model, self.compiled.index, self.limb_map
         self._pull = np.array([index.actuators[s.name] for s in lm.servos])
         self._push = np.array([m.actuator(push_actuator(s.name)).id for s in lm.servos])
         self._qpos = np.array([index.qpos[s.name] for s in lm.servos])
         self._range = np.array([m.jnt_range[index.joints[s.name]] for s in lm.servos])
-        servo_types = {j.name: j.servo for j in compiled.robot.revolute_joints}
+        servo_types = {j.name: j.servo for j in self.compiled.robot.revolute_joints}
         kinds = [servo_types[s.name] for s in lm.servos]
         self._resolution = np.array([k.resolution.value for k in kinds])
         self._stall = np.array([k.stall_torque.value for k in kinds])
@@ -182,28 +207,39 @@ class Simulation:
         self._load_dependent = bool(np.any(self._load_friction > 0.0))
         self._compliance_cache: dict[tuple[ComplianceSetting, ...], tuple[np.ndarray, np.ndarray]] = {}
         self._compliance_now: tuple[ComplianceSetting, ...] | None = None
-        self._default_compliance = (settings.compliance,) * len(lm.servos)
+        self._default_compliance = (self.settings.compliance,) * len(lm.servos)
         self._band = np.zeros(len(lm.servos))
-        cells = list(lm.load_cells)
+
+    def _index_load_cells(self, force_ids: list[int]) -> None:
+        """The load cells in limb order (each limb's own first), the addresses of their force
+        sensors (``force_ids``), their up axes and signs, and the tare: the weight each carries
+        at rest, on its up axis."""
+        m = self.model
+        cells = list(self.limb_map.load_cells)
         self.cells = cells
-        force_ids = [index.forces[c.part] for c in cells]
         self._force_adr = np.array([m.sensor_adr[i] for i in force_ids], dtype=int)
         self._up_axis = np.array([c.up_axis for c in cells])
         self._up_sign = np.array([c.up_sign for c in cells], dtype=float)
         self._tare = np.zeros((len(cells), 3))
         for i, c in enumerate(cells):
             self._tare[i, c.up_axis] = c.up_sign * c.mass_below * -m.opt.gravity[2]
+
+    def _index_imu_and_feet(self) -> None:
+        """The IMU's sensor addresses, the root body, and each foot's first collision shape: the
+        rubber half-sphere, whose centre stays above the contact point however the leg tilts."""
+        index = self.compiled.index
         self._gyro, self._acc = index.imu["gyro"], index.imu["accelerometer"]
         self._quat = index.imu["orientation"]
         self._root = index.root_body
-        # each foot's first collision shape: the rubber half-sphere, whose centre stays above
-        # the contact point however the leg tilts
-        self._feet = np.array([index.feet[l.foot] for l in lm.limbs])
+        self._feet = np.array([index.feet[l.foot] for l in self.limb_map.limbs])
+
+    def _index_force_history(self, force_ids: list[int]) -> None:
+        """Where each cell's force and its last ``substeps`` samples sit: in sensordata, and in
+        data.history, where a sensor's block is [user slot, cursor, times[n], values[n x 3]], the
+        samples in ring order, gathered as (cell axis, sample) rows. Raise ModkitError if this
+        MuJoCo lays the history out otherwise."""
+        m, n, cells = self.model, self.substeps, self.cells
         self._force_idx = (self._force_adr[:, None] + np.arange(3)).ravel()
-        # where each cell's last `substeps` force samples sit in data.history: a sensor's block
-        # is [user slot, cursor, times[n], values[n x 3]], the samples in ring order; gathered
-        # as (cell axis, sample) rows
-        n = self.substeps
         starts = np.array([m.sensor_historyadr[i] + 2 + n for i in force_ids], dtype=int)
         self._history_idx = (starts[:, None, None] + np.arange(3)[None, :, None]
                              + 3 * np.arange(n)[None, None, :]).reshape(3 * len(cells), n)
@@ -212,20 +248,17 @@ class Simulation:
             raise ModkitError(f"MuJoCo {mujoco.__version__} keeps {m.nhistory} values of sensor "
                               f"history, where {len(cells)} force sensors of {n} samples need "
                               f"{expected}: this version's layout is not the one modkit reads")
-        self._warnings = [self.data.warning[w] for w in (mujoco.mjtWarning.mjWARN_BADQACC,
-                                                         mujoco.mjtWarning.mjWARN_BADQPOS,
-                                                         mujoco.mjtWarning.mjWARN_BADQVEL)]
-        self._cell_rows = np.arange(len(cells))
-        self._noise_scale = np.concatenate([np.full(3 * len(cells), settings.load_cell_noise),
-                                            np.full(3, settings.gyro_noise),
-                                            np.full(3, settings.accelerometer_noise)])
-        # views into the data's arrays (MjData never moves them), read every tick
+
+    def _bind_data_views(self) -> None:
+        """Views into the data's arrays (MjData never moves them), read every tick: the sensor
+        history and data, the controls (of the servos' actuators in place where they are
+        consecutive), the joints' state, the body's upright axis; and the index arrays the
+        ticks use."""
         d = self.data
         self._history, self._sensordata = d.history, d.sensordata
         self._ctrl = d.ctrl
         self._pull_index, self._push_index = _as_slice(self._pull), _as_slice(self._push)
-        self._goal = np.empty(len(lm.servos))
-        # the servos' controls as views where the actuators are consecutive (written in place)
+        self._goal = np.empty(len(self.limb_map.servos))
         self._pull_ctrl = d.ctrl[self._pull_index] if isinstance(self._pull_index, slice) else None
         self._push_ctrl = d.ctrl[self._push_index] if isinstance(self._push_index, slice) else None
         self._qpos_all, self._qvel_all = d.qpos, d.qvel
@@ -233,8 +266,6 @@ class Simulation:
         self._imu_index = np.r_[self._gyro:self._gyro + 3, self._acc:self._acc + 3]
         self._root_zz = d.xmat[self._root, 8:9]
         self._lower, self._upper = self._range[:, 0].copy(), self._range[:, 1].copy()
-        self._min_upright = math.cos(self.settings.fall_tilt)
-        self.reset()
 
     @property
     def time(self) -> float:

@@ -22,6 +22,7 @@ from modkit.controller.errors import checked_array
 from modkit.controller.tegotae import FixedGait, LimbDrive, MotorMap, TegotaeConfig, TegotaeOscillators
 from modkit.controller.walker import TegotaeWalker
 from modkit.export.compiler import CompiledRobot
+from modkit.io.options import WALK_SECONDS
 from modkit.progress import Progress
 from modkit.sim.events import EventSchedule
 from modkit.sim.runtime import RuntimeSettings, Simulation, SimulationError
@@ -33,7 +34,7 @@ class WalkSettings:
     amplitudes (rad) of eq. (4)-(5) and in stance, the tolerances (rad) and hold (cycles)
     that judge convergence and gait groups, and the seed."""
 
-    duration: float = 60.0  # s
+    duration: float = WALK_SECONDS  # s
     omega: float = tegotae.OMEGA  # rad/s, descending drive
     swing_amplitude: float = tegotae.SWING_AMPLITUDE  # a, eq. (4)
     lift_amplitude: float = tegotae.LIFT_AMPLITUDE  # b, eq. (5)

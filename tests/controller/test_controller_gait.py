@@ -8,6 +8,10 @@ import pytest
 from modkit.controller import (
     ControllerError,
     bipod_offsets,
+    tripod_offsets,
+    trot_offsets,
+)
+from modkit.controller.gait import (
     classify_gait,
     convergence_time,
     duty_factors,
@@ -17,8 +21,6 @@ from modkit.controller import (
     phase_differences,
     speed_along,
     stance_mask,
-    tripod_offsets,
-    trot_offsets,
 )
 
 QUADRUPED = ["R2", "R1", "L1", "L2"]  # the paper's limb numbering

@@ -6,14 +6,16 @@ import pytest
 from modkit.controller import (
     ControllerError,
     DivergentLearningRate,
+    TwitchProtocol,
+    derivative,
+    moving_average,
+)
+from modkit.controller.hebbian import (
     HebbianConfig,
     HebbianLearner,
-    TwitchProtocol,
     TwitchRecord,
-    derivative,
     eta_for_convergence,
     learn_twitch_jacobian,
-    moving_average,
 )
 
 N_SENSORS, N_MOTORS = 18, 8

@@ -1,4 +1,4 @@
-# A small design family for the tests (tests/test_parameters.py and the fuzz harness,
+# A small design family for the tests (tests/design/test_parameters.py and the fuzz harness,
 # tests/fuzz/): every kind of parameter, ${} in names, keys, part types, ports, turns and servo
 # overrides, a repeat at the top level and two in an assembly. Members: 4 or 8 legs round the
 # round body, either femur, one or two load cells in series above each foot.

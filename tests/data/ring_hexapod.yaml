@@ -1,7 +1,7 @@
 # Six two-servo limbs 60 degrees apart on a printed ring, printed_ring(ports=6): a hip on each
 # port (its horn facing down) and the hexapod's lower leg on its horn (a knee, a 40 mm femur, a
 # load cell above a rubber foot). Every limb is the same, so a sixth of a turn maps the robot
-# onto itself. 12 servos, 6 load cells. The robot of tests/test_printed_parts.py;
+# onto itself. 12 servos, 6 load cells. The robot of tests/catalogue/test_printed_parts.py;
 # `modkit render tests/data/ring_hexapod.yaml` draws it.
 name: ring_hexapod
 forward: +x

@@ -1,0 +1,214 @@
+"""The commands that learn and walk: ``learn``, ``walk``, ``run``, ``experiment`` and
+``reproduce``. Each reads and checks its inputs, hands a request to :mod:`modkit.runs`, and
+says what came out."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from pathlib import Path
+
+from modkit.cli.common import compiled_robot, run_folder
+from modkit.cli.console import Console
+from modkit.errors import DesignError
+from modkit.io.outputs import OutputFolder
+from modkit.report.tables import text_table
+from modkit.shipped import shipped_designs
+
+
+def _robot_matrix(compiled, result):
+    """The real robot's K when ``compiled`` is the shipped design that models it, else None."""
+    from modkit.runs.hardware import ROBOTS
+
+    robot = ROBOTS.get(compiled.name)
+    shipped = shipped_designs().get(compiled.name)
+    file = compiled.robot.design.file
+    if robot is None or shipped is None or file is None or Path(file).resolve() != shipped.resolve():
+        return None
+    return robot if set(robot.limbs) == set(result.limbs) else None
+
+
+def limb_table(result) -> str:
+    """Eq. (7) per motor, and the own limb's cell against the strongest other cell: above 100 %
+    the motor is assigned to its own limb, and by how clear a margin; below, how near it came."""
+    rows = [[m, str(s or "-"), str(a or "body"), "-" if ok is None else "yes" if ok else "no",
+             "-" if math.isnan(r) else f"{100 * r:.0f} %"]
+            for m, s, a, ok, r in zip(result.motors, result.structural_limb, result.assigned_limb,
+                                      result.agreement, result.own_cell_margin)]
+    return text_table(rows, ["motor", "limb (map)", "limb (eq. 7)", "agree", "own / best other"])
+
+
+def _learning_request(args, compiled):
+    """The twitch session ``modkit learn`` asks for (a :class:`~modkit.runs.request.RunRequest`
+    that only learns): its seed, cycles, amplitude and soft margin."""
+    from modkit.runs.request import LearningSettings, RunRequest
+
+    amplitude = None if args.amplitude is None else math.radians(args.amplitude)
+    return RunRequest(compiled.robot.design, compiled.robot.catalogue, seed=args.seed,
+                      learning=LearningSettings(args.cycles, amplitude, args.soft_margin, history=True))
+
+
+def cmd_learn(args, out: Console) -> int:
+    """Twitch every servo and learn eq. (6)-(8); write learning.json and figures (runs/<name>-learn)."""
+    from modkit.report.figures import foot_layout, write_learning
+    from modkit.runs.pipeline import learned
+
+    compiled = compiled_robot(args)
+    out_dir = Path(args.output or Path("runs") / f"{compiled.name}-learn")
+    request = _learning_request(args, compiled)
+    with OutputFolder.claim(out_dir, "learn", force=args.force, writes=("learning.json",)) as folder:
+        result = learned(request, compiled, progress=not args.quiet)
+        paths = write_learning(result, folder, figures=not args.no_figures, feet=foot_layout(compiled))
+        if not args.no_figures:
+            from modkit.report.direction_figures import directions_figure
+            from modkit.runs.run_files import directions
+
+            paths.append(directions_figure(directions(compiled, result), folder.path_for("directions.png")))
+    if args.json:
+        out.document(result.to_dict(), indent=1)
+    _say_learned(out, compiled, result)
+    out.info(f"written: {out_dir}/ ({', '.join(p.name for p in paths)})")
+    return 0
+
+
+def _say_learned(out: Console, compiled, result) -> None:
+    """What ``modkit learn`` prints of a twitch session: eq. (7) per motor, the two twitch
+    directions, the twitches left out, K, and K against the real robot's when there is one."""
+    out.info(f"{compiled.name}: twitched {len(result.motors)} servos for {result.simulated_time:.0f} s "
+             f"simulated in {result.wall_time:.1f} s; eta {result.eta:.3g}, sigma {result.sigma:.3g}")
+    out.info(limb_table(result))
+    out.info(f"{result.found}/{result.limb_motors} motors assigned to their own limb by eq. (7)"
+             + ("" if result.limb_motors == len(result.motors) else
+                f" ({len(result.motors) - result.limb_motors} of no limb: body servos)"))
+    roles = ", ".join(f"{role} servos {r:+.2f}" for role, r in result.direction_agreement_by_role.items())
+    out.info(f"the two twitch directions agree: r = {result.direction_agreement:+.2f} ({roles}; 1 = "
+             f"linear response); feet moved at most {1000 * result.foot_drift.max():.1f} mm while twitching")
+    if result.unmoved_twitches:
+        out.info(f"{result.unmoved_twitches} twitches left out: their servo did not move the commanded way"
+                 + (f"; learned from the other direction only: {', '.join(result.one_way)}"
+                    if result.one_way else ""))
+    out.info("K (rows and columns: " + " ".join(result.limbs) + "):" if result.cells == result.limbs else
+             "K (rows: the limbs' lift servos " + " ".join(result.limbs) + "; columns: the load cells "
+             + " ".join(result.cells) + "):")
+    for label, row in zip(result.limbs, result.k):
+        out.info(f"  {label:>3} " + " ".join(f"{x:+.2f}" for x in row))
+    robot = _robot_matrix(compiled, result)
+    if robot is not None:
+        from modkit.runs.hardware import agreement
+
+        a = agreement(result.k, robot, result.limbs)
+        out.info(f"against the real {robot.design}'s K (paper, Fig. {5 if len(robot.limbs) == 4 else 6}b): "
+                 f"r = {a.entries:+.2f} over the entries, {a.magnitudes:+.2f} over their magnitudes, "
+                 f"{a.signs}/{a.n_entries} signs alike, diagonal largest in {a.diagonal_largest}/{a.rows} "
+                 f"rows (the robot's: {a.robot_diagonal_largest}/{a.rows})")
+
+
+def _walk_request(args, compiled):
+    """The walk or run the command line asks for (a :class:`~modkit.runs.request.RunRequest`), its
+    inputs read and checked before anything is written: coefficients from a file, the initial
+    phases, a hard-coded gait, the direction. A design that cannot step (lifting any one foot tips
+    it: :mod:`modkit.assembly.stability`) is refused first, unless ``--fixed`` asks for a
+    hard-coded gait, which needs no learning and is judged by its walk."""
+    from modkit.assembly.stability import analyse, stability_problem
+    from modkit.errors import Severity
+    from modkit.runs import inputs
+    from modkit.runs.request import Command, FixedGait, LearningSettings, RunError, RunRequest
+
+    refusal = stability_problem(analyse(compiled.robot, compiled.limb_map),
+                                compiled.robot.design.location, Severity.ERROR)
+    if refusal is not None and not args.fixed:
+        raise DesignError((refusal,))
+    labels = tuple(l.label for l in compiled.limb_map.limbs)
+    points = None if args.waypoints is None else inputs.waypoints(args.waypoints)
+    command = Command(args.heading, args.turn, points)
+    given = [o for o in ("heading", "turn", "waypoints") if getattr(args, o) is not None]
+    if given and (args.fixed or args.coefficients != "learned"):
+        raise RunError(f"--{given[0]} needs coefficients learned by this run: the direction comes "
+                       "from the twitches' Jacobian (leave out --coefficients and --fixed)")
+    request = RunRequest(compiled.robot.design, compiled.robot.catalogue, seed=args.seed,
+                         duration=args.duration, learning=LearningSettings(history=True),
+                         command=command, hold_body=args.hold_body, frames=not args.no_video)
+    if args.fixed:
+        offsets = tuple(inputs.fixed_offsets(args.fixed, labels))
+        return dataclasses.replace(request, gait=FixedGait(offsets, f"hard-coded {args.fixed}"))
+    return dataclasses.replace(request, coefficients=inputs.coefficients(args.coefficients, compiled),
+                               start=tuple(inputs.initial_phases(args.init, labels, args.seed)))
+
+
+def _run(args, out: Console, kind: str, with_model: bool) -> int:
+    """``walk`` and ``run``: the request read and checked, the run folder claimed, the run
+    executed into it (:func:`modkit.runs.pipeline.execute`) and what came out said; exit 1 if
+    the walk failed (the summary and report say what happened, and when)."""
+    from modkit.report.background import Drawing
+    from modkit.runs.pipeline import RUN_FILES, execute
+
+    compiled = compiled_robot(args)
+    request = _walk_request(args, compiled)  # refuses a design that cannot step
+    if args.fixed:
+        from modkit.assembly.stability import analyse, stability_problems
+
+        for w in stability_problems(analyse(compiled.robot, compiled.limb_map),
+                                    compiled.robot.design.location):
+            out.error(str(w))
+    with OutputFolder.claim(run_folder(args, compiled), kind, force=args.force,
+                            writes=RUN_FILES) as folder, Drawing(folder) as drawing:
+        outcome = execute(request, compiled, folder, progress=not args.quiet, drawing=drawing,
+                          model=with_model)
+    return _say_walked(args, out, outcome, folder.path / "report.md")
+
+
+def _say_walked(args, out: Console, outcome, report: Path) -> int:
+    """What ``walk`` and ``run`` print of a run: the summary table (or its document under
+    ``--json``), why there is no video, and the report's path; 1 if the walk failed."""
+    from modkit.report.run_report import summary_rows
+
+    doc = outcome.document
+    if outcome.learning is not None:
+        learning = outcome.learning
+        out.detail(f"learned: {learning.found}/{learning.limb_motors} motors on their own limb")
+    if args.json:
+        out.document(doc, indent=1)
+    elif outcome.failure is None:
+        out.info(text_table([[k, v] for k, v in summary_rows(doc)], [outcome.compiled.name, ""]))
+        if doc["video"] is None:
+            out.info(f"no video: {doc['no_video_reason']}")
+    if outcome.failure is not None:
+        out.error(f"{outcome.compiled.name}: the walk failed: {outcome.failure} (report: {report})")
+        return 1
+    out.info(f"report: {report}")
+    return 0
+
+
+def cmd_walk(args, out: Console) -> int:
+    """Walk a design (eq. (3)-(5) or a hard-coded gait); write summary.json, report.md, figures, walk.mp4."""
+    return _run(args, out, "walk", with_model=False)
+
+
+def cmd_run(args, out: Console) -> int:
+    """Compile, learn, walk from phases 0; write model/, learning.json, summary.json, report.md, figures."""
+    args.coefficients, args.init, args.fixed = "learned", "zero", None
+    return _run(args, out, "run", with_model=True)
+
+
+def cmd_experiment_entry(args, out: Console) -> int:
+    """Compile the design and run ``modkit experiment``: write experiment.json and report.md."""
+    from modkit.cli.experiment import cmd_experiment
+
+    compiled = compiled_robot(args)
+    return cmd_experiment(args, out, compiled)
+
+
+def cmd_reproduce(args, out: Console) -> int:
+    """Run the paper's experiments on both shipped robots; write docs/reproduction/reproduction.md,
+    its .json and figures/."""
+    from modkit.cli.sweep import executor_for
+    from modkit.runs.reproduce import reproduce
+
+    with executor_for(args) as executor:
+        path = reproduce(Path(args.output), args.workers, progress=not args.quiet, force=args.force,
+                         executor=executor)
+    if args.json:
+        out.document({"report": str(path), "results": str(path.with_suffix(".json")),
+                      "figures": str(path.parent / "figures")})
+    out.info(f"written: {path}")
+    return 0
