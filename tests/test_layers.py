@@ -71,11 +71,6 @@ def test_mypy_finds_nothing():
     assert found.returncode == 0, found.stdout + found.stderr
 
 
-# Layers being restructured (issue 25): their modules are not yet held to a test that imports
-# each of them. Empty this set once they have settled.
-RESTRUCTURED_LAYERS = {"modkit.runs", "modkit.cli", "modkit.report"}
-
-
 def source_modules() -> set[str]:
     """The dotted name of every module of modkit and the controller (as modkit.controller)."""
     names = set()
@@ -92,12 +87,12 @@ def source_modules() -> set[str]:
     return names
 
 
-def modules_imported_by_tests() -> set[str]:
-    """Every module a file under tests/ names in an import statement (``import modkit.x``, ``from
-    modkit.x import y``: modkit.x, and modkit.x.y in case it is a module); controller.x as
+def modules_imported_by_tests(folder: Path) -> set[str]:
+    """Every module a file under ``folder`` names in an import statement (``import modkit.x``,
+    ``from modkit.x import y``: modkit.x, and modkit.x.y in case it is a module); controller.x as
     modkit.controller.x."""
     names = set()
-    for path in (REPO / "tests").rglob("*.py"):
+    for path in folder.rglob("*.py"):
         for node in ast.walk(ast.parse(path.read_text(), str(path))):
             if isinstance(node, ast.Import):
                 named = [alias.name for alias in node.names]
@@ -109,15 +104,28 @@ def modules_imported_by_tests() -> set[str]:
     return names
 
 
+def layer_tests(module: str) -> Path:
+    """Where the tests of ``module``'s layer live: tests/<layer>/ for modkit.<layer>.x (the
+    controller's in tests/controller/), tests/ for the small shared modules."""
+    parts = module.split(".")
+    return REPO / "tests" / parts[1] if len(parts) > 2 else REPO / "tests"
+
+
 def untested_modules() -> set[str]:
-    """The modules no test imports; a package counts as imported with any module in it."""
-    imported = modules_imported_by_tests()
-    return {m for m in source_modules()
-            if m not in imported and not any(i.startswith(m + ".") for i in imported)}
+    """The modules no test of their own layer imports; a package counts as imported with any
+    module in it."""
+    untested = set()
+    for m in source_modules():
+        imported = modules_imported_by_tests(layer_tests(m))
+        if m not in imported and not any(i.startswith(m + ".") for i in imported):
+            untested.add(m)
+    return untested
 
 
-def test_every_module_is_imported_by_a_test():
-    untested = untested_modules()
-    restructured = {m for m in untested
-                    if any(m == layer or m.startswith(layer + ".") for layer in RESTRUCTURED_LAYERS)}
-    assert untested - restructured == set()
+def test_every_module_is_imported_by_a_test_of_its_layer():
+    assert untested_modules() == set()
+
+
+def test_every_layer_has_its_folder_of_tests():
+    layers = {m.split(".")[1] for m in source_modules() if m.count(".") >= 2}
+    assert {l for l in layers if not (REPO / "tests" / l).is_dir()} == set()

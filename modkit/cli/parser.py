@@ -13,6 +13,8 @@ from modkit.cli.run_commands import cmd_experiment_entry, cmd_learn, cmd_reprodu
 from modkit.io import options as opt
 from modkit.io.options import number
 
+DESIGN = "design file, or the name of a shipped design (`modkit designs`)"  # a DESIGN argument's help
+
 
 @dataclass(frozen=True)
 class _Parents:
@@ -68,7 +70,7 @@ def _add_design_commands(sub, p: _Parents) -> None:
                        help="compile a design to URDF, MJCF, "
                        "meshes and maps.json", description="Validate DESIGN and write "
                        "<name>.urdf, <name>.xml (MuJoCo), meshes/ and maps.json into one folder.")
-    s.add_argument("design", help="design file, or the name of a shipped design")
+    s.add_argument("design", help=DESIGN)
     s.add_argument("-o", "--output", metavar="DIR", help="output folder (default models/<name>)")
     s.add_argument("--no-picture", action="store_true", help="skip the picture <name>.png "
                    "(see `modkit render`)")
@@ -93,7 +95,7 @@ def _add_design_commands(sub, p: _Parents) -> None:
     s = sub.add_parser("show", parents=[*p.with_parts, p.family],
                        help="the limb/sensor map of a design as a table",
                        description="Compile DESIGN in memory and print its derived limb map.")
-    s.add_argument("design", help="design file, or the name of a shipped design (`modkit designs`)")
+    s.add_argument("design", help=DESIGN)
     s.add_argument("-o", "--picture", metavar="FILE.png|DIR", help="also render the design's "
                    "picture (as `modkit render -o` does)")
     s.set_defaults(func=cmd_show)
@@ -106,7 +108,7 @@ def _add_learn(sub, p: _Parents) -> None:
                        "Jacobian, the limb assignment and the Tegotae matrix",
                        description="Compile DESIGN, twitch every servo in MuJoCo (paper III-B) and "
                        "write learning.json and figures.")
-    s.add_argument("design", help="design file, or the name of a shipped design (`modkit designs`)")
+    s.add_argument("design", help=DESIGN)
     s.add_argument("-o", "--output", metavar="DIR", help="output folder (default runs/<name>-learn)")
     add_seed(s, "the sensor noise")
     add_cycles(s)
@@ -150,7 +152,7 @@ def _add_walk_and_run(sub, p: _Parents) -> None:
                        "Tegotae controller and report the gait", description="Walk DESIGN with the "
                        "generalized Tegotae controller (eq. 3-5) or a hard-coded gait, and write "
                        "summary.json, report.md, figures and walk.mp4 into the run folder.")
-    s.add_argument("design", help="design file, or the name of a shipped design (`modkit designs`)")
+    s.add_argument("design", help=DESIGN)
     s.add_argument("--coefficients", default="learned", metavar="learned|simple|FILE",
                    help="learned by twitching now (default), simple Tegotae (eq. 1), or a JSON "
                    "file with 'k' such as a learning.json")
@@ -163,7 +165,7 @@ def _add_walk_and_run(sub, p: _Parents) -> None:
                        help="compile, learn and walk "
                        "with defaults: the main job", description="Compile DESIGN, learn by twitching, "
                        "walk it from phases 0 with the learned coefficients and report what emerged.")
-    s.add_argument("design", help="design file, or the name of a shipped design (`modkit designs`)")
+    s.add_argument("design", help=DESIGN)
     s.set_defaults(func=cmd_run)
 
 

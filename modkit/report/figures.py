@@ -522,9 +522,7 @@ def write_learning(result, folder: OutputFolder, figures: bool = True, feet=None
     """``learning.json`` (and the figures) of a :class:`~modkit.sim.learning.LearningResult`
     into ``folder``; returns the paths. ``feet`` (:func:`foot_layout`) places the limbs in the
     figures' top views."""
-    import json
-
-    paths = [folder.write_text("learning.json", json.dumps(result.to_dict(), indent=1) + "\n")]
+    paths = [folder.write_json("learning.json", result.to_dict(), finite=False)]
     return paths + (learning_figures(result, folder, feet) if figures else [])
 
 

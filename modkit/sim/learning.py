@@ -28,6 +28,7 @@ from modkit.controller.servo import HOLDING, RECENTRING, TWITCH_MOVING, TWITCH_S
 from modkit.controller.twitch import SensorLayout, TwitchProtocol
 from modkit.design.graph import Role
 from modkit.export.compiler import CompiledRobot
+from modkit.io import documents
 from modkit.progress import Progress
 from modkit.sim.runtime import RuntimeSettings, Simulation
 
@@ -140,7 +141,7 @@ class LearningResult:
         """``learning.json`` (``modkit-learning/1``): the matrices, the per-motor results, K
         and sigma, parameters and versions, without the recordings."""
         return {
-            "format": "modkit-learning/1",
+            "format": documents.LEARNING,
             "design": self.design, "motors": list(self.motors), "limbs": list(self.limbs),
             "sensors": list(self.sensors), "cells": list(self.cells), "cell_limbs": list(self.cell_limbs),
             "own_cells": [list(c) for c in self.own_cells],

@@ -71,7 +71,8 @@ def test_links_hang_from_the_servo_and_load_cell_joints_parent_before_child(leg)
         assert leg.joint_world(j)[1] == pytest.approx(part[:3, :3] @ np.array(j.servo.axis), abs=1e-12)
     assert leg.sensing_link("cell") == "cell.sensor"
     assert [j.name for j in leg.link_path("cell.sensor")] == ["hip", "knee", "cell.sensor"]
-    assert leg.subtree("knee") == {"knee", "cell.sensor"} and leg.subtree("body") == {l.name for l in leg.links}
+    assert leg.subtree("knee") == {"knee", "cell.sensor"}
+    assert leg.subtree("body") == {l.name for l in leg.links}
     assert leg.joint("knee").parent == "hip"
 
 

@@ -55,12 +55,12 @@ def test_a_byte_that_is_not_a_whole_number_is_refused(value):
         setting(margin=value)
 
 
-@pytest.mark.parametrize("value", [True, False])
-def test_a_boolean_is_no_byte(value):
+def test_a_boolean_is_no_byte():
     """Elsewhere modkit never takes true or false for a number (a turn, a range, a K entry); a
     boolean margin would be written to learning.json as ``true``."""
-    with pytest.raises(ControllerError, match="compliance margin: must be a whole number"):
-        setting(margin=value)
+    for value in (True, False):
+        with pytest.raises(ControllerError, match="compliance margin: must be a whole number"):
+            setting(margin=value)
 
 
 def test_the_robots_settings_are_their_firmwares():
