@@ -36,7 +36,7 @@ class ComplianceSetting:
     def __post_init__(self) -> None:
         for name, value, low, high in (("margin", self.margin, 0, 254), ("slope", self.slope, 1, 254),
                                        ("punch", self.punch, 0, 1023)):
-            if not (isinstance(value, int) and low <= value <= high):
+            if isinstance(value, bool) or not (isinstance(value, int) and low <= value <= high):
                 raise ControllerError(f"compliance {name}", f"must be a whole number from {low} to "
                                       f"{high} (AX-12A control table)", value=value)
 

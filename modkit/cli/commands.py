@@ -104,16 +104,23 @@ NEGATIVE = re.compile(r"-[0-9.]\S*")  # a value that starts with a minus: -6.28,
 
 
 def _negative_values_joined(p: argparse.ArgumentParser, argv: list[str]) -> list[str]:
-    """``--init -6.28,0,0,0`` as ``--init=-6.28,0,0,0``: argparse takes a value that starts with
-    '-' and is not one plain number for an option, and says the option lacks its argument."""
+    """``--init -6.28,0,0,0`` as ``--init=-6.28,0,0,0``, and ``--direction -x`` as
+    ``--direction=-x``: argparse takes a value that starts with '-' and is not one plain number
+    for an option, and says the option lacks its argument."""
     sub = next(a for a in p._actions if isinstance(a, argparse._SubParsersAction))
-    taking = {o for command in sub.choices.values() for a in command._actions
-              if a.option_strings and a.nargs is None for o in a.option_strings}
+    taking: dict[str, set] = {}  # an option that takes one value -> its choices, in any command
+    for command in sub.choices.values():
+        for a in command._actions:
+            if a.option_strings and a.nargs is None:
+                for o in a.option_strings:
+                    taking.setdefault(o, set()).update(a.choices or ())
     joined: list[str] = []
     at = 0
     while at < len(argv):
-        if argv[at] in taking and at + 1 < len(argv) and NEGATIVE.fullmatch(argv[at + 1]):
-            joined.append(f"{argv[at]}={argv[at + 1]}")
+        value = argv[at + 1] if at + 1 < len(argv) else None
+        if argv[at] in taking and value is not None and (
+                NEGATIVE.fullmatch(value) or (value.startswith("-") and value in taking[argv[at]])):
+            joined.append(f"{argv[at]}={value}")
             at += 2
         else:
             joined.append(argv[at])

@@ -56,8 +56,19 @@ def excerpt(text: Any, limit: int = EXCERPT) -> str:
 
 def _number_text(value: int | float) -> str:
     if isinstance(value, int) and abs(value) > 10 ** 15:
-        return f"an integer of {len(str(abs(value)))} digits"
+        return f"an integer of {_digits(abs(value))} digits"
     return f"{value:.6g}" if isinstance(value, float) else repr(value)
+
+
+def _digits(n: int) -> int:
+    """How many decimal digits the positive integer ``n`` has, without printing it (Python
+    refuses to print integers of more than 4300 digits)."""
+    d = int(n.bit_length() * 0.30102999566398120) + 1  # log10(2)
+    while 10 ** (d - 1) > n:
+        d -= 1
+    while 10 ** d <= n:
+        d += 1
+    return d
 
 
 def name_error(value: Any, what: str) -> str | None:

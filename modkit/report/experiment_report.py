@@ -19,14 +19,14 @@ def experiment_markdown(kind: str, design: str, results: Sequence, figure: str,
     for r in results:
         a = r.after
         radius = None if a is None else a.radius_of_curvature
-        rows.append([r.name, r.before.gait if r.before else "-", a.gait if a else "-",
+        name = f"{r.name} (stopped: {r.failure})" if r.failure else r.name
+        rows.append([name, r.before.gait if r.before else "-", a.gait if a else "-",
                      "-" if r.convergence is None else f"{r.convergence:.1f}",
                      f"{(a.speed if a else 0) * 100:.2f}",
                      f"{a.crab_angle:+.1f}" if a else "-", f"{a.yaw_rate:+.1f}" if a else "-",
-                     "inf" if radius is None or math.isinf(radius) else f"{radius:.1f}"])
+                     "-" if a is None else "inf" if radius is None or math.isinf(radius)
+                     else f"{radius:.1f}"])
     table = markdown_table(["case", "gait before", "gait after", "(re)convergence s", "speed cm/s",
                             "crab angle deg", "yaw rate deg/s", "radius m"], rows)
-    table[2:] = [line + (f" stopped: {r.failure}" if r.failure else "")
-                 for line, r in zip(table[2:], results)]
     return "\n".join([f"# modkit experiment {kind}: {design}", "", *table, "",
                       f"![gait diagram]({figure})", "", *notes]) + "\n"

@@ -556,18 +556,17 @@ def _transitions(m: Reproduction) -> list[str]:
 def _directions(m: Reproduction) -> list[str]:
     """Walking in other directions (beyond the paper, issue 13): each robot sent sideways,
     backwards and turning in place."""
-    rows, stopped = [], []
+    rows = []
     for w in m.group("directions"):
         r = m.results[w.name]
         c, a = r.get("command") or {}, r.get("after", {})
         along, drift = c.get("speed_along_command"), c.get("drift")
-        rows.append([w.name, a.get("gait", "-"), "-" if along is None else _cm(along),
+        name = f"{w.name} (stopped: {r['failure']})" if r.get("failure") else w.name
+        rows.append([name, a.get("gait", "-"), "-" if along is None else _cm(along),
                      _deg(c.get("heading_error")), "-" if drift is None else _cm(drift),
                      _deg(a.get("yaw_rate"), " deg/s")])
-        stopped.append(f" stopped: {r['failure']}" if r.get("failure") else "")
     table = markdown_table(["robot, command", "gait", "speed along the command", "heading error",
                             "drift across", "yaw rate"], rows)
-    table[2:] = [line + why for line, why in zip(table[2:], stopped)]
     return ["## Directions (beyond the paper)\n",
             "The paper names steering as future work. From the same twitch session, each limb's push "
             "in stance (its load cell's tangential weights of the Jacobian, in the body's frame) sets "

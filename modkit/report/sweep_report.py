@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
+from modkit.io.options import TWITCH_CYCLES
 from modkit.io.outputs import OutputFolder
 from modkit.report.drawing import (
     EDGE,
@@ -326,15 +327,21 @@ def run_commands(doc: Mapping, row: Mapping, names: Sequence[str]) -> list[str]:
     s = doc.get("settings", {})
     family = shlex.quote(str(doc.get("family")))
     sets = "".join(f" --set {shlex.quote(f'{n}={row[n]}')}" for n in names)
-    seed, duration = row["seed"], s.get("duration")
+    seed, duration = row["seed"], _exactly(s.get("duration"))
     member = "".join(f"_{n}-{row[n]}" for n in names)
-    folder = shlex.quote(f"runs/{Path(str(doc.get('family'))).stem}{member}_seed-{seed}")
-    if s.get("kind") == "run" and s.get("cycles") == 5:
-        return [f"modkit run {family}{sets} --seed {seed} --duration {duration:g} -o {folder}"]
+    name = f"runs/{Path(str(doc.get('family'))).stem}{member}_seed-{seed}"
+    folder, learned = shlex.quote(name), shlex.quote(f"{name}_learning")
+    if s.get("kind") == "run" and s.get("cycles") == TWITCH_CYCLES:
+        return [f"modkit run {family}{sets} --seed {seed} --duration {duration} -o {folder}"]
     start = "zero" if s.get("kind") == "run" else "random"
-    return [f"modkit learn {family}{sets} --seed {seed} --cycles {s.get('cycles')} -o {folder}/learned",
-            f"modkit walk {family}{sets} --seed {seed} --duration {duration:g} --init {start} "
-            f"--coefficients {folder}/learned/learning.json -o {folder}"]
+    return [f"modkit learn {family}{sets} --seed {seed} --cycles {s.get('cycles')} -o {learned}",
+            f"modkit walk {family}{sets} --seed {seed} --duration {duration} --init {start} "
+            f"--coefficients {learned}/learning.json -o {folder}"]
+
+
+def _exactly(x) -> str:
+    """A number as a command line gives it back to the last bit: ``60``, ``1234.5678``."""
+    return f"{x:g}" if isinstance(x, (int, float)) and float(f"{x:g}") == x else repr(x)
 
 
 def _row_cells(row: Mapping, names: Sequence[str], link: str | None) -> list[str]:

@@ -66,7 +66,8 @@ def coefficient_file(path: Path, compiled: CompiledRobot) -> Coefficients:
         raise RunError(f"{path}: 'k' is for the limbs {excerpt(', '.join(limbs))}, "
                        f"but {m.robot} has {', '.join(labels)}")
     sigma = _file_sigma(path, doc.get("sigma"), K, compiled)
-    return Coefficients(K, float(sigma), f"file {excerpt(path.name)}")  # printable: it titles figures
+    return Coefficients(K, float(sigma), f"file {excerpt(path.name)}",  # printable: it titles figures
+                        _file_body_coupling(path, doc, compiled))
 
 
 def _file_sigma(path: Path, sigma, K: np.ndarray, compiled: CompiledRobot) -> float:
@@ -84,6 +85,25 @@ def _file_sigma(path: Path, sigma, K: np.ndarray, compiled: CompiledRobot) -> fl
     if isinstance(sigma, bool) or not isinstance(sigma, (int, float)) or sigma not in SIGMA:
         raise RunError(f"{path}: 'sigma' is {quote(sigma)}; valid: {SIGMA}")
     return sigma
+
+
+def _file_body_coupling(path: Path, doc: dict, compiled: CompiledRobot) -> np.ndarray | None:
+    """A coefficient file's ``body_coupling`` (a learning.json's: a row per body servo, named in
+    ``body_motors``, a column per limb) when ``compiled`` has those body servos; None when the
+    file has none (the body servos are then held at 0)."""
+    m = compiled.limb_map
+    body = [m.servos[i].name for i in m.body_motors]
+    rows, motors = doc.get("body_coupling"), doc.get("body_motors")
+    if not rows and not motors:
+        return None
+    if motors != body:
+        raise RunError(f"{path}: 'body_motors' is {quote(motors)}, but {m.robot}'s servos of no limb "
+                       f"are {quote(body)}: give the coupling of those, or leave both keys out")
+    if not _is_matrix(rows, len(body), len(m.limbs)):
+        raise RunError(f"{path}: 'body_coupling' must be a {len(body)}x{len(m.limbs)} matrix (body servos "
+                       f"{', '.join(body)} x limbs {', '.join(l.label for l in m.limbs)}) of numbers "
+                       f"within {K_ENTRY}")
+    return np.array(rows, dtype=float)
 
 
 def _is_matrix(value, n: int, columns: int) -> bool:

@@ -59,7 +59,8 @@ def test_each_case_is_a_row_in_order_its_numbers_in_the_columns_units(report):
     # no event: the walk's own convergence time; walking backwards is a crab angle of 180 degrees,
     # and a straight walk's radius is infinite
     assert rows[1][:8] == ["random 0", "-", "(1,3)(2,4)", "8.3", "-0.50", "+180.0", "+0.0", "inf"]
-    assert rows[2][:4] + rows[2][5:7] == ["block L1 for 3 s at 30 s", "(1,3)(2,4)", "-", "-", "-", "-"]
+    assert rows[2][1:4] + rows[2][5:7] == ["(1,3)(2,4)", "-", "-", "-", "-"]
+    assert rows[2][0].startswith("block L1 for 3 s at 30 s (stopped: ")
 
 
 def test_a_stopped_case_says_why_inside_the_table(report):

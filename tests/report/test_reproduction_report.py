@@ -257,8 +257,9 @@ def test_a_walk_that_stopped_says_why():
     broken = results()
     broken["hexapod turn left"]["failure"] = "the body fell over at 3.2 s"
     text = reproduction_markdown(reproduction(broken))
-    line = next(line for line in text.splitlines() if line.startswith("| hexapod turn left |"))
-    assert line.endswith("| stopped: the body fell over at 3.2 s")
+    line = next(line for line in text.splitlines() if line.startswith("| hexapod turn left"))
+    assert line.startswith("| hexapod turn left (stopped: the body fell over at 3.2 s) |")
+    assert line.count("|") == 7  # the reason inside the row's first cell: a reader drops no cell
 
 
 def test_the_papers_table_is_data():

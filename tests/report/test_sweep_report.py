@@ -118,9 +118,9 @@ def test_a_run_of_modkit_runs_settings_is_one_modkit_run_any_other_is_learn_then
     learn, walk = (shlex.split(c) for c in run_commands(doc, ROWS[1], ["legs"]))
     folder = "runs/legged family_legs-4_seed-1"
     assert learn == ["modkit", "learn", DOC["family"], "--set", "legs=4", "--seed", "1", "--cycles",
-                     str(TWITCH_CYCLES + 1), "-o", f"{folder}/learned"]
+                     str(TWITCH_CYCLES + 1), "-o", f"{folder}_learning"]
     assert walk == ["modkit", "walk", DOC["family"], "--set", "legs=4", "--seed", "1", "--duration", "20",
-                    "--init", "zero", "--coefficients", f"{folder}/learned/learning.json", "-o", folder]
+                    "--init", "zero", "--coefficients", f"{folder}_learning/learning.json", "-o", folder]
     doc = {**DOC, "settings": {"kind": "random", "cycles": TWITCH_CYCLES, "duration": 20.0}}
     assert "--init random" in run_commands(doc, ROWS[1], ["legs"])[1]
 
@@ -159,14 +159,14 @@ def test_the_commands_for_a_runs_folder_run_as_given_and_walk_as_the_sweep_did(t
     assert codes == [0, 0], capsys.readouterr().err
     written = json.loads((folder / "summary.json").read_text())
     assert steady(written) == steady(json.loads(json.dumps(outcome.document)))
-    assert (folder / "learned" / "learning.json").is_file() and (folder / "report.md").is_file()
+    assert (folder.parent / f"{folder.name}_learning" / "learning.json").is_file()
+    assert (folder / "report.md").is_file()
 
 
 def test_a_run_with_body_servos_walks_them_from_its_learning_json_as_the_sweep_did(tmp_path, monkeypatch):
     """The spine's body servos, driven from the limbs' phases with the coupling the twitching
-    learned: the walk from learning.json must drive them as the sweep's run did (``--force``:
-    the folder holds the learning's, see the test above)."""
-    outcome, codes, folder = sweep_run_and_its_commands("spine_quadruped", tmp_path, monkeypatch, "--force")
+    learned: the walk from learning.json must drive them as the sweep's run did."""
+    outcome, codes, folder = sweep_run_and_its_commands("spine_quadruped", tmp_path, monkeypatch)
     assert codes == [0, 0]
     written = json.loads((folder / "summary.json").read_text())
     expected = json.loads(json.dumps(outcome.document))

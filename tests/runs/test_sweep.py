@@ -298,7 +298,7 @@ def test_a_run_s_folder_is_one_command_away():
     learn_cmd, walk_cmd = run_commands(doc, row, ("pairs", "femur"))
     assert learn_cmd.startswith("modkit learn ") and "--cycles 1 " in learn_cmd
     assert "--init random" in walk_cmd
-    assert "--coefficients runs/legged_pairs-5_femur-beam_80_seed-2/learned/learning.json" in walk_cmd
+    assert "--coefficients runs/legged_pairs-5_femur-beam_80_seed-2_learning/learning.json" in walk_cmd
 
 
 def test_a_grid_of_bad_values_is_refused_after_one_resolve_per_value(monkeypatch):
