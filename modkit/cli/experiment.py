@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import json
 from pathlib import Path
 
 from modkit.cli.options import add_duration, add_seed, add_workers
@@ -23,11 +22,12 @@ def add_arguments(s: argparse.ArgumentParser) -> None:
     """Add ``modkit experiment``'s kind, design and per-kind options to its subparser ``s``."""
     s.add_argument("kind", choices=KINDS, help="what to test")
     s.add_argument("design", help="design file, or the name of a shipped design (`modkit designs`)")
-    add_duration(s, "per walk")
-    add_seed(s, "the sensor noise and the random initial phases (init: run i uses seed + i)")
+    add_duration(s, "of each walk")
+    add_seed(s, "the sensor noise and the random initial phases; init: run i uses seed + i")
     s.add_argument("--coefficients", default="learned", metavar="learned|simple|FILE",
                    help="learned by twitching once before the walks (default), simple Tegotae "
-                   "(eq. 1), or a JSON file with 'k' such as a learning.json")
+                   "(eq. 1), or a JSON file with 'k' such as a learning.json (and its 'body_coupling', which "
+                   "drives a spine)")
     add_workers(s, "processes, or with --ray tasks at a time (default: every core)")
     add_executor_options(s)
     s.add_argument("-o", "--output", metavar="DIR", help="folder (default runs/<name>-<kind>)")
@@ -162,7 +162,10 @@ def cmd_experiment(args, out, compiled) -> int:
         report = write_experiment(folder, args.kind, compiled.robot.design.file, outcomes, extra,
                                   notes)
     if args.json:  # the document experiment.json holds
-        out.document(json.loads((report.parent / "experiment.json").read_text()), indent=1)
+        from modkit.io import documents
+
+        out.document(documents.read(report.parent / "experiment.json", documents.EXPERIMENT,
+                                    max_bytes=1 << 30), indent=1)
     for o in outcomes:
         r = o.result
         before = r.before.gait if r.before else "-"

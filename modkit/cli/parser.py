@@ -155,7 +155,7 @@ def _add_walk_and_run(sub, p: _Parents) -> None:
     s.add_argument("design", help=DESIGN)
     s.add_argument("--coefficients", default="learned", metavar="learned|simple|FILE",
                    help="learned by twitching now (default), simple Tegotae (eq. 1), or a JSON "
-                   "file with 'k' such as a learning.json")
+                   "file with 'k' such as a learning.json (and its 'body_coupling', which drives a spine)")
     s.add_argument("--init", default="zero", metavar="zero|random|trot|tripod|bipod|PHASES",
                    help="initial phases (PHASES: comma-separated radians, counter-clockwise limb order)")
     s.add_argument("--fixed", metavar="trot|tripod|bipod|PHASES",

@@ -112,7 +112,7 @@ def _walk_request(args, compiled):
     from modkit.assembly.stability import analyse, stability_problem
     from modkit.errors import Severity
     from modkit.runs import inputs
-    from modkit.runs.request import Command, FixedGait, LearningSettings, RunError, RunRequest
+    from modkit.runs.request import Command, HardCodedGait, LearningSettings, RunError, RunRequest
 
     refusal = stability_problem(analyse(compiled.robot, compiled.limb_map),
                                 compiled.robot.design.location, Severity.ERROR)
@@ -130,7 +130,7 @@ def _walk_request(args, compiled):
                          command=command, hold_body=args.hold_body, frames=not args.no_video)
     if args.fixed:
         offsets = tuple(inputs.fixed_offsets(args.fixed, labels))
-        return dataclasses.replace(request, gait=FixedGait(offsets, f"hard-coded {args.fixed}"))
+        return dataclasses.replace(request, gait=HardCodedGait(offsets, f"hard-coded {args.fixed}"))
     return dataclasses.replace(request, coefficients=inputs.coefficients(args.coefficients, compiled),
                                start=tuple(inputs.initial_phases(args.init, labels, args.seed)))
 
@@ -153,7 +153,8 @@ def _run(args, out: Console, kind: str, with_model: bool) -> int:
     with OutputFolder.claim(run_folder(args, compiled), kind, force=args.force,
                             writes=RUN_FILES) as folder, Drawing(folder) as drawing:
         outcome = execute(request, compiled, folder, progress=not args.quiet, drawing=drawing,
-                          model=with_model)
+                          model=with_model, on_learning=lambda learning: out.detail(
+                              f"learned: {learning.found}/{learning.limb_motors} motors on their own limb"))
     return _say_walked(args, out, outcome, folder.path / "report.md")
 
 
@@ -163,9 +164,6 @@ def _say_walked(args, out: Console, outcome, report: Path) -> int:
     from modkit.report.run_report import summary_rows
 
     doc = outcome.document
-    if outcome.learning is not None:
-        learning = outcome.learning
-        out.detail(f"learned: {learning.found}/{learning.limb_motors} motors on their own limb")
     if args.json:
         out.document(doc, indent=1)
     elif outcome.failure is None:

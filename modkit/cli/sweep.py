@@ -54,7 +54,7 @@ def register(sub, parents: list[argparse.ArgumentParser]) -> None:
                    "parameter)")
     s.add_argument("--seeds", type=number(int, opt.RUNS), default=1,
                    help="seeds 0 to N-1 for every combination, 1-1000 (default 1)")
-    add_duration(s, "per run")
+    add_duration(s, "of each run")
     add_cycles(s)
     s.add_argument("--kind", choices=("run", "random"), default="run",
                    help="run: walk from phases 0, as `modkit run` (default); random: from random "

@@ -1,6 +1,8 @@
 """The JSON documents modkit writes and reads: every format's name and version in one table, the
-one JSON writer (:func:`dumps`), the reader that checks a document's format (:func:`read`) and the
-rules by which numbers are rounded at the JSON boundary.
+one writer of JSON files (:func:`dumps`, through :meth:`modkit.io.outputs.OutputFolder.write_json`;
+the console's ``--json`` and a sweep's one-line-a-row table print their own), the reader that
+checks a document's format (:func:`read`) and the rules by which numbers are rounded at the JSON
+boundary.
 
 What each document holds is built beside what it describes (``LearningResult.to_dict``,
 ``CompiledRobot.maps_document``, :func:`modkit.runs.pipeline.walk_document`, the sweep's

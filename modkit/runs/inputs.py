@@ -43,8 +43,9 @@ def coefficients(mode: str, compiled: CompiledRobot) -> Coefficients | None:
 
 
 def coefficient_file(path: Path, compiled: CompiledRobot) -> Coefficients:
-    """A JSON file's ``k`` (a limbs x load cells matrix, e.g. a learning.json) and its ``sigma``
-    (or section IV's from its K), checked against ``compiled``'s limbs."""
+    """A JSON file's ``k`` (a limbs x load cells matrix, e.g. a learning.json), its ``sigma``
+    (or section IV's from its K) and, for a robot with body servos, its ``body_coupling``,
+    checked against ``compiled``'s limbs and servos."""
     m = compiled.limb_map
     n, cells = len(m.limbs), len(m.load_cells)
     labels = [l.label for l in m.limbs]
@@ -89,12 +90,13 @@ def _file_sigma(path: Path, sigma, K: np.ndarray, compiled: CompiledRobot) -> fl
 
 def _file_body_coupling(path: Path, doc: dict, compiled: CompiledRobot) -> np.ndarray | None:
     """A coefficient file's ``body_coupling`` (a learning.json's: a row per body servo, named in
-    ``body_motors``, a column per limb) when ``compiled`` has those body servos; None when the
-    file has none (the body servos are then held at 0)."""
+    ``body_motors``, a column per limb), which drives ``compiled``'s body servos as the run that
+    learned it did; None when the file has none (the body servos are then held at 0) or the robot
+    has no body servos to drive."""
     m = compiled.limb_map
     body = [m.servos[i].name for i in m.body_motors]
     rows, motors = doc.get("body_coupling"), doc.get("body_motors")
-    if not rows and not motors:
+    if not body or (not rows and not motors):
         return None
     if motors != body:
         raise RunError(f"{path}: 'body_motors' is {quote(motors)}, but {m.robot}'s servos of no limb "

@@ -2,8 +2,10 @@
 if it must and then walking, into an outcome, and into an output folder when one is given.
 
 ``modkit run`` and ``modkit walk``, a sweep's runs (:mod:`modkit.runs.worker`), an experiment's
-cases (:mod:`modkit.runs.experiments`) and ``modkit reproduce`` all call :func:`execute`; the twitch
-session (:func:`learned`) and the walk (:func:`walked`) are called nowhere else, so that the same
+cases (:mod:`modkit.runs.experiments`) and ``modkit reproduce`` all walk through :func:`execute`;
+the twitch session is :func:`learned` (which ``modkit learn``, an experiment and ``reproduce``
+call to learn once for many walks) and the walk :func:`walked`, and this module is the only one
+that calls MuJoCo's learning and walking (``tests/runs/test_pipeline.py``), so that the same
 request gives the same walk to the last bit whichever of them asked for it.
 """
 
@@ -100,6 +102,8 @@ def walked(request: RunRequest, compiled: CompiledRobot, coefficients: Coefficie
     hard-coded gait): (the record, the navigator of its waypoints or None)."""
     n = len(compiled.limb_map.limbs)
     phases, settings = request.initial_phases(n), request.walk_settings
+    if phases.shape != (n,):
+        raise RunError(f"{compiled.name} has {n} limbs, but the walk starts from {len(phases)} phases")
     if request.gait is not None:
         return walk(compiled, None, 0.0, phases, settings, mode="fixed", fixed_offsets=phases,
                     progress=progress, keep_qpos=request.frames, events=request.events), None
@@ -121,18 +125,25 @@ def walked(request: RunRequest, compiled: CompiledRobot, coefficients: Coefficie
 
 
 def execute(request: RunRequest, compiled: CompiledRobot | None = None, folder: OutputFolder | None = None,
-            *, progress: bool = False, drawing=None, model: bool = False) -> RunOutcome:
+            *, progress: bool = False, drawing=None, model: bool = False, on_learning=None) -> RunOutcome:
     """Run ``request``: compile its design (unless ``compiled`` is given), learn by twitching if
-    it has no coefficients, walk, judge the walk and make its ``summary.json`` document. With a
-    ``folder``, write the run into it as it goes (:func:`write_run`): ``model/`` when ``model``,
-    ``learning.json``, the figures (drawn by ``drawing``, a :class:`modkit.report.background.Drawing`),
-    the video, ``summary.json`` and ``report.md``; a run that an error or an interrupt stops
-    leaves a summary that says so."""
+    it has no coefficients, walk, judge the walk and make its ``summary.json`` document;
+    ``on_learning`` hears of what the twitching learned before the walk begins. With a
+    ``folder``, write the run into it as it goes (:class:`modkit.runs.run_files.RunFiles`):
+    ``model/`` when ``model``, ``learning.json``, the figures (drawn by ``drawing``, a
+    :class:`modkit.report.background.Drawing`; none given: drawn here, one after another), the
+    video, ``summary.json`` and ``report.md``; a run that an error or an interrupt stops leaves a
+    summary that says so."""
     if compiled is None:
         compiled = compiled_for(request)[1]
     if folder is None:
-        return _execute(request, compiled, progress)
-    return _execute_into(request, compiled, folder, drawing, progress, model)
+        return _execute(request, compiled, progress, on_learning=on_learning)
+    if drawing is None:
+        from modkit.report.background import Drawing
+
+        with Drawing(folder, background=False) as here:
+            return _execute_into(request, compiled, folder, here, progress, model, on_learning)
+    return _execute_into(request, compiled, folder, drawing, progress, model, on_learning)
 
 
 def _execute(request: RunRequest, compiled: CompiledRobot, progress: bool, on_stage=None,
@@ -164,7 +175,7 @@ def _execute(request: RunRequest, compiled: CompiledRobot, progress: bool, on_st
 
 
 def _execute_into(request: RunRequest, compiled: CompiledRobot, folder: OutputFolder, drawing,
-                  progress: bool, model: bool) -> RunOutcome:
+                  progress: bool, model: bool, on_learning=None) -> RunOutcome:
     """:func:`_execute` with its files written into ``folder`` as the stages go
     (:mod:`modkit.runs.run_files`)."""
     from modkit.runs.run_files import RunFiles
@@ -173,14 +184,20 @@ def _execute_into(request: RunRequest, compiled: CompiledRobot, folder: OutputFo
     stages = ["writing the model"]
     try:
         files.start(model)
-        outcome = _execute(request, compiled, progress, stages.append, files.learned)
+        def learning_done(learning: LearningResult) -> None:
+            files.write_learning(learning)
+            if on_learning is not None:
+                on_learning(learning)
+
+        outcome = _execute(request, compiled, progress, stages.append, learning_done)
         files.finish(outcome)
         return outcome
     except BaseException as exc:
         if folder.status is not Status.RUNNING:  # it had finished: its summary stands
             raise
         status = Status.INTERRUPTED if isinstance(exc, KeyboardInterrupt) else Status.FAILED
-        summary = folder.write_json("summary.json", stopped_document(compiled, status.value, stages[-1], exc))
+        summary = folder.write_json("summary.json", stopped_document(compiled, status.value, stages[-1], exc),
+                                    finite=False)
         if isinstance(exc, ModkitError):  # e.g. the robot fell while twitching
             folder.finish(Status.FAILED)
             raise RunError(f"{compiled.name}: {stages[-1]} failed: {exc} (summary: {summary})") from None

@@ -25,7 +25,7 @@ from modkit.runs.executor import Executor
 from modkit.runs.experiments import Case, case_document, run_cases
 from modkit.runs.hardware import ROBOTS, agreement
 from modkit.runs.inputs import fixed_offsets
-from modkit.runs.request import Coefficients, Command, FixedGait, RunError, RunRequest
+from modkit.runs.request import Coefficients, Command, HardCodedGait, RunError, RunRequest
 from modkit.shipped import shipped_designs
 from modkit.sim import events as ev
 from modkit.sim.learning import OMEGA, versions
@@ -62,14 +62,14 @@ def _cases(name: str, compiled, learning, duration: float) -> list[Case]:
     robot = ROBOTS.get(name)
     if robot is not None:  # the real robot's K on the simulated robot: the walking model's check
         rk = robot.k_in(labels)
-        walked = dataclasses.replace(base, coefficients=Coefficients(
+        robot_k = dataclasses.replace(base, coefficients=Coefficients(
             rk, controller.sigma_from_k(rk, OMEGA, learning.weight), "robot"))
-        cases.append(Case(f"{name} robot K zero", walked, "robot-k"))
-        cases += [Case(f"{name} robot K random {i}", from_random(walked, i), "robot-k-random")
+        cases.append(Case(f"{name} robot K zero", robot_k, "robot-k"))
+        cases += [Case(f"{name} robot K random {i}", from_random(robot_k, i), "robot-k-random")
                   for i in range(RANDOM_STARTS)]
     for g in ("trot",) if n == 4 else ("bipod", "tripod"):
         cases.append(Case(f"{name} hard-coded {g}", dataclasses.replace(
-            base, gait=FixedGait(tuple(fixed_offsets(g, labels)))), "hardcoded"))
+            base, gait=HardCodedGait(tuple(fixed_offsets(g, labels)))), "hardcoded"))
     return cases + _perturbed(name, labels, learned)
 
 

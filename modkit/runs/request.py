@@ -3,10 +3,10 @@ that ``modkit run`` and ``walk``, a sweep's runs, an experiment's cases and ``mo
 all hand to :func:`modkit.runs.pipeline.execute`.
 
 A request names its design, how the controller gets its coefficients (learned by twitching with
-:class:`LearningSettings`, or given as :class:`Coefficients`; or a hard-coded :class:`FixedGait`
+:class:`LearningSettings`, or given as :class:`Coefficients`; or a hard-coded :class:`HardCodedGait`
 with no feedback), where the walk starts, how long it lasts, its seed, where it is sent
 (:class:`Command`), whether the body servos are driven, and the events that perturb it. Its
-defaults are the command line's (:mod:`modkit.cli` builds its options from them).
+defaults are the command line's: both take them from :mod:`modkit.io.options`.
 """
 
 from __future__ import annotations
@@ -83,7 +83,7 @@ class Coefficients:
 
 
 @dataclass(frozen=True)
-class FixedGait:
+class HardCodedGait:
     """A hard-coded gait, the baseline: these phase offsets (rad, limb order) and no feedback."""
 
     offsets: tuple[float, ...]
@@ -166,7 +166,7 @@ class RunRequest:
     omega: float = OMEGA
     learning: LearningSettings = LearningSettings()
     coefficients: Coefficients | None = None  # None: learned by twitching
-    gait: FixedGait | None = None  # a hard-coded gait: no coefficients, no learning
+    gait: HardCodedGait | None = None  # a hard-coded gait: no coefficients, no learning
     start: str | tuple[float, ...] = "zero"
     command: Command = Command()
     hold_body: bool = False
@@ -178,6 +178,8 @@ class RunRequest:
             raise ValueError(f"start {self.start!r}: expected one of {', '.join(STARTS)} or phases")
         if self.gait is not None and self.coefficients is not None:
             raise ValueError("a hard-coded gait walks without coefficients")
+        if self.gait is not None and self.command.given:
+            raise ValueError("a hard-coded gait cannot be steered: a command needs learned coefficients")
 
     @property
     def learns(self) -> bool:

@@ -33,7 +33,7 @@ class RunFiles:
         if model:
             self.compiled.write_into(self.folder, "model")
 
-    def learned(self, learning: LearningResult) -> None:
+    def write_learning(self, learning: LearningResult) -> None:
         """``learning.json`` now, and the learning's figures drawn meanwhile."""
         self.folder.write_json("learning.json", learning.to_dict(), finite=False)
         self._learning_figures = self.drawing.submit("learning figures", learning, foot_layout(self.compiled))

@@ -32,7 +32,8 @@ from modkit.runs.request import RunRequest
 class RunResult:
     """What a run learned and how it walked: K and sigma (eq. (8) and section IV), the walk's
     summary as a dict (or None when it failed) and why it failed; the digest of the compiled
-    design, the simulated and wall seconds of each stage."""
+    design, the simulated and wall seconds of each stage, and the digest of the walk's record
+    (:func:`modkit.runs.pipeline.record_digest`: equal for two runs that walked alike)."""
 
     design: str
     digest: str

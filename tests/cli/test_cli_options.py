@@ -105,12 +105,12 @@ def test_the_sweeps_settings_take_the_range_the_command_line_does():
 def test_the_help_says_the_range_and_the_default():
     p = argparse.ArgumentParser()
     cli_options.add_seed(p, "the sensor noise")
-    cli_options.add_duration(p, "per walk")
+    cli_options.add_duration(p, "of each walk")
     cli_options.add_cycles(p)
     cli_options.add_workers(p, "processes at once")
     helps = {a.dest: a.help for a in p._actions}
     assert helps["seed"] == f"fixes the sensor noise (default {DEFAULT_SEED})"
-    assert helps["duration"] == f"seconds of walking per walk, 1-3600 (default {WALK_SECONDS:g})"
+    assert helps["duration"] == f"seconds of walking of each walk, 1-3600 (default {WALK_SECONDS:g})"
     assert helps["cycles"] == f"twitch cycles per direction, 1-100 (default {TWITCH_CYCLES})"
     assert helps["workers"] == "processes at once"
     assert p.parse_args([]) == argparse.Namespace(seed=DEFAULT_SEED, duration=WALK_SECONDS,
@@ -118,8 +118,8 @@ def test_the_help_says_the_range_and_the_default():
     bare = argparse.ArgumentParser()
     cli_options.add_duration(bare)
     assert bare._actions[-1].help == f"seconds of walking, 1-3600 (default {WALK_SECONDS:g})"
-    assert action("sweep", "duration").help.startswith("seconds of walking per run, ")
-    assert action("experiment", "duration").help.startswith("seconds of walking per walk, ")
+    assert action("sweep", "duration").help.startswith("seconds of walking of each run, ")
+    assert action("experiment", "duration").help.startswith("seconds of walking of each walk, ")
 
 
 def test_the_defaults_are_read_from_the_one_place_they_are_declared(monkeypatch):

@@ -172,3 +172,21 @@ def test_waypoints_all_reached_at_the_start_are_refused():
     with pytest.raises(RunError) as info:
         inputs.waypoints("0.05,0;0,-0.07")
     assert "every point is within 8 cm of the start, where a point counts as reached" in str(info.value)
+
+
+def test_a_coefficient_files_body_coupling_drives_the_body_servos_it_names(tmp_path):
+    spine, quadruped = compiled("spine_quadruped"), compiled("quadruped")
+    body = [spine.limb_map.servos[i].name for i in spine.limb_map.body_motors]
+    labels = [l.label for l in spine.limb_map.limbs]
+    doc = {"k": (-np.eye(4)).tolist(), "sigma": 1.0, "limbs": labels, "body_motors": body,
+           "body_coupling": [[0.25, -0.25, 0.25, -0.25]] * len(body)}
+    path = tmp_path / "learning.json"
+    path.write_text(json.dumps(doc))
+    assert inputs.coefficient_file(path, spine).body_coupling.tolist() == doc["body_coupling"]
+    assert inputs.coefficient_file(path, quadruped).body_coupling is None  # no body servo to drive
+    path.write_text(json.dumps({**doc, "body_motors": ["neck"]}))
+    with pytest.raises(RunError, match="servos of no limb are"):
+        inputs.coefficient_file(path, spine)
+    path.write_text(json.dumps({**doc, "body_coupling": [[0.25, 0.25]] * len(body)}))
+    with pytest.raises(RunError, match="'body_coupling' must be a"):
+        inputs.coefficient_file(path, spine)

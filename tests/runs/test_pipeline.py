@@ -16,7 +16,7 @@ from conftest import REPO, compiled
 from modkit.cli import main
 from modkit.runs.experiments import Case, run_case
 from modkit.runs.pipeline import execute, record_digest
-from modkit.runs.request import Coefficients, Command, FixedGait, RunError, RunRequest
+from modkit.runs.request import Coefficients, Command, HardCodedGait, RunError, RunRequest
 from modkit.runs.worker import Worker
 from modkit.shipped import shipped_designs
 
@@ -85,7 +85,7 @@ def test_modkit_run_and_modkit_sweep_write_what_the_pipeline_measured(spine_run,
 def test_a_hard_coded_gait_walks_without_learning():
     labels = tuple(l.label for l in compiled("quadruped").limb_map.limbs)
     outcome = execute(RunRequest(shipped_designs()["quadruped"], duration=3.0,
-                                 gait=FixedGait((0.0, np.pi, 0.0, np.pi), "hard-coded trot")),
+                                 gait=HardCodedGait((0.0, np.pi, 0.0, np.pi), "hard-coded trot")),
                       compiled("quadruped"))
     assert outcome.learning is None and outcome.coefficients is None
     assert outcome.document["coefficients"] == "hard-coded trot" and outcome.record.limbs == labels
@@ -96,7 +96,11 @@ def test_a_request_refuses_what_cannot_be_run():
         RunRequest(SPINE, start="sideways")
     k = Coefficients(np.zeros((4, 4)), 1.0, "given")
     with pytest.raises(ValueError, match="without coefficients"):
-        RunRequest(SPINE, coefficients=k, gait=FixedGait((0.0,) * 4))
+        RunRequest(SPINE, coefficients=k, gait=HardCodedGait((0.0,) * 4))
+    with pytest.raises(ValueError, match="cannot be steered"):
+        RunRequest(SPINE, gait=HardCodedGait((0.0,) * 4), command=Command(turn="left"))
+    with pytest.raises(RunError, match="has 4 limbs, but the walk starts from 3 phases"):
+        execute(RunRequest(SPINE, duration=1.0, coefficients=k, start=(0.0, 1.0, 2.0)), compiled("quadruped"))
     with pytest.raises(RunError, match="needs coefficients learned by twitching"):
         execute(RunRequest(Path(shipped_designs()["quadruped"]), duration=1.0, coefficients=k,
                            command=Command(heading=90.0)), compiled("quadruped"))
