@@ -21,7 +21,6 @@ import numpy as np
 from modkit import controller
 from modkit.catalogue.parts import Catalogue
 from modkit.design.graph import Design
-from modkit.digest import digest
 from modkit.errors import ModkitError
 from modkit.export.compiler import CompiledRobot, compile_design
 from modkit.io import documents
@@ -73,19 +72,12 @@ def record_digest(record: WalkRecord) -> str:
     return h.hexdigest()
 
 
-def design_key(design: Design, catalogue: Catalogue) -> str:
-    """The digest of what a compiled design depends on: the resolved design and its file's name,
-    the catalogue, and the printed bodies the design uses (:mod:`modkit.digest`)."""
-    printed = catalogue.printed_parts(p.part_type for p in design.parts)
-    return digest(design, design.file, catalogue, *((printed,) if printed else ()))
-
-
-def compiled_for(request: RunRequest) -> tuple[str, CompiledRobot]:
-    """(:func:`design_key`, compiled robot) of the request's design and catalogue, compiled now."""
+def compiled_for(request: RunRequest) -> CompiledRobot:
+    """The request's design compiled with its catalogue, now."""
     resolved = request.resolved()
     design, catalogue = resolved.design, resolved.catalogue
     assert isinstance(design, Design) and isinstance(catalogue, Catalogue)  # as resolved() makes them
-    return design_key(design, catalogue), compile_design(design, catalogue)
+    return compile_design(design, catalogue)
 
 
 def learned(request: RunRequest, compiled: CompiledRobot, progress: bool = False) -> LearningResult:
@@ -135,7 +127,7 @@ def execute(request: RunRequest, compiled: CompiledRobot | None = None, folder: 
     video, ``summary.json`` and ``report.md``; a run that an error or an interrupt stops leaves a
     summary that says so."""
     if compiled is None:
-        compiled = compiled_for(request)[1]
+        compiled = compiled_for(request)
     if folder is None:
         return _execute(request, compiled, progress, on_learning=on_learning)
     if drawing is None:
@@ -177,18 +169,20 @@ def _execute(request: RunRequest, compiled: CompiledRobot, progress: bool, on_st
 def _execute_into(request: RunRequest, compiled: CompiledRobot, folder: OutputFolder, drawing,
                   progress: bool, model: bool, on_learning=None) -> RunOutcome:
     """:func:`_execute` with its files written into ``folder`` as the stages go
-    (:mod:`modkit.runs.run_files`)."""
+    (:mod:`modkit.runs.run_files`; imported here: a sweep's worker writes no files, nor
+    imports what writes them)."""
     from modkit.runs.run_files import RunFiles
 
     files = RunFiles(folder, drawing, compiled, progress)
     stages = ["writing the model"]
+
+    def learning_done(learning: LearningResult) -> None:
+        files.write_learning(learning)
+        if on_learning is not None:
+            on_learning(learning)
+
     try:
         files.start(model)
-        def learning_done(learning: LearningResult) -> None:
-            files.write_learning(learning)
-            if on_learning is not None:
-                on_learning(learning)
-
         outcome = _execute(request, compiled, progress, stages.append, learning_done)
         files.finish(outcome)
         return outcome

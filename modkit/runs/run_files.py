@@ -60,8 +60,8 @@ class RunFiles:
                                      if self._learning_figures else [])
         picture = self.drawing.result(self._picture)
         self.folder.write_json("summary.json", doc, finite=False)
-        write_report(self.folder, self.compiled, outcome.learning, doc, figs, learning_figs,
-                                   video, why, picture)
+        write_report(self.folder, self.compiled, outcome.learning, doc, figs, learning_figs, video, why,
+                     picture)
         self.folder.finish(Status.FAILED if outcome.failure else Status.COMPLETE)
 
 

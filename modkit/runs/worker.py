@@ -23,8 +23,9 @@ import numpy as np
 from modkit.catalogue.parts import Catalogue, load_catalogue
 from modkit.design.dsl import load_design
 from modkit.design.graph import Design
+from modkit.digest import digest
 from modkit.export.compiler import CompiledRobot, compile_design
-from modkit.runs.pipeline import design_key, execute
+from modkit.runs.pipeline import execute
 from modkit.runs.request import RunRequest
 
 
@@ -63,7 +64,8 @@ class Worker:
         already; None: the shipped one), compiled the first time."""
         resolved = design if isinstance(design, Design) else load_design(design)
         parts = catalogue if isinstance(catalogue, Catalogue) else load_catalogue(catalogue)
-        key = design_key(resolved, parts)
+        printed = parts.printed_parts(p.part_type for p in resolved.parts)
+        key = digest(resolved, resolved.file, parts, *((printed,) if printed else ()))
         with self._lock:
             hit = self._models.get(key)
             if hit is None:
