@@ -139,6 +139,20 @@ def _run(args, out: Console, kind: str, with_model: bool) -> int:
     """``walk`` and ``run``: the request read and checked, the run folder claimed, the run
     executed into it (:func:`modkit.runs.pipeline.execute`) and what came out said; exit 1 if
     the walk failed (the summary and report say what happened, and when)."""
+    from modkit.report.background import DrawingProcesses
+
+    # A walk that does not learn first waits for its figures at once: its drawing process starts
+    # now, while the design compiles (1.6 s against 2.0 s for a 60 s walk). One that learns
+    # hides that start-up behind the twitching, and starting it earlier only competed with the
+    # compile (2.9 s against 2.8 s for `modkit run quadruped`).
+    if not args.fixed and args.coefficients == "learned":
+        return _run_drawn(args, out, kind, with_model, None)
+    with DrawingProcesses() as started:
+        return _run_drawn(args, out, kind, with_model, started)
+
+
+def _run_drawn(args, out: Console, kind: str, with_model: bool, started) -> int:
+    """:func:`_run` with its drawing processes ``started`` already."""
     from modkit.report.background import Drawing
     from modkit.runs.pipeline import RUN_FILES, execute
 
@@ -151,7 +165,7 @@ def _run(args, out: Console, kind: str, with_model: bool) -> int:
                                     compiled.robot.design.location):
             out.error(str(w))
     with OutputFolder.claim(run_folder(args, compiled), kind, force=args.force,
-                            writes=RUN_FILES) as folder, Drawing(folder) as drawing:
+                            writes=RUN_FILES) as folder, Drawing(folder, started=started) as drawing:
         outcome = execute(request, compiled, folder, progress=not args.quiet, drawing=drawing,
                           model=with_model, on_learning=lambda learning: out.detail(
                               f"learned: {learning.found}/{learning.limb_motors} motors on their own limb"))

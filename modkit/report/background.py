@@ -253,6 +253,25 @@ class _Drawer:
         self.process.wait()
 
 
+class DrawingProcesses:
+    """Drawing processes started before their run's folder is known, so that their start-up
+    (matplotlib and MuJoCo's imports, 0.6 s) goes on while the run compiles its design: a
+    :class:`Drawing` given them (``started=``) uses them. As a context manager, the ones no
+    Drawing took are ended as the block ends (a design refused before its folder was claimed)."""
+
+    def __init__(self, background: bool | None = None, processes: int = 1):
+        background = _second_core() if background is None else background
+        self.drawers = [_Drawer() for _ in range(processes)] if background else []
+
+    def __enter__(self) -> DrawingProcesses:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        for drawer in self.drawers:
+            drawer.end()
+        self.drawers = []
+
+
 class Drawing:
     """Jobs of :data:`JOBS` for ``folder``, drawn by ``processes`` drawing processes (by
     default one where the machine has a second core, none with ``background=False``) or here.
@@ -261,8 +280,12 @@ class Drawing:
     manager: the processes are ended as the block ends, and any file they staged that was not
     placed, or were writing, is removed."""
 
-    def __init__(self, folder: OutputFolder, background: bool | None = None, processes: int = 1):
+    def __init__(self, folder: OutputFolder, background: bool | None = None, processes: int = 1,
+                 started: DrawingProcesses | None = None):
         self.folder = folder
+        if started is not None:  # started before the folder was known: they take it over
+            self._drawers, started.drawers = started.drawers, []
+            return
         background = _second_core() if background is None else background
         self._drawers = [_Drawer() for _ in range(processes)] if background else []
 

@@ -24,7 +24,7 @@ from modkit.design.dsl import load_design
 from modkit.design.graph import Design
 from modkit.errors import ModkitError
 from modkit.export.compiler import CompiledRobot
-from modkit.io.options import TWITCH_CYCLES
+from modkit.io.options import DEFAULT_SEED, TWITCH_CYCLES
 from modkit.sim.learning import OMEGA, LearningResult
 from modkit.sim.walking import WalkRecord, WalkSettings, WalkSummary
 
@@ -161,7 +161,7 @@ class RunRequest:
 
     design: str | Path | Design
     catalogue: str | Path | Catalogue | None = None
-    seed: int = 0
+    seed: int = DEFAULT_SEED
     duration: float = DURATION
     omega: float = OMEGA
     learning: LearningSettings = LearningSettings()

@@ -9,7 +9,7 @@ from conftest import compiled
 
 from modkit import controller
 from modkit.io.outputs import TMP_PREFIX, OutputFolder
-from modkit.report.background import Drawing, DrawingError
+from modkit.report.background import Drawing, DrawingError, DrawingProcesses
 from modkit.report.figures import foot_layout
 from modkit.sim.walking import WalkSettings, summarize, walk
 
@@ -53,6 +53,20 @@ def test_a_failed_job_raises_with_its_reason_and_leaves_no_file(tmp_path, short_
         # the process goes on serving after a failed job
         assert len(drawing.result(drawing.submit("walk figures", *short_walk))) == 4
     assert temporaries(folder.path) == []
+
+
+def test_processes_started_before_the_folder_draw_its_jobs_and_end_with_it(tmp_path, short_walk):
+    with DrawingProcesses(background=True) as started:
+        [drawer] = started.drawers
+        with OutputFolder.claim(tmp_path / "run", "run") as folder, \
+                Drawing(folder, started=started) as drawing:
+            assert drawing.background and started.drawers == []  # the Drawing took it over
+            paths = drawing.result(drawing.submit("walk figures", *short_walk))
+        assert drawer.ended  # the Drawing ended it with its folder
+    assert [p.name for p in paths] == [p.name for p in draw(tmp_path, "here", False, short_walk)[1]]
+    with DrawingProcesses(background=True) as unused:  # a design refused before its folder
+        [drawer] = unused.drawers
+    assert drawer.ended and unused.drawers == []
 
 
 def test_files_drawn_but_never_placed_are_removed_when_the_run_ends(tmp_path, short_walk):
