@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import statistics
 import subprocess
 import sys
@@ -125,14 +126,17 @@ def measure_stage(name, compiled, settings, run, repeat: int) -> dict:
 def process_seconds(argv: list[str], repeat: int) -> float:
     """Median seconds of ``python -m modkit ARGV --no-video --quiet -o TMP`` as a new process,
     into a new temporary folder each time."""
+    # as an installed modkit starts, from compiled bytecode: a checkout run with
+    # PYTHONDONTWRITEBYTECODE set compiles every module again in every process (0.2 s)
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
     times = []
-    for _ in range(repeat):
+    for _ in range(repeat + 1):  # the first writes the bytecode, and is not counted
         with tempfile.TemporaryDirectory() as tmp:
             start = time.perf_counter()
             subprocess.run([sys.executable, "-m", "modkit", *argv, "--no-video", "--quiet",
-                            "-o", str(Path(tmp) / "out")], check=True, stdout=subprocess.DEVNULL)
+                            "-o", str(Path(tmp) / "out")], check=True, stdout=subprocess.DEVNULL, env=env)
             times.append(time.perf_counter() - start)
-    return statistics.median(times)
+    return statistics.median(times[1:])
 
 
 def whole_process(design: str, repeat: int) -> float:
