@@ -2,18 +2,14 @@
 
 from __future__ import annotations
 
-from functools import cache
-
 from modkit.assembly.robot import Robot
-from modkit.catalogue.shapes import Shape, union_mesh
+from modkit.catalogue.shapes import Shape, body_mesh
 
 
-@cache
 def stl_bytes(shapes: tuple[Shape, ...]) -> bytes:
-    """Binary STL of a part body's primitive ``shapes`` (metres) as one mesh; cached per shape tuple."""
-    data = union_mesh(shapes).export(file_type="stl")
-    assert isinstance(data, bytes)  # trimesh types every export's result; an STL is bytes
-    return data
+    """Binary STL of a part body's primitive ``shapes`` (metres) as one mesh
+    (:func:`modkit.catalogue.shapes.body_mesh`: the shipped ones kept, others made)."""
+    return body_mesh(shapes)
 
 
 def robot_meshes(robot: Robot) -> dict[str, bytes]:

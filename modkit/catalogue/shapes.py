@@ -7,6 +7,8 @@ trimesh's integration over the closed mesh, scaled to the body's mass.
 
 from __future__ import annotations
 
+import hashlib
+import json
 from dataclasses import dataclass
 from enum import Enum
 from functools import cache
@@ -14,6 +16,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from modkit import geometry as geo
+from modkit.catalogue import derived
 from modkit.signals import signals_held
 
 if TYPE_CHECKING:  # imported where a mesh is made: reading a catalogue needs none of it (0.5 s)
@@ -30,13 +34,12 @@ def _trimesh():
 
 @cache
 def _axis_transform(axis: str) -> np.ndarray:
-    """The 4x4 transform that turns a shape's own z axis onto ``axis``."""
+    """The 4x4 transform that turns a shape's own z axis onto ``axis`` (a quarter turn about y
+    for x, about -x for y: to the bit the matrices trimesh's ``rotation_matrix`` gives)."""
     if axis == "z":
         return np.eye(4)
-    trimesh = _trimesh()
-
-    return trimesh.transformations.rotation_matrix(*{"x": (np.pi / 2, [0, 1, 0]),
-                                                     "y": (-np.pi / 2, [1, 0, 0])}[axis])
+    angle, about = {"x": (np.pi / 2, (0, 1, 0)), "y": (-np.pi / 2, (1, 0, 0))}[axis]
+    return geo.transform(geo.axis_angle(about, angle))
 
 
 class ShapeKind(str, Enum):
@@ -136,9 +139,41 @@ def _vec3(v) -> tuple[float, float, float]:
     return float(x), float(y), float(z)
 
 
+def shapes_key(shapes: tuple[Shape, ...]) -> str:
+    """SHA-256 (hex) of a body's shapes, each its kind, size, position and axis: what its mesh
+    and mass properties are kept under (:mod:`modkit.catalogue.derived`)."""
+    text = json.dumps([[s.kind.value, list(s.size), list(s.pos), s.axis] for s in shapes])
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+@cache
+def body_mesh(shapes: tuple[Shape, ...]) -> bytes:
+    """Binary STL of a part body's ``shapes`` as one mesh: the shipped catalogue's kept one
+    (:mod:`modkit.catalogue.derived`), else made now (:func:`computed_mesh`)."""
+    stored = derived.stored_mesh(shapes_key(shapes))
+    return stored if stored is not None else computed_mesh(shapes)
+
+
+def computed_mesh(shapes: tuple[Shape, ...]) -> bytes:
+    """Binary STL of :func:`union_mesh` (trimesh)."""
+    data = union_mesh(shapes).export(file_type="stl")
+    assert isinstance(data, bytes)  # trimesh types every export's result; an STL is bytes
+    return data
+
+
 @cache
 def mass_properties(shapes: tuple[Shape, ...], mass: float) -> MassProperties:
-    """Mass properties of the union of ``shapes`` at total ``mass`` (uniform density)."""
+    """Mass properties of the union of ``shapes`` at total ``mass`` (uniform density): the
+    shipped catalogue's kept ones (:mod:`modkit.catalogue.derived`), else computed now."""
+    stored = derived.stored_mass_properties(shapes_key(shapes), mass)
+    if stored is not None:
+        return MassProperties(float(mass), *stored)
+    return computed_mass_properties(shapes, mass)
+
+
+def computed_mass_properties(shapes: tuple[Shape, ...], mass: float) -> MassProperties:
+    """Mass properties of the union of ``shapes`` at total ``mass``, from trimesh's integration
+    over the closed mesh."""
     mesh = union_mesh(shapes)
     volume = float(mesh.volume)
     if volume <= 0:

@@ -10,6 +10,7 @@ half-written behind.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 
 import mujoco
@@ -68,9 +69,14 @@ class CompiledRobot:
     spec: mujoco.MjSpec
     model: mujoco.MjModel
     index: ModelIndex
-    urdf_bytes: bytes
     meshes: dict
     warnings: tuple[Problem, ...] = field(default=())
+
+    @cached_property
+    def urdf_bytes(self) -> bytes:
+        """The URDF document, built the first time it is asked for: yourdfpy, and with it trimesh
+        and scipy (0.35 s), are imported only where a URDF is written."""
+        return urdf_xml(build_urdf(self.robot, MESH_DIR), MESH_DIR)
 
     @property
     def name(self) -> str:
@@ -147,8 +153,7 @@ def compile_design(design: Design | str | Path, catalogue: Catalogue | None = No
                                    design.location or SourceLocation(design.file)),)) from None
     index = ModelIndex.of(model, names)
     limb_map = with_addresses(limb_map, _addresses(model, index))
-    urdf = urdf_xml(build_urdf(robot, MESH_DIR), MESH_DIR)
-    return CompiledRobot(robot, limb_map, spec, model, index, urdf, meshes,
+    return CompiledRobot(robot, limb_map, spec, model, index, meshes,
                          tuple(p for p in problems if not p.is_error))
 
 

@@ -23,7 +23,8 @@ EXPERIMENT = "modkit-experiment/2"  # experiment.json: the cases and what each s
 SWEEP = "modkit-sweep/1"  # sweep.json: a sweep's grid, metric and columns
 SWEEP_RUN = "modkit-sweep-run/1"  # runs/<key>.json: one run of a sweep, its row and K
 MANIFEST = "modkit-manifest/2"  # .modkit-manifest.json: what an output folder holds (modkit.io.outputs)
-FORMATS = (LEARNING, WALK, MAPS, EXPERIMENT, SWEEP, SWEEP_RUN, MANIFEST)
+DERIVED_BODIES = "modkit-derived-bodies/1"  # parts/derived/bodies.json (modkit.catalogue.derived)
+FORMATS = (LEARNING, WALK, MAPS, EXPERIMENT, SWEEP, SWEEP_RUN, MANIFEST, DERIVED_BODIES)
 
 
 class DocumentError(ValueError):
