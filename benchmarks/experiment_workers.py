@@ -9,14 +9,11 @@ done once, before the timing). Not a test: nothing here asserts on time.
 from __future__ import annotations
 
 import argparse
-import math
 import time
-
-import numpy as np
 
 import modkit
 from modkit.runs.experiments import Case, run_cases
-from modkit.runs.request import Coefficients, RunRequest
+from modkit.runs.request import Coefficients, RunRequest, random_phases
 from modkit.shipped import shipped_designs
 from modkit.sim.learning import learn
 
@@ -32,7 +29,7 @@ def main() -> None:
     learning = learn(compiled, record_history=False)
     n = len(learning.limbs)
     cases = [Case(f"random {i}", RunRequest(path, seed=i, duration=args.duration,
-                                            start=tuple(np.random.default_rng(i).uniform(0, 2 * math.pi, n)),
+                                            start=tuple(random_phases(i, n)),
                                             coefficients=Coefficients.learned(learning)))
              for i in range(args.runs)]
     times = {}

@@ -3,13 +3,7 @@
 from __future__ import annotations
 
 from modkit.assembly.robot import Robot
-from modkit.catalogue.shapes import Shape, body_mesh
-
-
-def stl_bytes(shapes: tuple[Shape, ...]) -> bytes:
-    """Binary STL of a part body's primitive ``shapes`` (metres) as one mesh
-    (:func:`modkit.catalogue.shapes.body_mesh`: the shipped ones kept, others made)."""
-    return body_mesh(shapes)
+from modkit.catalogue.shapes import body_mesh
 
 
 def robot_meshes(robot: Robot) -> dict[str, bytes]:
@@ -17,5 +11,5 @@ def robot_meshes(robot: Robot) -> dict[str, bytes]:
     out = {}
     for b in robot.bodies + robot.connectors:
         if b.mesh_name not in out:
-            out[b.mesh_name] = stl_bytes(b.body.shapes)
+            out[b.mesh_name] = body_mesh(b.body.shapes)  # the shipped ones kept, others made
     return out

@@ -4,6 +4,7 @@ says what came out."""
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import math
 from pathlib import Path
@@ -139,36 +140,29 @@ def _run(args, out: Console, kind: str, with_model: bool) -> int:
     """``walk`` and ``run``: the request read and checked, the run folder claimed, the run
     executed into it (:func:`modkit.runs.pipeline.execute`) and what came out said; exit 1 if
     the walk failed (the summary and report say what happened, and when)."""
-    from modkit.report.background import DrawingProcesses
+    from modkit.report.background import Drawing, DrawingProcesses
+    from modkit.runs.pipeline import RUN_FILES, execute
 
     # A walk that does not learn first waits for its figures at once: its drawing process starts
     # now, while the design compiles (1.6 s against 2.0 s for a 60 s walk). One that learns
     # hides that start-up behind the twitching, and starting it earlier only competed with the
     # compile (2.9 s against 2.8 s for `modkit run quadruped`).
-    if not args.fixed and args.coefficients == "learned":
-        return _run_drawn(args, out, kind, with_model, None)
-    with DrawingProcesses() as started:
-        return _run_drawn(args, out, kind, with_model, started)
+    learns = not args.fixed and args.coefficients == "learned"
+    with contextlib.nullcontext(None) if learns else DrawingProcesses() as started:
+        compiled = compiled_robot(args)
+        request = _walk_request(args, compiled)  # refuses a design that cannot step
+        if args.fixed:
+            from modkit.assembly.stability import analyse, stability_problems
 
-
-def _run_drawn(args, out: Console, kind: str, with_model: bool, started) -> int:
-    """:func:`_run` with its drawing processes ``started`` already."""
-    from modkit.report.background import Drawing
-    from modkit.runs.pipeline import RUN_FILES, execute
-
-    compiled = compiled_robot(args)
-    request = _walk_request(args, compiled)  # refuses a design that cannot step
-    if args.fixed:
-        from modkit.assembly.stability import analyse, stability_problems
-
-        for w in stability_problems(analyse(compiled.robot, compiled.limb_map),
-                                    compiled.robot.design.location):
-            out.error(str(w))
-    with OutputFolder.claim(run_folder(args, compiled), kind, force=args.force,
-                            writes=RUN_FILES) as folder, Drawing(folder, started=started) as drawing:
-        outcome = execute(request, compiled, folder, progress=not args.quiet, drawing=drawing,
-                          model=with_model, on_learning=lambda learning: out.detail(
-                              f"learned: {learning.found}/{learning.limb_motors} motors on their own limb"))
+            for w in stability_problems(analyse(compiled.robot, compiled.limb_map),
+                                        compiled.robot.design.location):
+                out.error(str(w))
+        with OutputFolder.claim(run_folder(args, compiled), kind, force=args.force,
+                                writes=RUN_FILES) as folder, Drawing(folder, started=started) as drawing:
+            outcome = execute(request, compiled, folder, progress=not args.quiet, drawing=drawing,
+                              model=with_model, on_learning=lambda learning: out.detail(
+                                  f"learned: {learning.found}/{learning.limb_motors} motors on their "
+                                  "own limb"))
     return _say_walked(args, out, outcome, folder.path / "report.md")
 
 

@@ -15,7 +15,7 @@ from modkit.export.compiler import CompiledRobot
 from modkit.io.options import MAX_WAYPOINTS, PHASE, WAYPOINT, numbers
 from modkit.io.schema import Range, excerpt, quote
 from modkit.io.userfiles import read_json
-from modkit.runs.request import Coefficients, RunError
+from modkit.runs.request import Coefficients, RunError, random_phases
 from modkit.sim.learning import OMEGA
 from modkit.sim.steering import REACHED
 
@@ -124,7 +124,7 @@ def initial_phases(spec: str, labels: tuple[str, ...], seed: int,
     if spec == "zero":
         return np.zeros(n)
     if spec == "random":
-        return np.random.default_rng(seed).uniform(0.0, 2 * math.pi, n)
+        return random_phases(seed, n)
     if spec in NAMED_GAITS:
         return fixed_offsets(spec, labels)
     try:

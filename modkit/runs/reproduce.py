@@ -9,7 +9,6 @@ seeds, parameters and versions.
 from __future__ import annotations
 
 import dataclasses
-import math
 import time
 from pathlib import Path
 
@@ -25,7 +24,7 @@ from modkit.runs.executor import Executor
 from modkit.runs.experiments import Case, case_document, run_cases
 from modkit.runs.hardware import ROBOTS, agreement
 from modkit.runs.inputs import fixed_offsets
-from modkit.runs.request import Coefficients, Command, HardCodedGait, RunError, RunRequest
+from modkit.runs.request import Coefficients, Command, HardCodedGait, RunError, RunRequest, random_phases
 from modkit.shipped import shipped_designs
 from modkit.sim import events as ev
 from modkit.sim.learning import OMEGA, versions
@@ -39,7 +38,7 @@ FIGURES = "figures"  # beside the report
 def random_start(seed: int, n: int) -> tuple[float, ...]:
     """The initial phases of random start ``seed`` of ``n`` limbs (rad), the same in every
     experiment that compares walks from random starts."""
-    return tuple(np.random.default_rng(seed).uniform(0, 2 * math.pi, n))
+    return tuple(random_phases(seed, n))
 
 
 def _cases(name: str, compiled, learning, duration: float) -> list[Case]:

@@ -148,6 +148,12 @@ def path_length(record: WalkRecord) -> float:
     return float(np.sum(np.hypot(*np.diff(points, axis=0).T)))
 
 
+def random_phases(seed: int, n: int) -> np.ndarray:
+    """``n`` initial phases drawn uniformly from [0, 2 pi) by ``seed``: every random start, in
+    ``modkit walk --init random``, an experiment's and ``modkit reproduce``'s."""
+    return np.random.default_rng(seed).uniform(0.0, 2 * math.pi, n)
+
+
 @dataclass(frozen=True, eq=False)
 class RunRequest:
     """One run: the design (a file, a shipped design's path, or a design built in memory) and its
@@ -201,7 +207,7 @@ class RunRequest:
         if self.start == "zero":
             return np.zeros(n)
         if self.start == "random":
-            return np.random.default_rng(self.seed).uniform(0.0, 2 * math.pi, n)
+            return random_phases(self.seed, n)
         return np.array(self.start, dtype=float)
 
     @property

@@ -10,7 +10,8 @@ import numpy as np
 import trimesh
 from conftest import compiled
 
-from modkit.assembly.meshes import robot_meshes, stl_bytes
+from modkit.assembly.meshes import robot_meshes
+from modkit.catalogue.shapes import body_mesh
 
 
 def test_one_mesh_per_part_type_and_body_the_robot_uses(design_name):
@@ -25,7 +26,7 @@ def test_one_mesh_per_part_type_and_body_the_robot_uses(design_name):
 def test_a_mesh_is_closed_and_spans_the_bodys_shapes(catalogue):
     shapes = catalogue.parts["spine"].body("main").shapes
     assert {s.kind.value for s in shapes} == {"box"} and {s.axis for s in shapes} == {"z"}
-    mesh = trimesh.load(io.BytesIO(stl_bytes(shapes)), file_type="stl")
+    mesh = trimesh.load(io.BytesIO(body_mesh(shapes)), file_type="stl")
     assert mesh.is_watertight
     low = np.min([np.array(s.pos) - np.array(s.size) / 2 for s in shapes], axis=0)
     high = np.max([np.array(s.pos) + np.array(s.size) / 2 for s in shapes], axis=0)
