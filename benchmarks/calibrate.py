@@ -35,8 +35,10 @@ from modkit.catalogue.parts import Catalogue, Sourced, load_catalogue  # noqa: E
 from modkit.controller.servo import PAPER_SOFT, TWITCH_SOFT, ComplianceSetting  # noqa: E402
 from modkit.export.compiler import compile_design  # noqa: E402
 from modkit.runs.hardware import ROBOTS, agreement  # noqa: E402
+from modkit.runs.robot_learning import impact_agreement, jacobian_agreement  # noqa: E402
 from modkit.shipped import resolve_design  # noqa: E402
 from modkit.sim.learning import LEARNING_FLOOR_FRICTION, learn, learning_settings  # noqa: E402
+from modkit.sim.runtime import SimulationError  # noqa: E402
 from modkit.sim.walking import WalkSettings, summarize, walk  # noqa: E402
 
 DURATION = {"quadruped": 60.0, "hexapod": 90.0}
@@ -54,10 +56,13 @@ class Variant:
 
 # (parameter, low, high, where the bounds come from); the catalogue's value is the baseline
 BOUNDS = (
-    ("servo frictionloss (N m)", 0.03, 0.2,
-     "identified XL-320 (Rhoban/bam) to twice MX-64/MX-106's (Menagerie dynamixel_2r)"),
-    ("servo load_friction", 0.0, 0.3, "none to estimate: BAM model M3's load-dependent term"),
-    ("servo damping (N m s/rad)", 0.12, 0.48, "estimate: x0.5 and x2 the back-EMF figure"),
+    ("servo frictionloss (N m)", 0.03, 0.1,
+     "identified XL-320 (Rhoban/bam) to MX-64/MX-106 (Menagerie dynamixel_2r), either side of the "
+     "AX-12A's identified 0.054"),
+    ("servo load_friction", 0.0, 0.3, "none (identified) to estimate: BAM model M3's load-dependent term"),
+    ("servo damping (N m s/rad)", 0.096, 0.384, "estimate: x0.5 and x2 the identified value"),
+    ("servo armature (kg m2)", 0.0035, 0.014, "estimate: x0.5 and x2 the identified value (the horn's "
+     "load in the recordings is unknown)"),
     ("foot solref (s)", 0.005, 0.02, "estimate: Shore A50 rubber, stiffer and softer"),
     ("floor friction while twitching", 1.0, 2.0, "estimate: rubber on a hard floor to rubber on rubber mats"),
     ("body mass (x)", 0.8, 1.2, "estimate: the battery and board masses (bioloid-facts.md)"),
@@ -88,6 +93,21 @@ def _variant_catalogue(parameter: str, value: float) -> Catalogue:
     return Catalogue(parts, cat.directory)
 
 
+# the quadruped's four hips on another kit body: its ports, front left, front right, rear left, rear right
+BODY_PORTS = {"spine": ("left_front", "right_front", "left_rear", "right_rear"),
+              "spine_long": ("left_front", "right_front", "left_rear", "right_rear"),
+              "spine_xl": ("left_1", "right_1", "left_4", "right_4")}
+
+
+def _on_body(text: str, body: str) -> str:
+    """The quadruped's design text with its legs on ``body``'s corner ports instead of the long
+    spine's (the footprint: 140, 200 and 300 mm from front feet to rear feet)."""
+    text = text.replace("body: spine_long", f"body: {body}")
+    for old, new in zip(BODY_PORTS["spine_long"], BODY_PORTS[body]):
+        text = text.replace(f"body.{old},", f"body.{new},")
+    return text
+
+
 def evaluate(job: tuple[str, str, object, int]) -> dict:
     """Learn and walk ``design`` with one parameter changed; the figures of the table."""
     design, parameter, value, starts = job
@@ -99,11 +119,13 @@ def evaluate(job: tuple[str, str, object, int]) -> dict:
         soft = PAPER_SOFT if value == "paper" else TWITCH_SOFT
     elif parameter.startswith("floor friction"):
         floor = float(value)
-    elif parameter != "baseline" and not parameter.startswith("femur"):
+    elif parameter != "baseline" and not parameter.startswith(("shin", "body (")):
         catalogue = _variant_catalogue(parameter, float(value))
-    if parameter.startswith("femur"):  # a leg dimension: the design's femur, a shorter beam
+    if parameter.startswith(("shin", "body (")):  # a dimension of the design: its shin or its body
         with tempfile.TemporaryDirectory() as folder:
-            text = resolve_design(design).read_text().replace("femur: beam_40", f"femur: {value}")
+            text = resolve_design(design).read_text()
+            text = (text.replace("shin: beam_40", f"shin: {value}") if parameter.startswith("shin")
+                    else _on_body(text, str(value)))
             path = Path(folder, f"{design}.yaml")
             path.write_text(text)
             compiled = compile_design(path, catalogue)
@@ -113,10 +135,18 @@ def evaluate(job: tuple[str, str, object, int]) -> dict:
     result = learn(compiled, record_history=False, soft=soft, settings=settings)
     robot = ROBOTS[design]
     a = agreement(result.k, robot, result.limbs)
+    jacobian, impact = jacobian_agreement(result), impact_agreement(result, robot.design)
     n = len(result.limbs)
-    walking = WalkSettings(duration=DURATION[design])
-    walked = summarize(walk(compiled, result.k, result.sigma, np.zeros(n), walking))
-    robot_walk = summarize(walk(compiled, robot.k_in(result.limbs), result.sigma, np.zeros(n), walking))
+    walking = WalkSettings(duration=DURATION[robot.design])
+    try:
+        walked = summarize(walk(compiled, result.k, result.sigma, np.zeros(n), walking))
+        robot_walk = summarize(walk(compiled, robot.k_in(result.limbs), result.sigma, np.zeros(n), walking))
+    except SimulationError as e:  # e.g. it falls over: the row says so
+        return {"design": design, "parameter": parameter, "value": value, "own_limb": result.found,
+                "motors": result.limb_motors, "agreement": a.to_dict(),
+                "jacobian": None if jacobian is None else jacobian.to_dict(),
+                "impact": None if impact is None else impact.to_dict(), "failed": str(e),
+                "k": result.k.tolist(), "wall_time": time.perf_counter() - start}
     random_ok = None
     if starts:
         random_ok = 0
@@ -128,6 +158,8 @@ def evaluate(job: tuple[str, str, object, int]) -> dict:
     return {"design": design, "parameter": parameter, "value": value,
             "own_limb": result.found, "motors": result.limb_motors,
             "agreement": a.to_dict(), "direction_agreement": result.direction_agreement,
+            "jacobian": None if jacobian is None else jacobian.to_dict(),
+            "impact": None if impact is None else impact.to_dict(),
             "gait": walked.gait, "paper_gait": robot.walks_its_gait(walked.groups), "speed": walked.speed,
             "robot_k_gait": robot_walk.gait, "robot_k_paper_gait": robot.walks_its_gait(robot_walk.groups),
             "robot_k_speed": robot_walk.speed, "random_paper_gait": random_ok, "starts": starts,
@@ -140,23 +172,29 @@ def jobs(starts: int) -> list[tuple[str, str, object, int]]:
     for parameter, low, high, _ in BOUNDS:
         points += [(parameter, low), (parameter, high)]
     points.append(("soft servos while twitching", "paper"))
-    points.append(("femur (shipped: beam_40, 40 mm)", "beam_80"))
-    return [(d, p, v, starts if p == "baseline" else 0) for p, v in points for d in ("quadruped", "hexapod")]
+    points.append(("shin (shipped: beam_40, 40 mm)", "beam_80"))
+    runs = [(d, p, v, starts if p == "baseline" else 0) for p, v in points for d in ("quadruped", "hexapod")]
+    runs += [("quadruped", "body (shipped: spine_long)", b, 0) for b in ("spine", "spine_xl")]
+    return runs + [(d, "baseline", "catalogue", 0) for d in ("quadruped_yaw_hip", "hexapod_yaw_hip")]
 
 
 def table(rows: list[dict]) -> str:
     """The sweep as a markdown table, one line per design and parameter value."""
-    head = ("| robot | parameter | value | own limb (eq. 7) | K r entries | K r magnitudes | signs | "
-            "diagonal largest | gait from phi = 0 | speed (cm/s) | robot's K walks |")
-    lines = [head, "|" + "---|" * 11]
+    head = ("| robot | parameter | value | own limb (eq. 7) | Fig. 3 r: LC z / gyro | Fig. 4 r | "
+            "K r entries | K r magnitudes | signs | diagonal largest | gait from phi = 0 | speed (cm/s) | "
+            "robot's K walks |")
+    lines = [head, "|" + "---|" * 13]
     for r in rows:
-        a = r["agreement"]
+        a, j, i = r["agreement"], r["jacobian"], r["impact"]
+        fig3 = "-" if j is None else f"{j['load_z_r']:.2f} / {j['gyro_r']:.2f}"
+        walked = (f"{r['gait']}{' (paper)' if r['paper_gait'] else ''} | {100 * r['speed']:.1f} | "
+                  f"{r['robot_k_gait']}{' (paper)' if r['robot_k_paper_gait'] else ''}, "
+                  f"{100 * r['robot_k_speed']:.1f} cm/s") if "failed" not in r else f"{r['failed']} | - | -"
         lines.append(
-            f"| {r['design']} | {r['parameter']} | {r['value']} | {r['own_limb']}/{r['motors']} | "
+            f"| {r['design']} | {r['parameter']} | {r['value']} | {r['own_limb']}/{r['motors']} | {fig3} | "
+            f"{'-' if i is None else format(i['r'], '.2f')} | "
             f"{a['entries_r']:.2f} | {a['magnitudes_r']:.2f} | {a['signs']}/{a['n_entries']} | "
-            f"{a['diagonal_largest']}/{a['rows']} | {r['gait']}{' (paper)' if r['paper_gait'] else ''} | "
-            f"{100 * r['speed']:.1f} | {r['robot_k_gait']}{' (paper)' if r['robot_k_paper_gait'] else ''}, "
-            f"{100 * r['robot_k_speed']:.1f} cm/s |")
+            f"{a['diagonal_largest']}/{a['rows']} | {walked} |")
     return "\n".join(lines)
 
 
@@ -172,7 +210,7 @@ def main(argv=None) -> int:
     with multiprocessing.get_context("spawn").Pool(args.workers) as pool:
         rows = pool.map(evaluate, todo, chunksize=1)
     print(table(rows))
-    base = {r["design"]: r for r in rows if r["parameter"] == "baseline"}
+    base = {r["design"]: r for r in rows if r["parameter"] == "baseline" and r["starts"]}
     for design, r in base.items():
         print(f"\n{design}, catalogue values: paper gait from {r['random_paper_gait']}/{r['starts']} random "
               f"starts; Tegotae speed {100 * r['speed']:.1f} cm/s against the paper's "

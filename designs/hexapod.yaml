@@ -1,72 +1,63 @@
-# The paper's hexapod (Fig. 1b): six two-servo limbs on the long central body,
-# each with a load cell above a rubber foot. 12 servos, 6 load cells.
+# The paper's hexapod (Fig. 1b) as the robot was built: six two-servo limbs on the long central
+# body, each with a load cell above a rubber foot. 12 servos, 6 load cells.
 #
-# A limb is a hip servo on the body (its horn faces down) and a lower leg
-# hanging from the hip's horn. The knee's horn sticks 46 mm out along the knee
-# axis, so each foot sits 46 mm ahead of or behind its hip: the feet splay
-# fore and aft. 'lower_leg_mirrored' is the mirror image of 'lower_leg' (knee
-# mounted by its other side, shank on the other face of the ankle hub), so the
-# robot is mirror-symmetric about its forward axis.
-#
-# The femur is the shortest beam with which the knee still lifts the foot
-# (40 mm; without one the knee moves the foot sideways, not up): the paper's
-# limbs are servos in series with the foot as their end effector (II-A), and it
-# gives no dimensions; the robots' Table I speeds measure the legs' reach, and
-# the 80 mm femur walked 80 % faster than the robots (benchmarks/calibrate.py).
+# The limbs are designs/quadruped.yaml's (the evidence for them is there and in
+# hardware-data.md, "How the robots were built"): the hip on the body with its axis along the
+# body, every hip turned the same way (horns backward), so that it turns the leg in the lateral
+# plane and lifts and lowers the foot; the knee's axis upright, so that it swings the foot fore
+# and aft. The limbs stand on the long body's six side ports, 100 mm apart.
 name: hexapod
 forward: +x
 root: body
 assemblies:
-  lower_leg:
-    parts: &lower_leg_parts
+  leg_left:
+    parts: &leg_parts
+      hip: ax12a
+      hip_hub: hub
       knee: ax12a
       knee_hub: hub
-      femur: beam_40
+      shin: beam_40
       ankle_hub: hub
       cell: load_cell
       foot: foot
     connections:
-      - {from: knee.horn, to: knee_hub.nx}
-      - {from: knee_hub.pz, to: femur.end_a}
-      - {from: femur.end_b, to: ankle_hub.ny}
-      - {from: ankle_hub.px, to: cell.top}
+      - {from: hip.horn, to: hip_hub.nx, turn: 180}
+      - {from: hip_hub.ny, to: knee.left, turn: 180}
+      - {from: knee.horn, to: knee_hub.pz}
+      - {from: knee_hub.py, to: shin.end_a}
+      - {from: shin.end_b, to: ankle_hub.nx}
+      - {from: ankle_hub.nz, to: cell.top}
       - {from: cell.bottom, to: foot.mount}
     ports:
-      mount: knee.left
-  lower_leg_mirrored:
-    parts: *lower_leg_parts
+      mount: hip.left
+    servos:  # the hip moves the foot 122 mm/rad up and 110 sideways: the paper's unloading motor
+      hip: {role: lift}
+  leg_right:  # leg_left turned half round about the hip's axis, knee and shin on their other faces
+    parts: *leg_parts
     connections:
-      - {from: knee.horn, to: knee_hub.nx}
-      - {from: knee_hub.pz, to: femur.end_a}
-      - {from: femur.end_b, to: ankle_hub.ny}
-      - {from: ankle_hub.nx, to: cell.top}
+      - {from: hip.horn, to: hip_hub.nx, turn: 180}
+      - {from: hip_hub.py, to: knee.right, turn: 180}
+      - {from: knee.horn, to: knee_hub.pz}
+      - {from: knee_hub.ny, to: shin.end_a}
+      - {from: shin.end_b, to: ankle_hub.nx}
+      - {from: ankle_hub.nz, to: cell.top}
       - {from: cell.bottom, to: foot.mount}
     ports:
-      mount: knee.right
+      mount: hip.right
+    servos:
+      hip: {role: lift}
 parts:
   body: spine_long
-  hip_fl: ax12a
-  hip_fr: ax12a
-  hip_ml: ax12a
-  hip_mr: ax12a
-  hip_rl: ax12a
-  hip_rr: ax12a
-  leg_fl: lower_leg
-  leg_fr: lower_leg_mirrored
-  leg_ml: lower_leg
-  leg_mr: lower_leg_mirrored
-  leg_rl: lower_leg_mirrored
-  leg_rr: lower_leg
+  leg_fl: leg_left
+  leg_fr: leg_right
+  leg_ml: leg_left
+  leg_mr: leg_right
+  leg_rl: leg_left
+  leg_rr: leg_right
 connections:
-  - {from: body.left_front, to: hip_fl.bottom, turn: 180}
-  - {from: body.right_front, to: hip_fr.bottom, turn: 180}
-  - {from: body.left_mid, to: hip_ml.bottom, turn: 180}
-  - {from: body.right_mid, to: hip_mr.bottom, turn: 180}
-  - {from: body.left_rear, to: hip_rl.bottom, turn: 180}
-  - {from: body.right_rear, to: hip_rr.bottom, turn: 180}
-  - {from: hip_fl.horn, to: leg_fl.mount, turn: 90}
-  - {from: hip_fr.horn, to: leg_fr.mount, turn: 270}
-  - {from: hip_ml.horn, to: leg_ml.mount, turn: 90}
-  - {from: hip_mr.horn, to: leg_mr.mount, turn: 270}
-  - {from: hip_rl.horn, to: leg_rl.mount, turn: 270}
-  - {from: hip_rr.horn, to: leg_rr.mount, turn: 90}
+  - {from: body.left_front, to: leg_fl.mount, turn: 270}
+  - {from: body.right_front, to: leg_fr.mount, turn: 90}
+  - {from: body.left_mid, to: leg_ml.mount, turn: 270}
+  - {from: body.right_mid, to: leg_mr.mount, turn: 90}
+  - {from: body.left_rear, to: leg_rl.mount, turn: 270}
+  - {from: body.right_rear, to: leg_rr.mount, turn: 90}

@@ -26,10 +26,10 @@ servo:
   stall_torque: {value: 1.5, source: "e-manual: 1.5 N m at 12 V"}
   no_load_speed: {value: 6.18, source: "e-manual: 59 rpm at 12 V"}
   kp: {value: 9.2, source: "derived: 1.5 N m over the default compliance slope 32 x 0.00512 rad (the exported models' gain; the simulation takes it from each period's compliance setting)"}
-  load_friction: {value: 0.0, source: "none identified for the AX-12A (arXiv 2410.08650 model M3); benchmarks/calibrate.py: 0.3 changes K by less than 0.01"}
-  damping: {value: 0.24, source: "derived: stall torque / no-load speed (back-EMF); matches Menagerie OP3"}
-  armature: {value: 0.002, source: "estimate: makes a 60 deg step reach 90 % in 0.16 s as the datasheet speed implies"}
-  frictionloss: {value: 0.1, source: "estimate: the identified dry friction of Dynamixel MX-64/MX-106 gearboxes (0.1 N m, Menagerie dynamixel_2r; the smaller XL-320: 0.030, Rhoban/bam). The paper finds the two twitch directions' weights very similar (III-B.2); with the robots' soft setting they become so as friction rises (swing twitches r 0.64 / 0.74 / 0.92 on the quadruped at 0.03 / 0.05 / 0.1); benchmarks/calibrate.py"}
+  load_friction: {value: 0.0, source: "identified: 0 fits the real AX-12A's step recordings best (benchmarks/identify_servo.py; arXiv 2410.08650 model M3)"}
+  damping: {value: 0.192, source: "identified: the real AX-12A's step recordings (benchmarks/identify_servo.py, docs/physics.md); 1.5 N m over it is 7.8 rad/s, the recorded full-command speeds 6.3-7.5 against the datasheet's 6.2"}
+  armature: {value: 0.007, source: "identified: the real AX-12A's step recordings (benchmarks/identify_servo.py; horn, rotor and whatever the horn carried, which is not documented); a rotor of about 1e-7 kg m2 through the 254:1 gearbox gives 0.0065 (estimate)"}
+  frictionloss: {value: 0.054, source: "identified: the real AX-12A's step recordings (benchmarks/identify_servo.py, docs/physics.md: the rest positions inside margins 5-50 fix it); the Dynamixel MX-64/MX-106 gearboxes' 0.1 N m (Menagerie dynamixel_2r) and the XL-320's 0.030 (Rhoban/bam) on either side"}
 ports:
   horn:   {body: horn, pos: [0, 0.0135, 0.024], normal: [0, 0, 1], ref: [0, 1, 0]}
   back:   {body: case, pos: [0, 0.0135, -0.020], normal: [0, 0, -1], ref: [0, 1, 0]}

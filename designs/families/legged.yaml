@@ -1,7 +1,8 @@
-# A family of bilateral walkers: 2 to 5 pairs of the paper's two-servo limbs along a printed
-# bar, with a 40 or 80 mm femur. pairs=3 with beam_40 is the paper's hexapod on a printed
-# body instead of the kit's long spine (the limbs, their turns and mirror images are
-# designs/hexapod.yaml's); pairs=2 a quadruped, 4 an octopod, 5 a decapod.
+# A family of bilateral walkers: 2 to 5 pairs of two-servo limbs along a printed bar, with a
+# 40 or 80 mm femur. The limbs, their turns and mirror images are modkit's earlier model of the
+# paper's (designs/hexapod_yaw_hip.yaml's: a hip that swings the leg about an upright axis, a knee
+# that lifts), so pairs=3 with beam_40 is that hexapod on a printed body instead of the kit's long
+# spine; pairs=2 a quadruped, 4 an octopod, 5 a decapod.
 #
 #   modkit show designs/families/legged.yaml --set pairs=5
 #   modkit sweep designs/families/legged.yaml --set pairs=2,3,4,5 --set femur=beam_40,beam_80 --seeds 3

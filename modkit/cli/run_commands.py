@@ -60,6 +60,11 @@ def cmd_learn(args, out: Console) -> int:
     with OutputFolder.claim(out_dir, "learn", force=args.force, writes=("learning.json",)) as folder:
         result = learned(request, compiled, progress=not args.quiet)
         paths = write_learning(result, folder, figures=not args.no_figures, feet=foot_layout(compiled))
+        robot = _robot_matrix(compiled, result)
+        if robot is not None and not args.no_figures:  # the real robot's Fig. 3, 4 beside
+            from modkit.runs.robot_learning import comparison_figures
+
+            paths += list(comparison_figures(result, robot.design, folder.path_for).values())
         if not args.no_figures:
             from modkit.report.direction_figures import directions_figure
             from modkit.runs.run_files import directions
@@ -102,6 +107,24 @@ def _say_learned(out: Console, compiled, result) -> None:
                  f"r = {a.entries:+.2f} over the entries, {a.magnitudes:+.2f} over their magnitudes, "
                  f"{a.signs}/{a.n_entries} signs alike, diagonal largest in {a.diagonal_largest}/{a.rows} "
                  f"rows (the robot's: {a.robot_diagonal_largest}/{a.rows})")
+        _say_against_the_robot(out, result, robot.design)
+
+
+def _say_against_the_robot(out: Console, result, robot: str) -> None:
+    """The learned Jacobian against the real robot's Fig. 3 and eq. (7) against its Fig. 4."""
+    from modkit.runs.robot_learning import ROBOT_OFF_AXIS, impact_agreement, jacobian_agreement
+
+    j = jacobian_agreement(result) if robot == "quadruped" else None
+    if j is not None:
+        out.info(f"against the real quadruped's Jacobian (paper, Fig. 3, by limb and role): r = "
+                 f"{j.load_z_r:+.2f} over the load-cell z rows, {j.gyro_r:+.2f} over the gyro rows "
+                 f"(axes' signs {', '.join(f'{s:+d}' for s in j.gyro_signs)}); every hip rolls the body "
+                 f"one way: {'yes' if j.hips_roll_alike else 'no'}; largest knee roll or pitch "
+                 f"{j.off_axis_ratio:.2f} of the smallest hip roll (the robot's: {ROBOT_OFF_AXIS:.2f})")
+    i = impact_agreement(result, robot)
+    if i is not None:
+        out.info(f"against the real {robot}'s eq. (7) table (paper, {i.figure}): r = {i.r:+.2f}, limb "
+                 f"by limb {min(i.by_limb.values()):+.2f} to {max(i.by_limb.values()):+.2f}")
 
 
 def _walk_request(args, compiled):

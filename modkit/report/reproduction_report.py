@@ -46,7 +46,9 @@ class RobotCheck:
     walks (by name) that ended in the gait the paper reports for it, and how the learned K agrees
     with its K (``modkit.runs.hardware.MatrixAgreement.to_dict()``): Pearson correlation over the
     entries and over their magnitudes, entries of the robot's sign (of how many), and rows whose
-    diagonal is the largest, learned and robot's (of how many)."""
+    diagonal is the largest, learned and robot's (of how many); the learned Jacobian against the
+    robot's Fig. 3 and eq. (7) against its Fig. 4 (``modkit.runs.robot_learning``'s agreements,
+    ``to_dict()``; None where the paper has no such table)."""
 
     k: np.ndarray
     in_paper_gait: frozenset[str]
@@ -57,6 +59,8 @@ class RobotCheck:
     diagonal_largest: int
     robot_diagonal_largest: int
     rows: int
+    jacobian: dict | None = None
+    impact: dict | None = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -297,9 +301,10 @@ def _amputated(lost: str) -> Measure:
     def cells(m: Reproduction) -> tuple[str, ...]:
         r = m.results[f"hexapod amputate {lost}"]
         a = r.get("after", {})
+        stopped = f"; stopped: {r['failure']}" if r.get("failure") else ""
         return (f"{r.get('before', {}).get('gait')}",
-                f"{a.get('gait')} ({_cm(a.get('speed', 0))}, radius {_m(a.get('radius_of_curvature'))})",
-                _fmt_s(r.get("reconvergence_time")))
+                f"{a.get('gait')} ({_cm(a.get('speed', 0))}, radius {_m(a.get('radius_of_curvature'))}"
+                f"{stopped})", _fmt_s(r.get("reconvergence_time")))
     return cells
 
 
@@ -463,7 +468,34 @@ def _against_the_robots(m: Reproduction) -> list[str]:
     for name, lr in m.learned.items():
         L += [f"{name}: K learned in modkit, then the real robot's (columns: load cell j):\n",
               *_matrices(lr.k, m.robots[name].k, lr.limbs), ""]
-    return L + [_images(m, ("quadruped robot k", "hexapod robot k"))]
+    return L + [_images(m, ("quadruped robot k", "hexapod robot k")), *_jacobians(m)]
+
+
+def _jacobians(m: Reproduction) -> list[str]:
+    """What the robots learned before K: the quadruped's Jacobian (Fig. 3) and the eq. (7)
+    tables (Fig. 4a, 4b) against modkit's, matched by limb and role (the paper's hip is modkit's
+    lift servo, its knee the swing servo)."""
+    rows = []
+    for name, r in m.robots.items():
+        j, i = r.jacobian, r.impact
+        rows.append([name, "-" if j is None else f"{j['load_z_r']:+.2f}",
+                     "-" if j is None else f"{j['gyro_r']:+.2f} ({j['gyro_r_unsigned']:+.2f})",
+                     "-" if j is None else ("yes" if j["hips_roll_alike"] else "no"),
+                     "-" if j is None else f"{j['off_axis_ratio']:.2f}",
+                     "-" if i is None else f"{i['figure']}: {i['r']:+.2f}",
+                     "-" if i is None else f"{i['by_limb_min']:+.2f}"])
+    return ["### The learned Jacobian against the real robots' (Fig. 3, Fig. 4)\n",
+            "Matched by limb and role (the paper's hip is modkit's lift servo, its knee the swing "
+            "servo), in the robots' own motor and cell numbering (`modkit/runs/robot_learning.py`). "
+            "Pearson r over Fig. 3's four load-cell z rows and over its three gyro rows (each gyro "
+            "axis up to one sign for the whole matrix, the IMU's mounting on the robot being "
+            "unknown; in brackets without). The robot's hips all roll the body one way, and no "
+            "knee's roll or motor's pitch reaches 0.21 of the smallest hip roll (18 of 86).\n",
+            *markdown_table(["robot", "load-cell z rows (Fig. 3)", "gyro rows (Fig. 3)",
+                             "every hip rolls one way", "largest knee roll or pitch / smallest hip roll",
+                             "eq. (7) table", "eq. (7) limb by limb (lowest r)"], rows), "",
+            _images(m, [k for k in ("quadruped robot jacobian", "quadruped robot impact",
+                                    "hexapod robot impact") if k in m.figures])]
 
 
 def _convergence(m: Reproduction) -> list[str]:

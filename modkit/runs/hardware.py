@@ -57,7 +57,9 @@ HEXAPOD = RobotMatrix(
     0.15, "paper Fig. 6b; firmware robotis/hardcoded_parameters.h (hardware-data.md); sigma 0.15 in "
     "the firmware, 0.1206 in the analysis script", (("R1", "L3"), ("R2", "L2"), ("R3", "L1")))
 
-ROBOTS = {r.design: r for r in (QUADRUPED, HEXAPOD)}
+# the shipped designs that model each robot: as it was built, and modkit's earlier model of it
+ROBOTS = {"quadruped": QUADRUPED, "quadruped_yaw_hip": QUADRUPED, "hexapod": HEXAPOD,
+          "hexapod_yaw_hip": HEXAPOD}
 
 
 @dataclass(frozen=True)

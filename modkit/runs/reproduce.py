@@ -25,6 +25,7 @@ from modkit.runs.experiments import Case, case_document, run_cases
 from modkit.runs.hardware import ROBOTS, agreement
 from modkit.runs.inputs import fixed_offsets
 from modkit.runs.request import Coefficients, Command, HardCodedGait, RunError, RunRequest, random_phases
+from modkit.runs.robot_learning import comparison_figures, impact_agreement, jacobian_agreement
 from modkit.shipped import shipped_designs
 from modkit.sim import events as ev
 from modkit.sim.learning import OMEGA, versions
@@ -123,7 +124,8 @@ def _direction_cases(name: str, compiled, learning, duration: float) -> list[Cas
 def _figures(learned: dict, outcomes: dict, folder: OutputFolder) -> dict:
     """The paper's figures for both robots into ``folder``: the quadruped's Jacobian (Fig. 3),
     the limb assignments (Fig. 4), K (Fig. 5, 6) and the gait diagrams (Fig. 7, 8) of the walks
-    from phi = 0 with the learned K (their cases' records)."""
+    from phi = 0 with the learned K (their cases' records); K, the Jacobian and eq. (7) beside the
+    real robots' (:mod:`modkit.runs.robot_learning`)."""
     from modkit.report import figures as lf
     from modkit.report.walk_figures import gait_diagram
     from modkit.sim.walking import summarize
@@ -139,6 +141,8 @@ def _figures(learned: dict, outcomes: dict, folder: OutputFolder) -> dict:
         out[f"{name} robot k"] = lf.matrix_comparison(lr, ROBOTS[name].k_in(lr.limbs),
                                                       at(f"{name}_k_against_robot.png"),
                                                       ROBOTS[name].source.split(";")[0])
+        for key, path in comparison_figures(lr, name, at).items():  # the robot's Fig. 3, 4a, 4b beside
+            out[f"{name} robot {key}"] = path
         record = outcomes[f"{name} learned zero"].record
         out[f"{name} gait"] = gait_diagram(record, summarize(record),
                                            at(f"{name}_{gait_fig}_gait_diagram.png"))
@@ -189,7 +193,10 @@ def _report(results, learned, cases, wall, workers, figures: dict, reach: dict) 
         robot = ROBOTS[name]
         in_gait = frozenset(n for n, r in results.items() if n.startswith(f"{name} ")
                             and robot.walks_its_gait(r.get("after", {}).get("groups") or []))
-        robots[name] = RobotCheck(robot.k_in(lr.limbs), in_gait, **agreement(lr.k, robot, lr.limbs).to_dict())
+        jacobian, impact = jacobian_agreement(lr), impact_agreement(lr, name)
+        robots[name] = RobotCheck(robot.k_in(lr.limbs), in_gait, **agreement(lr.k, robot, lr.limbs).to_dict(),
+                                  jacobian=None if jacobian is None else jacobian.to_dict(),
+                                  impact=None if impact is None else impact.to_dict())
     walks = [Walk(c.name, c.group, c.events[0].at if c.events else None) for c in cases]
     return reproduction_markdown(Reproduction(
         results=results, learned=learned, walks=walks, robots=robots, reach=reach,

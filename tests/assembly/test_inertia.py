@@ -17,8 +17,9 @@ from modkit.assembly.inertia import link_inertial
 
 @pytest.fixture(scope="module")
 def body():
-    """The quadruped's central body (the spine's one body), as if alone in a link at its origin."""
-    spine = next(b for b in compiled("quadruped").robot.bodies if b.part_type.name == "spine")
+    """The yaw-hip quadruped's central body (the spine's one body), as if alone in a link at its
+    origin."""
+    spine = next(b for b in compiled("quadruped_yaw_hip").robot.bodies if b.part_type.name == "spine")
     return dataclasses.replace(spine, in_link=np.eye(4))
 
 

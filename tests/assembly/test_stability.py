@@ -123,9 +123,12 @@ def test_the_centre_of_mass_is_mujocos(name):
 
 def test_the_quadruped_stands_with_its_feet_rectangle_to_spare_and_lifts_onto_a_diagonal():
     """Its centre of mass is at the middle of the rectangle of its feet: the margin is the
-    nearer half side, and lifting any foot leaves it on the diagonal between two others."""
-    r = report("quadruped")
-    feet = np.array([l.foot_position[:2] for l in compiled("quadruped").limb_map.limbs])
+    nearer half side, and lifting any foot leaves it on the diagonal between two others.
+
+    The yaw-hip quadruped's geometry: on the quadruped as built every leg sets its foot behind
+    its hip, so the centre of mass is not at the middle of its feet (`modkit show quadruped`)."""
+    r = report("quadruped_yaw_hip")
+    feet = np.array([l.foot_position[:2] for l in compiled("quadruped_yaw_hip").limb_map.limbs])
     assert np.allclose(r.com, 0.0, atol=1e-6)
     assert r.neutral_margin == pytest.approx(min(np.abs(feet).max(axis=0)), abs=1e-6)  # 116 mm
     assert all(abs(l.margin) < 1e-6 for l in r.lifted)
@@ -183,7 +186,7 @@ def test_a_foot_off_the_floor_carries_no_weight_and_a_servo_of_no_limb_is_listed
 # --- the command line ----------------------------------------------------------------------------
 
 def test_show_prints_the_margins_and_the_labels_symmetry(capsys):
-    assert main(["show", "quadruped"]) == 0
+    assert main(["show", "quadruped_yaw_hip"]) == 0  # the margins of its geometry, as above
     out = capsys.readouterr().out.splitlines()
     start = out.index("stability (centre of mass inside the feet's support polygon, mm to its nearest edge):")
     assert out[start + 1:start + 5] == [

@@ -349,7 +349,8 @@ def test_a_coefficient_files_problem_names_the_file(tmp_path, capsys, diagonal, 
     and says the sigma was not in it (issue 32, item 17: "K: has a zero trace", "'sigma' is inf")."""
     path = tmp_path / "k.json"
     path.write_text(json.dumps({"k": [[diagonal if i == j else 0.0 for j in range(4)] for i in range(4)]}))
-    code, err = run(capsys, "walk", "quadruped", "--coefficients", str(path), "--duration", "3",
+    # the sigma section IV gives scales with the robot's weight: the yaw-hip quadruped's is 1.8e299
+    code, err = run(capsys, "walk", "quadruped_yaw_hip", "--coefficients", str(path), "--duration", "3",
                     "--no-video", "-q", "-o", str(tmp_path / "w"))
     assert code == 1 and err.startswith(f"{path}: {says}"), err
     assert not (tmp_path / "w").exists()
@@ -389,9 +390,12 @@ def test_a_negative_list_after_an_option_is_its_value(tmp_path, capsys):
 
 def test_servos_that_never_moved_are_named(tmp_path, capsys):
     """`learn --amplitude 1e-300` listed the servos by index (issue 32, item 17)."""
-    code, err = run(capsys, "learn", "quadruped", "--amplitude", "1e-300", "-q", "-o", str(tmp_path / "l"))
+    # the yaw-hip quadruped: its servos hip_fl.. are the ones that do not move
+    code, err = run(capsys, "learn", "quadruped_yaw_hip", "--amplitude", "1e-300", "-q",
+                    "-o", str(tmp_path / "l"))
     assert code == 1
-    assert "quadruped's servos hip_" in err and "(got [" not in err and "learn --amplitude DEG" in err
+    assert "quadruped_yaw_hip's servos hip_fl, hip_fr, hip_rl, hip_rr did not move" in err
+    assert "(got [" not in err and "learn --amplitude DEG" in err
 
 
 @pytest.mark.parametrize("text", [

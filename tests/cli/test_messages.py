@@ -24,7 +24,8 @@ from modkit.io.yamlsource import YamlSyntaxError, load_yaml
 from modkit.shipped import resolve_design, shipped_designs
 
 REPO = Path(__file__).resolve().parents[2]
-QUADRUPED = (REPO / "designs" / "quadruped.yaml").read_text()
+# the yaw-hip quadruped's text: the tests below edit its part, port and connection names
+QUADRUPED = (REPO / "designs" / "quadruped_yaw_hip.yaml").read_text()
 
 
 def errors_of(capsys, *argv) -> list[str]:

@@ -20,7 +20,8 @@ def test_every_shipped_design_survives_a_yaml_round_trip():
 
 
 def test_sub_assemblies_expand_with_prefixed_names():
-    design = load_design(REPO / "designs/hexapod.yaml")
+    # the yaw-hip hexapod: the names and connections of its lower_leg sub-assemblies
+    design = load_design(REPO / "designs/hexapod_yaw_hip.yaml")
     names = {p.name for p in design.parts}
     for leg in ("fl", "fr", "ml", "mr", "rl", "rr"):
         assert {f"leg_{leg}.knee", f"leg_{leg}.cell", f"leg_{leg}.foot", f"hip_{leg}"} <= names
@@ -34,7 +35,7 @@ def test_sub_assemblies_expand_with_prefixed_names():
 
 
 def test_the_builder_makes_the_same_design_as_yaml():
-    yaml_design = load_design(REPO / "designs/quadruped.yaml")
+    yaml_design = load_design(REPO / "designs/quadruped_yaw_hip.yaml")  # built below part by part
     inner = (("knee.horn", "knee_hub.nx"), ("knee_hub.pz", "femur.end_a"),
              ("femur.end_b", "ankle_hub.ny"))
     parts = tuple(PartInstance(n, t) for n, t in (
@@ -45,7 +46,7 @@ def test_the_builder_makes_the_same_design_as_yaml():
             AssemblyConnection(f"ankle_hub.{shank_face}", "cell.top"),
             AssemblyConnection("cell.bottom", "foot.mount"))
         return SubAssembly("lower_leg", parts, connections, (("mount", mount),))
-    b = DesignBuilder("quadruped", root="body", root_type="spine", forward="+x")
+    b = DesignBuilder("quadruped_yaw_hip", root="body", root_type="spine", forward="+x")
     for leg in ("fl", "fr", "rl", "rr"):
         b.add(f"hip_{leg}", "ax12a")
     for leg in ("fl", "fr", "rl", "rr"):
@@ -66,7 +67,7 @@ def test_the_builder_makes_the_same_design_as_yaml():
 
 
 def test_overrides_are_applied_and_marked():
-    text = (REPO / "designs/quadruped.yaml").read_text() + (
+    text = (REPO / "designs/quadruped_yaw_hip.yaml").read_text() + (  # its servo names
         "servos:\n  hip_fl: {sign: -1}\n  leg_fl.knee: {role: other}\n")
     m = modkit.compile_design(parse_design(text, "q.yaml")).limb_map
     hip, knee = m.servo("hip_fl"), m.servo("leg_fl.knee")

@@ -462,9 +462,9 @@ def test_the_guide_shows_the_cli_the_family_section_names(capsys, tmp_path):
 
 def test_hostile_substitutions_are_refused_quickly_and_located():
     # a long string of ${} that make nothing: refused by its own length, before any is evaluated
-    base = (REPO / "designs" / "quadruped.yaml").read_text()
-    declared = "name: quadruped\nparameters:\n  s: {type: string, default: ''}"
-    family = base.replace("name: quadruped", declared, 1)
+    base = (REPO / "designs" / "quadruped_yaw_hip.yaml").read_text()  # its body is a 'spine'
+    declared = "name: quadruped_yaw_hip\nparameters:\n  s: {type: string, default: ''}"
+    family = base.replace("name: quadruped_yaw_hip", declared, 1)
     long = family.replace("  body: spine\n", '  body: "spine' + "${s}" * 30000 + '"\n', 1)
     with pytest.raises(DesignError) as info:
         parse_design(long, "long.yaml")

@@ -49,9 +49,11 @@ def test_each_servo_has_its_hinge_and_actuator_with_the_catalogues_numbers(scene
         hinge = model.joint(names.joints[joint.name])
         assert hinge.type == mujoco.mjtJoint.mjJNT_HINGE
         assert hinge.damping[0] == pytest.approx(servo.damping.value)
-        # damping is what stops a saturated servo at its no-load speed
-        assert servo.damping.value == pytest.approx(servo.stall_torque.value / servo.no_load_speed.value,
-                                                    rel=0.05)
+        # damping is what stops a saturated servo: the damping identified from the real servo's
+        # step recordings (parts/ax12a.yaml) stops it at 1.5 / 0.192 = 7.8 rad/s, faster than the
+        # datasheet's no-load speed (6.18 rad/s; the recordings' full-command speeds: 6.3-7.5)
+        assert servo.stall_torque.value / servo.damping.value == pytest.approx(7.8, abs=0.05)
+        assert servo.stall_torque.value / servo.damping.value > servo.no_load_speed.value
         assert hinge.armature[0] == pytest.approx(servo.armature.value)
         assert hinge.frictionloss[0] == pytest.approx(servo.frictionloss.value)
         np.testing.assert_allclose(hinge.range, servo.range.value)

@@ -89,9 +89,9 @@ def test_a_pictures_digest_follows_what_it_shows_and_nothing_else(tmp_path):
     from modkit import compile_design, load_catalogue
     from modkit.design.dsl import parse_design
 
-    path = REPO / "designs" / "quadruped.yaml"
+    path = REPO / "designs" / "quadruped_yaw_hip.yaml"  # a design with a 'femur: beam_40' line
     text = path.read_text()
-    digest = render.picture_digest(compiled("quadruped"))
+    digest = render.picture_digest(compiled("quadruped_yaw_hip"))
     commented = compile_design(parse_design("# a comment\n" + text, str(path)))
     assert render.picture_digest(commented) == digest
     femur = re.sub(r"femur: beam_(40|80)", lambda m: "femur: beam_" + {"40": "80", "80": "40"}[m[1]],

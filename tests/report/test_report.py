@@ -83,7 +83,8 @@ def test_the_report_names_the_gait_locates_the_limbs_and_gives_duty_factors(tmp_
     doc, text = report(tmp_path, "quadruped", trot())
     assert "walked a **trot** gait, (R1L2)(R2L1): R1 (front right) with L2 (rear left); " \
            "R2 (rear right) with L1 (front left), the groups 180° apart in phase" in text
-    assert "| R2 | rear right | 1 | leg_rr.knee | hip_rr | 0 | 50 % |" in text
+    # the quadruped as built: the hip lifts the foot, the knee swings it (the paper's II-A.4)
+    assert "| R2 | rear right | 1 | leg_rr.hip | leg_rr.knee | 0 | 50 % |" in text
     assert "| gait | trot (R1L2)(R2L1) |" in text and "| duty factors | R2 50 %" in text
     assert "in a straight line" in text and "locked quickly" in text
     assert "## What fell short\n\nNothing" in text

@@ -113,7 +113,12 @@ def checkerboard(n: int = 4) -> np.ndarray:
 
 FIGURES = {key: f"figures/{key.replace(' ', '_')}.png" for key in (
     "quadruped jacobian", "quadruped assignment", "hexapod assignment", "quadruped k", "hexapod k",
-    "quadruped robot k", "hexapod robot k", "quadruped gait", "hexapod gait")}
+    "quadruped robot k", "hexapod robot k", "quadruped gait", "hexapod gait", "quadruped robot jacobian",
+    "hexapod robot impact")}
+# modkit.runs.robot_learning.JacobianAgreement.to_dict() of a stand-in quadruped
+JACOBIAN = {"load_z_r": 0.712, "gyro_r": 0.654, "gyro_r_unsigned": -0.45, "gyro_signs": [-1, 1, 1],
+            "hip_roll": [56.0] * 8, "hips_roll_alike": True, "knee_roll_max": 1.2, "pitch_max": 98.0,
+            "off_axis_ratio": 1.75}
 
 
 def reproduction(results_: dict | None = None, quadruped_wrong: int | None = None) -> Reproduction:
@@ -123,8 +128,10 @@ def reproduction(results_: dict | None = None, quadruped_wrong: int | None = Non
     robots = {"quadruped": RobotCheck(np.eye(4), frozenset(
         ["quadruped learned zero", "quadruped robot K zero", "quadruped learned random 0",
          "quadruped learned random 1", "quadruped robot K random 1"]),
-        0.99, -0.32, 16, 16, 0, 4, 4),
-        "hexapod": RobotCheck(np.eye(6), frozenset(["hexapod robot K zero"]), 0.88, 0.70, 31, 36, 6, 6, 6)}
+        0.99, -0.32, 16, 16, 0, 4, 4, jacobian=JACOBIAN,
+        impact={"figure": "Fig. 4a", "r": 0.05, "by_limb_min": -0.3}),
+        "hexapod": RobotCheck(np.eye(6), frozenset(["hexapod robot K zero"]), 0.88, 0.70, 31, 36, 6, 6, 6,
+                              impact={"figure": "Fig. 4b", "r": 0.61, "by_limb_min": 0.41})}
     return Reproduction(results=results() if results_ is None else results_, learned=learned,
                         walks=walks(), robots=robots, reach={"quadruped": 0.097, "hexapod": 0.097},
                         figures=FIGURES, random_starts=STARTS,
@@ -153,6 +160,7 @@ def test_the_report_keeps_its_title_and_sections(report):
     headings = [line for line in report.splitlines() if line.startswith("#")]
     assert headings == ["# Reproduction of the paper's results with modkit",
                         "## Learning (section III-B)", "### The learned K against the real robots' K",
+                        "### The learned Jacobian against the real robots' (Fig. 3, Fig. 4)",
                         "## Gait convergence (section V-A)", "## Table I: speed and straightness",
                         "## Robustness (section V-B)", "### Table II: one load cell kept",
                         "### Amputation (Fig. 9e2)", "## Gait transitions (section V-C)",
@@ -169,7 +177,7 @@ def test_every_table_is_well_formed(report):
         elif current:
             tables.append(current)
             current = []
-    assert len(tables) == 12
+    assert len(tables) == 13
     for table in tables:
         width = table[0].count("|")
         assert table[1] == "|---" * (width - 1) + "|"
@@ -204,6 +212,12 @@ def test_modkits_values_are_the_measured_numbers(report):
                                             f"yes ({TROT}) / yes ({TROT})", "2/2 / 1/2"]
     assert row(report, "hexapod", robots)[6:] == [f"no ({HEXAPOD_GAIT}) / yes ({HEXAPOD_GAIT})", "0/2 / 0/2"]
     assert row(report, "quadruped heading 90")[2:5] == ["3.0 cm/s", "-2.5 deg", "0.1 cm/s"]
+    jacobians = "### The learned Jacobian against the real robots' (Fig. 3, Fig. 4)"
+    assert row(report, "quadruped", jacobians)[1:] == ["+0.71", "+0.65 (-0.45)", "yes", "1.75",
+                                                       "Fig. 4a: +0.05", "-0.30"]
+    assert row(report, "hexapod", jacobians)[1:] == ["-", "-", "-", "-", "Fig. 4b: +0.61", "+0.41"]
+    assert "![quadruped robot jacobian](figures/quadruped_robot_jacobian.png)" in report
+    assert "quadruped robot impact" not in report  # a figure not made is not linked
     assert row(report, "3.14") == ["3.14", TROT, TROT, TROT]
 
 
@@ -260,6 +274,9 @@ def test_a_walk_that_stopped_says_why():
     line = next(line for line in text.splitlines() if line.startswith("| hexapod turn left"))
     assert line.startswith("| hexapod turn left (stopped: the body fell over at 3.2 s) |")
     assert line.count("|") == 7  # the reason inside the row's first cell: a reader drops no cell
+    broken["hexapod amputate R2+L3"]["failure"] = "the robot fell over"
+    amputated = row(reproduction_markdown(reproduction(broken)), "R2+L3")
+    assert amputated[3].endswith("; stopped: the robot fell over)") and len(amputated) == 5
 
 
 def test_the_papers_table_is_data():

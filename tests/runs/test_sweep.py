@@ -39,11 +39,14 @@ GRID = (("femur", ("beam_80", "beam_40")),)  # given out of order: the table sor
 
 
 def family_text(name: str = "quad_${femur}") -> str:
-    """The shipped quadruped as a family of one parameter, its femur."""
-    text = (REPO / "designs" / "quadruped.yaml").read_text()
-    text = text.replace("name: quadruped\n", f"name: {name}\nparameters:\n  femur: {{type: string, "
-                        "default: beam_40, values: [beam_40, beam_80]}\n", 1)
-    return text.replace("femur: beam_40", "femur: ${femur}")
+    """The shipped yaw-hip quadruped (the quadruped as built has no femur, only a 40 mm shin) as
+    a family of one parameter, its femur."""
+    shipped = (REPO / "designs" / "quadruped_yaw_hip.yaml").read_text()
+    text = shipped.replace("name: quadruped_yaw_hip\n", f"name: {name}\nparameters:\n  femur: "
+                           "{type: string, default: beam_40, values: [beam_40, beam_80]}\n", 1)
+    family = text.replace("femur: beam_40", "femur: ${femur}")
+    assert shipped != text != family, "the design no longer has the name and femur replaced here"
+    return family
 
 
 @pytest.fixture(scope="module")

@@ -63,7 +63,7 @@ def test_the_spine_driven_bends_with_the_gait_and_held_does_not(spine):
 
 
 def test_the_body_role_is_for_servos_of_no_limb(tmp_path):
-    text = (modkit.shipped.shipped_designs()["quadruped"].read_text()
+    text = (modkit.shipped.shipped_designs()["quadruped_yaw_hip"].read_text()  # its servo names
             + "servos:\n  hip_fl: {role: body}\n")
     design = tmp_path / "bad.yaml"
     design.write_text(text)
