@@ -28,13 +28,15 @@ from modkit.report.drawing import (
 
 
 def side_by_side(ours: np.ndarray, robot: np.ndarray, rows: Sequence[str], cols: Sequence[str],
-                 path: Path, title: str, caption: str, bar_label: str) -> Path:
-    """``ours`` beside ``robot`` (the same shape, rows and columns), one colour scale from
-    -100 to 100, written to ``path``."""
-    return save(_draw_side_by_side(ours, robot, rows, cols, title, caption, bar_label), path)
+                 path: Path, title: str, caption: str, bar_label: str, signed: bool = True) -> Path:
+    """``ours`` beside ``robot`` (the same shape, rows and columns) on one colour scale, to the
+    larger magnitude of the two: blue to red about 0 when ``signed``, else white to red from 0;
+    written to ``path``."""
+    return save(_draw_side_by_side(ours, robot, rows, cols, title, caption, bar_label, signed), path)
 
 
-def _draw_side_by_side(ours, robot, rows, cols, title: str, caption: str, bar_label: str) -> Drawn:
+def _draw_side_by_side(ours, robot, rows, cols, title: str, caption: str, bar_label: str,
+                       signed: bool = True) -> Drawn:
     ours, robot = np.asarray(ours, dtype=float), np.asarray(robot, dtype=float)
     vmax = float(max(np.abs(ours).max(), np.abs(robot).max(), 1.0))
     box_w, box_h = 0.34 * len(cols) + 0.4, 0.26 * len(rows) + 0.4
@@ -44,9 +46,10 @@ def _draw_side_by_side(ours, robot, rows, cols, title: str, caption: str, bar_la
     height = 2 * EDGE + col_names + box_h + title_space(9)
     fig = figure(width, height)
     left_ax, right_ax = fig.add_subplot(1, 2, 1), fig.add_subplot(1, 2, 2)
-    heatmap(left_ax, ours, rows, cols, "learned in modkit", vmax=vmax)
-    bar = colorbar(heatmap(right_ax, robot, rows, cols, "learned by the real robot (the paper)", vmax=vmax),
-                   bar_label)
+    cmap = "RdBu_r" if signed else "Reds"
+    heatmap(left_ax, ours, rows, cols, "learned in modkit", vmax=vmax, cmap=cmap)
+    bar = colorbar(heatmap(right_ax, robot, rows, cols, "learned by the real robot (the paper)", vmax=vmax,
+                           cmap=cmap), bar_label)
     bottom, top = EDGE + col_names, height - EDGE - title_space(9)
     left_ax.set_position(rect(fig, EDGE + names, bottom, box_w, top - bottom))
     x = EDGE + names + box_w + 0.3 + names

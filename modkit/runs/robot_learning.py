@@ -265,7 +265,7 @@ def comparison_figures(result, robot: str, path_for) -> dict:
             f"Each motor's impact on each load cell (eq. 7: the norm of its x, y, z weights), in "
             f"{table.figure}'s layout (columns: the robot's motor numbers with their limb and joint; rows: "
             "its load cells); modkit's rescaled so that its largest entry is the paper's largest. A motor "
-            "is assigned to the limb of the cell it moves most.", "eq. (7) impact")
+            "is assigned to the limb of the cell it moves most.", "eq. (7) impact", signed=False)
     return out
 
 

@@ -19,3 +19,10 @@ def test_both_matrices_share_one_scale_and_the_page_says_what_it_shows(tmp_path)
     path = side_by_side(ours, robot, ["a", "b"], ["M1", "M2"], tmp_path / "pair.png", "title", "caption",
                         "units")
     assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_a_table_of_magnitudes_reads_from_zero():
+    drawn = _draw_side_by_side(np.array([[1.0, 50.0]]), np.array([[80.0, 3.0]]), ["a"], ["M1", "M2"],
+                               "t", "c", "impact", signed=False)
+    left = next(ax for ax in drawn.figure.axes if ax.get_label() != "<colorbar>")
+    assert left.images[0].get_clim() == (0.0, 80.0) and left.images[0].cmap.name == "Reds"
