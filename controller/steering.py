@@ -59,6 +59,16 @@ class LimbPushes:
         """Each limb's push along ``heading`` (rad from the forward axis), N per radian."""
         return self.force @ np.array([math.cos(heading), math.sin(heading)])
 
+    def strength(self, heading: float) -> float:
+        """How strongly the limbs together push the body along ``heading`` (rad): the sum of
+        their pushes' magnitudes along it, N per radian."""
+        return float(np.sum(np.abs(self.along(heading))))
+
+    def best_heading(self, steps: int = 72) -> float:
+        """The heading (rad, one of ``steps`` round the circle) the limbs push along most strongly."""
+        headings = np.linspace(0.0, 2 * math.pi, steps, endpoint=False)
+        return float(headings[int(np.argmax([self.strength(h) for h in headings]))])
+
     @property
     def lever(self) -> np.ndarray:
         """Each limb's push's lever about the body's centre, (p_i x u_i)_z (n_limbs,), m."""

@@ -183,10 +183,33 @@ def _run(args, out: Console, kind: str, with_model: bool) -> int:
         with OutputFolder.claim(run_folder(args, compiled), kind, force=args.force,
                                 writes=RUN_FILES) as folder, Drawing(folder, started=started) as drawing:
             outcome = execute(request, compiled, folder, progress=not args.quiet, drawing=drawing,
-                              model=with_model, on_learning=lambda learning: out.detail(
-                                  f"learned: {learning.found}/{learning.limb_motors} motors on their "
-                                  "own limb"))
+                              model=with_model, on_learning=lambda learning: _say_learned_for_walk(
+                                  out, compiled, request, learning))
     return _say_walked(args, out, outcome, folder.path / "report.md")
+
+
+# A heading more than SLANT (rad) off the line the limbs push along best is warned of where they
+# push across it at less than CRABBING of along it. Measured (docs/directions.md): the robots as
+# built push across at 17 % (quadruped) and 6 % (hexapod) and do not walk sideways; the earlier
+# models at 48-50 % and walk sideways at 2.5-2.9 cm/s; the bilateral octopod 33 %, quadruped_3dof 69 %.
+SLANT, CRABBING = math.radians(15.0), 0.3
+
+
+def _say_learned_for_walk(out: Console, compiled, request, learning) -> None:
+    """What a run that learns says once it has: how many motors eq. (7) found on their own limb,
+    and a warning when its limbs can hardly push the body the commanded way (the robots as built:
+    their knees swing every foot fore and aft, so none walks sideways, docs/directions.md)."""
+    from modkit.sim.steering import crabbing
+
+    out.detail(f"learned: {learning.found}/{learning.limb_motors} motors on their own limb")
+    heading = request.command.heading
+    if heading is None:
+        return
+    across, best = crabbing(compiled, learning.jacobian)
+    if abs(math.sin(math.radians(heading - best))) > math.sin(SLANT) and across < CRABBING:
+        out.error(f"warning: {compiled.name}'s limbs push the body across heading {best:.0f} (their "
+                  f"best) only {100 * across:.0f} % as strongly as along it: it can walk that way and "
+                  f"back and turn, but expect heading {heading:g} to be missed (docs/directions.md)")
 
 
 def _say_walked(args, out: Console, outcome, report: Path) -> int:

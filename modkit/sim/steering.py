@@ -50,6 +50,16 @@ def drive(compiled: CompiledRobot, jacobian: np.ndarray, heading: float | None =
     return p.heading_drive(math.radians(heading or 0.0))
 
 
+def crabbing(compiled: CompiledRobot, jacobian: np.ndarray) -> tuple[float, float]:
+    """How strongly the limbs push the body across the line they push it along best, against
+    along it: (that share, the best heading in degrees from the forward axis, in [0, 360)). A
+    robot whose every swing servo moves its foot fore and aft pushes across at a few per cent of
+    along, and can walk neither sideways nor at a slant."""
+    p = pushes(compiled, jacobian)
+    best = p.best_heading()
+    return p.strength(best + math.pi / 2) / p.strength(best), math.degrees(best)
+
+
 def axis_direction(record: WalkRecord, time: float = 0.0) -> float:
     """The design's forward axis in the world at ``time`` (s) of the walk (rad from world x)."""
     tick = min(int(np.searchsorted(record.times, time)), len(record.times) - 1)
@@ -98,14 +108,10 @@ class Navigator:
         self._last = 0.0  # s: when they were sent
         self.waypoints = np.asarray(waypoints, dtype=float).reshape(-1, 2)
         self._forward = math.atan2(forward[1], forward[0])  # the forward axis in the body's frame
-        self._best = max(self._strength(t) for t in np.linspace(0.0, 2 * math.pi, 72, endpoint=False))
+        self._best = pushes.strength(pushes.best_heading())
         self._targets: np.ndarray | None = None  # the waypoints in the world, once the walk starts
         self._tick = 0
         self.reached: list[tuple[float, float]] = []  # (time s, distance m) per waypoint reached
-
-    def _strength(self, heading: float) -> float:
-        """How strongly the limbs together push the body along ``heading``."""
-        return float(np.sum(np.abs(self.pushes.along(heading))))
 
     @property
     def targets(self) -> np.ndarray | None:
@@ -131,7 +137,7 @@ class Navigator:
             self.reached.append((time, float(np.hypot(*offset))))
             return None
         bearing = math.remainder(math.atan2(offset[1], offset[0]) - heading, 2 * math.pi)
-        if self._strength(bearing) >= self.min_share * self._best:
+        if self.pushes.strength(bearing) >= self.min_share * self._best:
             aim = self.pushes.heading_drive(bearing)
         else:
             aim = self.pushes.turning_drive(1 if bearing > 0 else -1)

@@ -131,3 +131,12 @@ def test_bad_inputs_are_refused_by_name():
     with pytest.raises(ControllerError) as info:
         still.turning_drive(2)
     assert info.value.quantity == "direction" and info.value.value == 2
+
+
+def test_the_strength_along_a_heading_sums_the_pushes_and_the_best_heading_is_their_line():
+    feet = np.array([[0.1, 0.1], [0.1, -0.1], [-0.1, 0.1], [-0.1, -0.1]])
+    force = np.array([[2.0, 0.2], [2.0, -0.2], [-1.0, 0.1], [-1.0, -0.1]])  # fore and aft, a little across
+    pushes = LimbPushes(force, feet[:, 0] * force[:, 1] - feet[:, 1] * force[:, 0], feet)
+    assert pushes.strength(0.0) == pytest.approx(6.0) and pushes.strength(math.pi / 2) == pytest.approx(0.6)
+    assert pushes.strength(math.pi) == pytest.approx(pushes.strength(0.0))  # a line, both ways
+    assert pushes.best_heading() in (0.0, pytest.approx(math.pi))

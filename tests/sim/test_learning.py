@@ -125,6 +125,14 @@ def test_learn_compares_the_paper_robots_k_with_the_real_robots(tmp_path, capsys
     assert main(["learn", "quadruped", "-o", str(tmp_path / "a"), "--cycles", "1", "--no-figures"]) == 0
     said = capsys.readouterr().out
     assert "against the real quadruped's K" in said and "16/16 signs alike" in said
+    assert "against the real quadruped's Jacobian (paper, Fig. 3, by limb and role)" in said
+    assert "every hip rolls the body one way: yes" in said
+    assert "against the real quadruped's eq. (7) table (paper, Fig. 4a)" in said
+    assert not list((tmp_path / "a").glob("*_against_robot.png"))  # --no-figures
+    assert main(["learn", "hexapod_yaw_hip", "-o", str(tmp_path / "h"), "--cycles", "1"]) == 0
+    said = capsys.readouterr().out  # the earlier model of the hexapod is compared with the robot too
+    assert "against the real hexapod's K" in said and "(paper, Fig. 4b)" in said and "Fig. 3" not in said
+    assert (tmp_path / "h" / "hexapod_yaw_hip_fig4b_against_robot.png").is_file()
     copy = tmp_path / "copy.yaml"
     copy.write_text((REPO / "designs/quadruped.yaml").read_text())
     assert main(["learn", str(copy), "-o", str(tmp_path / "b"), "--cycles", "1", "--no-figures"]) == 0

@@ -112,6 +112,21 @@ def test_the_quadruped_as_built_turns_both_ways(quadruped):
         assert sign * commanded(robot, learning, Command(turn=turn))["yaw_rate"] > 5
 
 
+def test_a_robot_that_cannot_crab_is_told_so_before_it_walks_at_a_slant(quadruped, yaw_hip_quadruped,
+                                                                         tmp_path, capsys):
+    """The quadruped as built pushes across its forward axis at a few per cent of along it; the
+    yaw-hip one, which walks sideways, at about half: a heading off the axis warns the first."""
+    (built, built_learning), (yaw, yaw_learning) = quadruped, yaw_hip_quadruped
+    across, best = steering.crabbing(built, built_learning.jacobian)
+    assert across < 0.3 and min(best % 180, 180 - best % 180) < 15  # measured: 0.17, 0 degrees
+    assert steering.crabbing(yaw, yaw_learning.jacobian)[0] > 0.4  # measured: 0.48
+    run = ["run", "quadruped", "--no-video", "--duration", "1", "--force", "-o", str(tmp_path / "q")]
+    assert main([*run, "--heading", "90"]) == 0
+    assert "warning: quadruped's limbs push the body across heading 0" in capsys.readouterr().err
+    assert main([*run, "--heading", "180"]) == 0  # straight back: no warning
+    assert "warning" not in capsys.readouterr().err
+
+
 def test_a_direction_without_learned_coefficients_is_one_message(capsys):
     assert main(["walk", "quadruped", "--coefficients", "simple", "--heading", "90", "--no-video",
                  "-q", "--duration", "1"]) == 1
