@@ -19,6 +19,8 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 
 HELD = (signal.SIGINT, signal.SIGTERM)
+# what a command stopped by Ctrl-C before its own handlers are in place says (exit 130)
+INTERRUPTED_STARTING = "modkit: interrupted (SIGINT) while starting; nothing was done"
 
 
 @contextmanager

@@ -12,13 +12,13 @@ __all__ = ["Interrupted", "main"]
 
 def main(argv: list[str] | None = None) -> int:
     """Run the command line on ``argv`` (default ``sys.argv[1:]``): :func:`modkit.cli.commands.main`."""
-    from modkit.signals import signals_held
+    from modkit.signals import INTERRUPTED_STARTING, signals_held
 
     try:
         with signals_held():  # a signal in an extension's import leaves Python to exit by it
             from modkit.cli.commands import main as run
     except KeyboardInterrupt:
-        print("modkit: interrupted (SIGINT) while starting; nothing was done", file=sys.stderr)
+        print(INTERRUPTED_STARTING, file=sys.stderr)
         return 130
     return run(argv)
 

@@ -22,7 +22,7 @@ from modkit.cli.parser import parser
 from modkit.errors import ModkitError, ProblemsFound, deduplicated, summarised
 from modkit.io.schema import excerpt, quote
 from modkit.progress import clear_stage_times, stage_times
-from modkit.signals import imports_held
+from modkit.signals import INTERRUPTED_STARTING, imports_held
 
 TIMED = ("compile", "render", "learn", "walk", "run", "experiment", "reproduce",
          "sweep")  # end on their wall time
@@ -77,8 +77,12 @@ class Interrupted(KeyboardInterrupt):
 def main(argv: list[str] | None = None) -> int:
     """Run the command line on ``argv`` (default ``sys.argv[1:]``) and return its exit code (see the
     module docstring); bad usage exits 2 through argparse's SystemExit instead."""
-    p = parser()
-    args = p.parse_args(_negative_values_joined(p, sys.argv[1:] if argv is None else list(argv)))
+    try:  # before this command's own handlers: building the parser imports the commands' options
+        p = parser()
+        args = p.parse_args(_negative_values_joined(p, sys.argv[1:] if argv is None else list(argv)))
+    except KeyboardInterrupt:
+        print(INTERRUPTED_STARTING, file=sys.stderr)
+        return 130
     out = Console(-1 if args.quiet else args.verbose, document_mode=getattr(args, "json", False))
     in_main_thread = threading.current_thread() is threading.main_thread()
     previous = {s: signal.getsignal(s) for s in STOPPING} if in_main_thread else {}

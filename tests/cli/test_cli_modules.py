@@ -86,3 +86,18 @@ def test_learns_table_says_eq_7_and_the_own_cell_against_the_best_other():
     assert lines[2].split() == ["hip", "R1", "R1", "yes", "150", "%"]
     assert lines[3].split() == ["knee", "R1", "L1", "no", "80", "%"]
     assert lines[4].split() == ["spine", "-", "body", "-", "-"]
+
+
+def test_ctrl_c_while_the_parser_is_built_ends_the_command_with_one_line(monkeypatch, capsys):
+    """Building the parser imports every command's options, before the command's own handlers
+    are in place: a Ctrl-C then is exit 130 and one line, not a traceback (seen once in a full
+    suite under load, the interrupt landing in modkit.cli.experiment's import)."""
+    import modkit.cli.commands as commands
+    from modkit.signals import INTERRUPTED_STARTING
+
+    def interrupted():
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(commands, "parser", interrupted)
+    assert commands.main(["designs"]) == 130
+    assert capsys.readouterr().err == INTERRUPTED_STARTING + "\n"
