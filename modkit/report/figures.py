@@ -53,6 +53,7 @@ from modkit.report.drawing import (
     xlabel_space,
     ylabel_space,
 )
+from modkit.report.tables import counted
 
 # --- which limb is where -----------------------------------------------------------------------
 
@@ -410,7 +411,8 @@ def _draw_limb_assignment(result, feet=None) -> Drawn:
                   0.82 * width - EDGE, height - EDGE)
     limb_map(_map_axes(fig, (0.82, 0.35, 0.17, 0.5)), result.limbs, feet)
     verdict = ("every motor was found on its own limb: the twitching recovered the body's structure"
-               if agree == n else f"{n - agree} motor(s) were put on another limb")
+               if agree == n else f"{counted(n - agree, 'motor')} {'was' if n - agree == 1 else 'were'} put "
+               "on another limb")
     title = f"{result.design}: limb assignment, eq. (7): {agree}/{n} motors on their own limb"
     caption = ("Each column is a motor (its name, its own limb in the compiled robot and its role, and "
                "×: its impact on its own limb's cell over the strongest other cell's, above 1 when it "

@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from modkit.report.tables import markdown_table
+from modkit.report.tables import markdown_table, span
 from modkit.sim.learning import OMEGA
 
 if TYPE_CHECKING:
@@ -154,9 +154,9 @@ def _assignment_note(lr: LearningResult) -> str:
     limbs: list[str | None] = list(lr.limbs)  # the first cells are the limbs' own, in limb order
     share = [lr.own_cell_margin[i] for i in wrong]  # another cell is the highest
     kinds = {lr.motor_roles[i] for i in wrong}
+    reach = span(100 * min(share), 100 * max(share), unit="%")
     text = (f"Differs: {', '.join(lr.motors[i] for i in wrong)} ({' and '.join(sorted(kinds))} servos) "
-            f"go to another limb; their own cell reaches {100 * min(share):.0f}-{100 * max(share):.0f} % "
-            "of the highest.")
+            f"go to another limb; their own cell reaches {reach} of the highest.")
     if kinds == {"lift"}:
         W = lr.jacobian
         sideways = [[r for r in range(3 * c, 3 * c + 3) if r != up] for c, up in enumerate(lr.normal_rows)]

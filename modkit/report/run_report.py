@@ -16,7 +16,7 @@ import numpy as np
 from modkit import controller
 from modkit.export.compiler import CompiledRobot
 from modkit.io.outputs import OutputFolder
-from modkit.report.tables import markdown_table
+from modkit.report.tables import counted, markdown_table, span
 from modkit.sim.learning import LearningResult
 
 
@@ -56,7 +56,7 @@ def summary_rows(doc: dict) -> list[tuple[str, str]]:
         ("convergence time", _fmt(doc["convergence_time"], " s")),
         ("speed (forward)", _fmt(doc["speed"], " cm/s", 2, 100)),
         ("speed (sideways)", _fmt(doc.get("sideways_speed", 0.0), " cm/s", 2, 100)),
-        ("crab angle", _crab_text(doc.get("crab_angle", 0.0))),
+        ("crab angle", _crab_text(doc)),
         ("yaw rate", _fmt(doc.get("yaw_rate", 0.0), " deg/s", 1)),
         ("radius of curvature", _fmt(doc["radius_of_curvature"] if doc["radius_of_curvature"]
                                      is not None else math.inf, " m")),
@@ -69,8 +69,12 @@ def summary_rows(doc: dict) -> list[tuple[str, str]]:
     ]
 
 
-def _crab_text(angle: float) -> str:
-    """A crab angle (degrees) as the summary table says it: which side of the forward axis."""
+def _crab_text(doc: dict) -> str:
+    """A walk's crab angle (degrees) as the summary table says it: which side of the forward
+    axis; none for a body that hardly moves (a turn in place), whose direction is noise."""
+    angle, moved = doc.get("crab_angle", 0.0), math.hypot(doc["speed"], doc.get("sideways_speed", 0.0))
+    if moved < SLOW_SPEED:
+        return f"- (it hardly moved: {100 * moved:.2f} cm/s)"
     if abs(angle) < 0.05:
         return "0.0 deg (along the forward axis)"
     return f"{angle:+.1f} deg (to the {'left' if angle > 0 else 'right'} of the forward axis)"
@@ -211,7 +215,7 @@ def _results(doc: dict, compiled: CompiledRobot, places: dict[str, str]) -> tupl
         text += _straight_text(doc, cycle, short)
     duty = doc["duty_factors"]
     low, high = min(duty.values()), max(duty.values())
-    text += (f" Each foot was on the ground {100 * low:.0f}-{100 * high:.0f} % of the time (duty "
+    text += (f" Each foot was on the ground {span(100 * low, 100 * high, unit='%')} of the time (duty "
              "factors, in the tables)"
              + (", more than half, so more feet carry the robot than are in the air." if low > 0.5 else "."))
     for l, d in duty.items():
@@ -227,7 +231,10 @@ def _straight_text(doc: dict, cycle: float, short: list[str]) -> str:
     fell short of it goes into ``short``."""
     speed, crab = doc["speed"], doc.get("crab_angle", 0.0)
     direction = "forward" if speed >= 0 else "backward"
-    text = (f" From then on it walked {abs(speed) * 100:.2f} cm/s {direction} "
+    # after "the phases locked ... and held": from then on; after "never locked": over what was measured
+    when = ("From then on" if doc["convergence_time"] is not None else
+            f"Over its last {doc['simulated_time'] - doc['measured_from']:.0f} s")
+    text = (f" {when} it walked {abs(speed) * 100:.2f} cm/s {direction} "
             f"({abs(speed) * cycle * 100:.1f} cm a cycle)")
     if abs(crab) >= CRAB:
         text += (f", {abs(crab):.0f} degrees to the {'left' if crab > 0 else 'right'} of its "
@@ -333,14 +340,15 @@ def _assignment_text(learning: LearningResult, short: list[str]) -> str:
     roles: dict[str, list[str]] = {}
     for j in wrong:
         roles.setdefault(learning.motor_roles[j], []).append(learning.motors[j])
-    missed = "; ".join(f"{len(v)} {role} servo(s) ({', '.join(v)})" for role, v in roles.items())
+    missed = "; ".join(f"{counted(len(v), f'{role} servo')} ({', '.join(v)})" for role, v in roles.items())
     reach = [100 * margins[j] for j in wrong if not math.isnan(margins[j])]
-    near = (f", their own cell reaching {min(reach):.0f}-{max(reach):.0f} % of the strongest other"
+    near = (f", their own cell reaching {span(min(reach), max(reach), unit='%')} of the strongest other"
             if reach else "")
-    short.append(f"**Eq. (7) found {agree}/{in_limbs}.** {missed} were put on another limb{near}. This "
+    were = "was" if len(wrong) == 1 else "were"
+    short.append(f"**Eq. (7) found {agree}/{in_limbs}.** {missed} {were} put on another limb{near}. This "
                  "does not change the walk: K (eq. 8) takes each limb's lift servo from the "
                  "compiled robot, not from eq. (7).")
-    return text + (f" {in_limbs - agree} were put on another limb: {missed}{near}. A twitch that moves "
+    return text + (f" {in_limbs - agree} {were} put on another limb: {missed}{near}. A twitch that moves "
                    "every foot's load about alike (a lift twitch rocks the whole body on its feet) "
                    "leaves eq. (7) to small differences.")
 

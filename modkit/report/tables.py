@@ -25,3 +25,15 @@ def markdown_row(cells: Iterable[object]) -> str:
 def markdown_table(header: Sequence[object], rows: Iterable[Iterable[object]]) -> list[str]:
     """A markdown table's lines: the header, the ``|---|`` rule, the rows."""
     return [markdown_row(header), "|---" * len(header) + "|", *(markdown_row(r) for r in rows)]
+
+
+def span(low: float, high: float, fmt: str = "{:.0f}", unit: str = "") -> str:
+    """A range as a reader writes it: ``62-74 %``, or one value where both ends print alike
+    (``99 %``, not ``99-99 %``)."""
+    a, b = fmt.format(low), fmt.format(high)
+    return (a if a == b else f"{a}-{b}") + (f" {unit}" if unit else "")
+
+
+def counted(n: int, one: str, many: str | None = None) -> str:
+    """``n`` things, the noun agreeing: ``1 motor``, ``2 motors`` (``many``: an irregular plural)."""
+    return f"{n} {one if n == 1 else many or one + 's'}"

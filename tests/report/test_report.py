@@ -6,6 +6,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import re
 
 import numpy as np
 import pytest
@@ -156,3 +157,35 @@ def test_a_tripod_is_named_with_its_triples_located(tmp_path):
     assert "walked a **tripod** gait, (R1R3L2)(R2L1L3): R1 (front right), R3 (rear right) and L2 " \
            "(middle left) together; R2 (middle right), L1 (front left) and L3 (rear left) together, " \
            "the groups 180° apart in phase" in text
+
+
+def test_one_motor_on_another_limb_is_one_and_a_walk_that_never_locked_is_not_from_then_on(tmp_path):
+    """Issue 27, item 10: "1 were put", "99-99 %", and "never locked ... From then on it walked"."""
+    learning = learn(compiled("quadruped"), seed=0, protocol=TwitchProtocol(cycles=1), record_history=False)
+    j = next(i for i, ok in enumerate(learning.agreement) if ok)  # one motor found, now put elsewhere
+    other = next(l for l in learning.limbs if l != learning.structural_limb[j])
+    wrong = dataclasses.replace(learning, assigned_limb=tuple(
+        other if i == j else a for i, a in enumerate(learning.assigned_limb)))
+    misses = sum(ok is False for ok in wrong.agreement)
+    _, text = report(tmp_path, "quadruped", trot(), wrong)
+    put = "1 was put on another limb" if misses == 1 else f"{misses} were put on another limb"
+    assert put in text and "1 were put" not in text
+    assert not re.search(r"\b(\d+)-\1 %", text)  # a range whose ends print alike is one value
+    unlocked = synthetic("quadruped", QUADRUPED, [0.0, math.pi, 0.0, math.pi])
+    drift = np.linspace(0.0, 3.0, len(unlocked.times))[:, None] * np.array([0.0, 1.0, 0.0, -1.0])
+    doc, text = report(tmp_path, "quadruped", dataclasses.replace(unlocked, phases=unlocked.phases + drift))
+    assert doc["convergence_time"] is None and "The phases never locked" in text
+    assert "From then on it walked" not in text and "Over its last" in text
+
+
+def test_a_body_that_hardly_moves_has_no_crab_angle():
+    """Issue 27, item 10: a turn in place at near-zero speed was given a crab angle of -92 degrees."""
+    turning = {"gait": "(R1L2)(R2L1)", "gait_name": "trot", "relative_phases": {}, "convergence_time": 3.0,
+               "speed": 0.0003, "sideways_speed": -0.0011, "crab_angle": -92.0, "yaw_rate": 17.0,
+               "radius_of_curvature": 0.01, "distance": 0.02, "duty_factors": {"R1": 0.6},
+               "coefficients": "learned", "sigma": 0.2, "simulated_time": 60.0, "wall_time": 1.0}
+    rows = dict(run_report.summary_rows(turning))
+    assert rows["crab angle"] == "- (it hardly moved: 0.11 cm/s)"
+    walking = {**turning, "speed": 0.05, "sideways_speed": 0.001, "crab_angle": 1.1}
+    rows = dict(run_report.summary_rows(walking))
+    assert rows["crab angle"] == "+1.1 deg (to the left of the forward axis)"

@@ -49,3 +49,12 @@ def test_a_markdown_table_is_its_header_its_rule_and_a_row_each():
     width = len(gfm_cells(lines[0]))
     assert all(len(gfm_cells(line)) == width for line in lines)
     assert markdown_table(["a"], []) == ["| a |", "|---|"]
+
+
+def test_a_range_whose_ends_print_alike_is_one_value_and_counts_agree():
+    from modkit.report.tables import counted, span
+
+    assert span(62.4, 74.0, unit="%") == "62-74 %" and span(99.2, 98.9, unit="%") == "99 %"
+    assert span(0.5, 0.54, "{:.1f}") == "0.5" and span(1, 2, "{:.0f}", "s") == "1-2 s"
+    assert counted(1, "motor") == "1 motor" and counted(3, "motor") == "3 motors"
+    assert counted(2, "body", "bodies") == "2 bodies"
