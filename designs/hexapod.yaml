@@ -5,7 +5,10 @@
 # hardware-data.md, "How the robots were built"): the hip on the body with its axis along the
 # body, every hip turned the same way (horns backward), so that it turns the leg in the lateral
 # plane and lifts and lowers the foot; the knee's axis upright, so that it swings the foot fore
-# and aft. The limbs stand on the long body's six side ports, 100 mm apart.
+# and aft. The limbs stand on the long body's six side ports, 100 mm apart. One difference from
+# the robot: its firmware (changeDirs_X_6) flips the middle hips' signs against their side's
+# front and rear ones, so the robot's middle hips were turned the other way (horns forward);
+# turned so here, a middle leg runs into the front one, so all six are turned alike.
 name: hexapod
 forward: +x
 root: body

@@ -10,13 +10,15 @@
 #   lateral plane (the firmware's "hip flexed inside / outside") and, the foot standing out
 #   beside it, lifts and lowers the foot;
 # - every hip is turned the same way (their horns all face backward): Fig. 3 has every hip
-#   twitch roll the body with one sign, and its + twitches load the left feet and unload the
-#   right ones (the AX-12A's position rises counter-clockwise seen facing the horn, Robotis
-#   e-manual; the cells read compression positive, firmware N_s), as a rotation about the
-#   rearward axis does; the sign correction of eq. 4-5 takes care of the sides;
+#   twitch roll the body with one sign, and a left hip's + twitch load its own foot and a right
+#   hip's unload its own (the AX-12A's position rises counter-clockwise seen facing the horn,
+#   Robotis e-manual; the cells read compression positive, firmware N_s), as a turn about the
+#   rearward axis does; the sign correction of eq. 4-5 takes care of the sides, as the
+#   firmware's changeDirs_X_4 does;
 # - the knee's axis is upright (horn down, every knee turned alike) and the foot stands 84 mm
 #   out from it, so the knee swings the foot fore and aft: no joint turns the body in pitch,
-#   and Fig. 3 has no motor pitch it by more than 14 % of the largest roll.
+#   and Fig. 3 has no motor pitch it by more than 14 % of the largest roll. (The simulated body
+#   still pitches, by rocking on its feet: docs/physics.md measures how much.)
 #
 # The body is the long central body, as on the hexapod: the paper builds both robots round
 # "the main body part" (II-A.4), and on the 70 mm ports of 'spine' the feet stand 140 mm fore

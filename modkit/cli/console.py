@@ -42,6 +42,12 @@ class Console:
         self.documents += 1
         write_line(json.dumps(doc, indent=indent), sys.stdout)
 
+    def warning(self, text: str) -> None:
+        """Print ``text`` to stderr unless ``--quiet`` was given: something for people to know that
+        is not an error (a document of a failure does not list it)."""
+        if self.verbosity >= 0:
+            print(text, file=sys.stderr)
+
     def error(self, text: str) -> None:
         """Print ``text`` to stderr, whatever the verbosity."""
         self.errors.append(text)

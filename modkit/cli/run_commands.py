@@ -117,8 +117,10 @@ def _say_against_the_robot(out: Console, result, robot: str) -> None:
     j = jacobian_agreement(result) if robot == "quadruped" else None
     if j is not None:
         out.info(f"against the real quadruped's Jacobian (paper, Fig. 3, by limb and role): r = "
-                 f"{j.load_z_r:+.2f} over the load-cell z rows, {j.gyro_r:+.2f} over the gyro rows "
-                 f"(axes' signs {', '.join(f'{s:+d}' for s in j.gyro_signs)}); every hip rolls the body "
+                 f"{j.load_z_r:+.2f} over the load-cell z rows ({j.load_z_signs}/64 signs alike), "
+                 f"{j.gyro_r:+.2f} over the gyro rows (axes read {', '.join(f'{a:+d}' for a in j.gyro_signs)}"
+                 "; "
+                 f"{j.gyro_r_unsigned:+.2f} as they are); every hip rolls the body "
                  f"one way: {'yes' if j.hips_roll_alike else 'no'}; largest knee roll or pitch "
                  f"{j.off_axis_ratio:.2f} of the smallest hip roll (the robot's: {ROBOT_OFF_AXIS:.2f})")
     i = impact_agreement(result, robot)
@@ -207,9 +209,9 @@ def _say_learned_for_walk(out: Console, compiled, request, learning) -> None:
         return
     across, best = crabbing(compiled, learning.jacobian)
     if abs(math.sin(math.radians(heading - best))) > math.sin(SLANT) and across < CRABBING:
-        out.error(f"warning: {compiled.name}'s limbs push the body across heading {best:.0f} (their "
-                  f"best) only {100 * across:.0f} % as strongly as along it: it can walk that way and "
-                  f"back and turn, but expect heading {heading:g} to be missed (docs/directions.md)")
+        out.warning(f"warning: {compiled.name}'s limbs push the body across heading {best:.0f} (their "
+                    f"best) only {100 * across:.0f} % as strongly as along it: it can walk that way and "
+                    f"back and turn, but expect heading {heading:g} to be missed (docs/directions.md)")
 
 
 def _say_walked(args, out: Console, outcome, report: Path) -> int:

@@ -478,7 +478,7 @@ def _jacobians(m: Reproduction) -> list[str]:
     rows = []
     for name, r in m.robots.items():
         j, i = r.jacobian, r.impact
-        rows.append([name, "-" if j is None else f"{j['load_z_r']:+.2f}",
+        rows.append([name, "-" if j is None else f"{j['load_z_r']:+.2f}, {j['load_z_signs']}/64 signs",
                      "-" if j is None else f"{j['gyro_r']:+.2f} ({j['gyro_r_unsigned']:+.2f})",
                      "-" if j is None else ("yes" if j["hips_roll_alike"] else "no"),
                      "-" if j is None else f"{j['off_axis_ratio']:.2f}",
@@ -487,10 +487,13 @@ def _jacobians(m: Reproduction) -> list[str]:
     return ["### The learned Jacobian against the real robots' (Fig. 3, Fig. 4)\n",
             "Matched by limb and role (the paper's hip is modkit's lift servo, its knee the swing "
             "servo), in the robots' own motor and cell numbering (`modkit/runs/robot_learning.py`). "
-            "Pearson r over Fig. 3's four load-cell z rows and over its three gyro rows (each gyro "
-            "axis up to one sign for the whole matrix, the IMU's mounting on the robot being "
-            "unknown; in brackets without). The robot's hips all roll the body one way, and no "
-            "knee's roll or motor's pitch reaches 0.21 of the smallest hip roll (18 of 86).\n",
+            "Pearson r over Fig. 3's four load-cell z rows (and how many of their 64 entries have the "
+            "robot's sign) and over its three gyro rows (read as through an IMU turned by half a "
+            "revolution about one of its axes, if that agrees better: the IMU's mounting on the robot "
+            "is unknown; in brackets as read). The robot's hips all roll the body one way, and its "
+            "largest knee roll or motor pitch is 0.21 of its smallest hip roll (18 of 86). For scale: "
+            "a table that marks each motor's own cell alone (1, else 0) correlates 0.72 with Fig. 4a "
+            "and 0.87 with Fig. 4b.\n",
             *markdown_table(["robot", "load-cell z rows (Fig. 3)", "gyro rows (Fig. 3)",
                              "every hip rolls one way", "largest knee roll or pitch / smallest hip roll",
                              "eq. (7) table", "eq. (7) limb by limb (lowest r)"], rows), "",
@@ -537,8 +540,8 @@ def _table_i_note(m: Reproduction) -> str:
             + " The speed measures the legs' reach, which the paper does not give: modkit's estimate "
             f"swings the foot {1000 * reach['quadruped']:.0f} mm per radian (quadruped) and "
             f"{1000 * reach['hexapod']:.0f} (hexapod), so a 20 degree swing moves it "
-            f"{1000 * reach['quadruped'] * math.radians(20):.0f} mm each way; the femur row of "
-            "`python benchmarks/calibrate.py` walks the same robots with an 80 mm femur, 40 mm more "
+            f"{1000 * reach['quadruped'] * math.radians(20):.0f} mm each way; the shin row of "
+            "`python benchmarks/calibrate.py` walks the same robots with an 80 mm shin, 40 mm more "
             "reach. In the paper the hard-coded gait walked straighter for the hexapod "
             f"({radius('hexapod bipod', 'hard-coded')} against {radius('hexapod bipod', 'Tegotae')}) "
             "and the emergent one for the quadruped "

@@ -17,8 +17,9 @@ desired locomotion direction", eq. 4-5). Motors and cells follow the robots' own
 Signs: a servo's "+" twitch raises its position, counter-clockwise seen facing the horn (Robotis
 e-manual), as a modkit servo's positive angle turns about the axis out of its horn; a cell's z
 reads compression positive on the robot (the firmware takes it as the normal force ``N_s``) as in
-modkit. The IMU's mounting on the robot is not documented, so each gyro axis is compared up to
-one sign, the same for every motor (:attr:`JacobianAgreement.gyro_signs` says which).
+modkit. The IMU's mounting on the robot is not documented, so the gyro axes are compared up to
+a turn of the IMU by half a revolution about one of its axes (two of the three read the other way
+round, the same for every motor: :attr:`JacobianAgreement.gyro_signs` says which).
 """
 
 from __future__ import annotations
@@ -68,10 +69,14 @@ FIG4B = np.array([
     [19, 32, 71, 34, 23, 97, 24, 100, 32, 27, 24, 62],
     [49, 15, 17, 23, 41, 24, 29, 47, 47, 33, 86, 99]], dtype=float)
 
+for _table in (FIG3, FIG4A, FIG4B):  # the paper's, not to be changed by a reader
+    _table.flags.writeable = False
 HIP, KNEE = "lift", "swing"  # the paper's joints as modkit's limb map names their roles
+# an IMU turned by half a revolution about one of its axes reads the other two the other way round
+MOUNTINGS = ((1, 1, 1), (1, -1, -1), (-1, 1, -1), (-1, -1, 1))
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class PaperTable:
     """One of the robots' tables: its cells (rows, by limb) and motors (columns, limb and role)."""
 
@@ -91,6 +96,35 @@ FIG4A_TABLE = PaperTable("quadruped", "Fig. 4a", ("R2", "R1", "L1", "L2"), QUADR
 FIG4B_TABLE = PaperTable("hexapod", "Fig. 4b", ("R3", "R2", "R1", "L1", "L2", "L3"), HEXAPOD_MOTORS,
                          FIG4B)
 IMPACT_TABLES = {"quadruped": FIG4A_TABLE, "hexapod": FIG4B_TABLE}
+
+# The firmware's sign corrections of eq. (4)-(5) per limb, (knee, hip): True flips that motor's
+# oscillation (robotis/hardcoded_parameters.h, changeDirs_X_4 and changeDirs_X_6).
+CHANGE_DIRS = {"quadruped": {"R2": (False, False), "R1": (False, False), "L1": (True, True),
+                             "L2": (True, True)},
+               "hexapod": {"R3": (False, False), "R2": (False, True), "R1": (False, False),
+                           "L1": (True, True), "L2": (True, False), "L3": (True, True)}}
+
+
+def sign_conflicts(limb_map, robot: str) -> tuple[tuple[str, str], ...]:
+    """The (limb, role) of ``limb_map`` mounted otherwise than the firmware says the robot's were:
+    across a role's limbs, modkit's sign (eq. 4-5's correction, from the geometry) must flip
+    exactly where the firmware's ``changeDirs`` flips; a limb whose sign, so corrected, differs
+    from most of its role's is turned the other way. Empty for a robot the firmware has no table
+    of, or a limb map without those limbs."""
+    flips = CHANGE_DIRS.get(robot)
+    labels = {l.label: l for l in limb_map.limbs}
+    if flips is None or set(flips) != set(labels):
+        return ()
+    out = []
+    for k, role in ((0, KNEE), (1, HIP)):
+        servo = {label: getattr(labels[label], role) for label in flips}
+        if any(name is None for name in servo.values()):
+            return ()
+        corrected = {label: limb_map.servo(servo[label]).sign * (-1 if flips[label][k] else 1)
+                     for label in flips}
+        most = max((1, -1), key=list(corrected.values()).count)
+        out += [(label, role) for label, c in corrected.items() if c != most]
+    return tuple(sorted(out))
 
 
 def _pearson(a, b) -> float:
@@ -133,14 +167,16 @@ def in_fig3_layout(result) -> np.ndarray | None:
     return out
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class JacobianAgreement:
     """A learned quadruped Jacobian against Fig. 3, by limb and role: Pearson r over the four
-    load-cell z rows and over the three gyro rows (each gyro axis up to the sign in
-    ``gyro_signs``), every hip's roll (both directions, on Fig. 3's scale: 100 the gyro group's
-    largest), and the largest knee roll and motor pitch against the smallest hip roll."""
+    load-cell z rows and how many of their 64 entries have the robot's sign, r over the three
+    gyro rows (read through the IMU mounting ``gyro_signs``, of :data:`MOUNTINGS`, that agrees
+    best), every hip's roll (both directions, on Fig. 3's scale: 100 the gyro group's largest),
+    and the largest knee roll and motor pitch against the smallest hip roll."""
 
     load_z_r: float
+    load_z_signs: int  # of the 64 entries of the z rows
     gyro_r: float
     gyro_r_unsigned: float  # the same with no sign chosen
     gyro_signs: tuple[int, int, int]
@@ -163,7 +199,8 @@ class JacobianAgreement:
 
     def to_dict(self) -> dict:
         """The figures as a JSON object (without the matrix)."""
-        return {"load_z_r": self.load_z_r, "gyro_r": self.gyro_r, "gyro_r_unsigned": self.gyro_r_unsigned,
+        return {"load_z_r": self.load_z_r, "load_z_signs": self.load_z_signs, "gyro_r": self.gyro_r,
+                "gyro_r_unsigned": self.gyro_r_unsigned,
                 "gyro_signs": list(self.gyro_signs), "hip_roll": list(self.hip_roll),
                 "hips_roll_alike": self.hips_roll_alike, "knee_roll_max": self.knee_roll_max,
                 "pitch_max": self.pitch_max, "off_axis_ratio": self.off_axis_ratio}
@@ -176,19 +213,20 @@ def jacobian_agreement(result) -> JacobianAgreement | None:
     if ours is None:
         return None
     gyro, paper_gyro = ours[GYRO], FIG3[GYRO]
-    signs = tuple(1 if float(np.dot(g, p)) >= 0.0 else -1 for g, p in zip(gyro, paper_gyro))
+    signs = max(MOUNTINGS, key=lambda m: _pearson(gyro * np.asarray(m, dtype=float)[:, None], paper_gyro))
     hips = [c for k, (_, role) in enumerate(QUADRUPED_MOTORS) if role == HIP for c in (2 * k, 2 * k + 1)]
     knees = [c for c in range(ours.shape[1]) if c not in hips]
     roll, pitch = ours[GYRO.start], ours[GYRO.start + 1]
     return JacobianAgreement(
         load_z_r=_pearson(ours[list(LOAD_Z)], FIG3[list(LOAD_Z)]),
+        load_z_signs=int(np.sum(np.sign(ours[list(LOAD_Z)]) == np.sign(FIG3[list(LOAD_Z)]))),
         gyro_r=_pearson(gyro * np.asarray(signs, dtype=float)[:, None], paper_gyro),
         gyro_r_unsigned=_pearson(gyro, paper_gyro), gyro_signs=(signs[0], signs[1], signs[2]),
         hip_roll=tuple(float(roll[c]) for c in hips), knee_roll_max=float(np.abs(roll[knees]).max()),
         pitch_max=float(np.abs(pitch).max()), matrix=ours)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class ImpactAgreement:
     """A learned eq. (7) table against the paper's (Fig. 4a or 4b): Pearson r over every entry,
     and over each limb's own columns (its two motors on every cell)."""

@@ -41,7 +41,6 @@ from types import SimpleNamespace
 
 import mujoco
 import numpy as np
-from scipy.optimize import least_squares
 
 from modkit.catalogue.part_type import ServoSpec
 from modkit.controller.protocol import CONTROL_PERIOD
@@ -417,6 +416,8 @@ def fit(recordings: Sequence[ServoRecording], servo: ServoSpec, initial: ServoPa
 
     def at(x: np.ndarray) -> ServoParameters:
         return replace(initial, **{f: _from_search(f, float(v)) for f, v in zip(free, x)})
+
+    from scipy.optimize import least_squares  # scipy comes with trimesh's extras, not a dependency
 
     result = least_squares(lambda x: residuals(recordings, at(x), servo, timestep, load_weight, stride),
                            start, bounds=(low, high), diff_step=1e-3, x_scale="jac", max_nfev=200)

@@ -57,7 +57,8 @@ def crabbing(compiled: CompiledRobot, jacobian: np.ndarray) -> tuple[float, floa
     along, and can walk neither sideways nor at a slant."""
     p = pushes(compiled, jacobian)
     best = p.best_heading()
-    return p.strength(best + math.pi / 2) / p.strength(best), math.degrees(best)
+    along = p.strength(best)
+    return (p.strength(best + math.pi / 2) / along if along > 0.0 else 0.0), math.degrees(best)
 
 
 def axis_direction(record: WalkRecord, time: float = 0.0) -> float:

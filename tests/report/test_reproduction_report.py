@@ -116,7 +116,8 @@ FIGURES = {key: f"figures/{key.replace(' ', '_')}.png" for key in (
     "quadruped robot k", "hexapod robot k", "quadruped gait", "hexapod gait", "quadruped robot jacobian",
     "hexapod robot impact")}
 # modkit.runs.robot_learning.JacobianAgreement.to_dict() of a stand-in quadruped
-JACOBIAN = {"load_z_r": 0.712, "gyro_r": 0.654, "gyro_r_unsigned": -0.45, "gyro_signs": [-1, 1, 1],
+JACOBIAN = {"load_z_r": 0.712, "load_z_signs": 60, "gyro_r": 0.654, "gyro_r_unsigned": -0.45,
+            "gyro_signs": [-1, -1, 1],
             "hip_roll": [56.0] * 8, "hips_roll_alike": True, "knee_roll_max": 1.2, "pitch_max": 98.0,
             "off_axis_ratio": 1.75}
 
@@ -213,7 +214,7 @@ def test_modkits_values_are_the_measured_numbers(report):
     assert row(report, "hexapod", robots)[6:] == [f"no ({HEXAPOD_GAIT}) / yes ({HEXAPOD_GAIT})", "0/2 / 0/2"]
     assert row(report, "quadruped heading 90")[2:5] == ["3.0 cm/s", "-2.5 deg", "0.1 cm/s"]
     jacobians = "### The learned Jacobian against the real robots' (Fig. 3, Fig. 4)"
-    assert row(report, "quadruped", jacobians)[1:] == ["+0.71", "+0.65 (-0.45)", "yes", "1.75",
+    assert row(report, "quadruped", jacobians)[1:] == ["+0.71, 60/64 signs", "+0.65 (-0.45)", "yes", "1.75",
                                                        "Fig. 4a: +0.05", "-0.30"]
     assert row(report, "hexapod", jacobians)[1:] == ["-", "-", "-", "-", "Fig. 4b: +0.61", "+0.41"]
     assert "![quadruped robot jacobian](figures/quadruped_robot_jacobian.png)" in report
@@ -255,7 +256,7 @@ def test_the_learning_rows_say_where_the_learned_k_differs(report):
     wrong = reproduction_markdown(reproduction(quadruped_wrong=1))  # R2's swing servo
     assigned = row(wrong, "quadruped: motors assigned to their own limb, eq. (7)")
     assert assigned[2:] == ["7/8", "Differs: R2 swing (swing servos) go to another limb; their own cell "
-                                   "reaches 80-80 % of the highest."]
+                                   "reaches 80 % of the highest."]
 
 
 def test_the_figures_and_parameters_are_those_given(report):

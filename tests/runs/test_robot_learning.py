@@ -39,7 +39,7 @@ def test_fig3_against_itself_agrees_whatever_the_motor_and_cell_order():
     order, cells = [5, 2, 7, 0, 3, 6, 1, 4], ("L2", "R1", "R2", "L1")
     a = rl.jacobian_agreement(_result(rl.FIG3_TABLE, order, cells, fig3=rl.FIG3))
     assert a is not None
-    assert a.load_z_r == pytest.approx(1.0) and a.gyro_r == pytest.approx(1.0)
+    assert a.load_z_r == pytest.approx(1.0) and a.gyro_r == pytest.approx(1.0) and a.load_z_signs == 64
     assert a.gyro_r_unsigned == pytest.approx(1.0) and a.gyro_signs == (1, 1, 1)
     assert a.hips_roll_alike  # the robot's four hips: -100 to -86 of roll, both directions
     assert sorted(a.hip_roll) == sorted(rl.FIG3[15, [0, 1, 4, 5, 8, 9, 12, 13]])
@@ -47,16 +47,20 @@ def test_fig3_against_itself_agrees_whatever_the_motor_and_cell_order():
     np.testing.assert_allclose(a.matrix[rl.LOAD], rl.FIG3[rl.LOAD], atol=1e-9)  # already at 100
 
 
-def test_an_imu_mounted_otherwise_is_one_sign_per_axis_and_a_mixed_up_matrix_is_not():
-    flipped = rl.FIG3.copy()
-    flipped[15] *= -1  # roll read the other way round
-    a = rl.jacobian_agreement(_result(rl.FIG3_TABLE, list(range(8)), rl.FIG3_TABLE.cells, fig3=flipped))
-    assert a is not None and a.gyro_signs == (-1, 1, 1) and a.gyro_r == pytest.approx(1.0)
+def test_an_imu_turned_round_reads_two_axes_the_other_way_and_a_mixed_up_matrix_is_not_the_robots():
+    turned = rl.FIG3.copy()
+    turned[15:17] *= -1  # an IMU turned half round about its upright axis: roll and pitch reversed
+    a = rl.jacobian_agreement(_result(rl.FIG3_TABLE, list(range(8)), rl.FIG3_TABLE.cells, fig3=turned))
+    assert a is not None and a.gyro_signs == (-1, -1, 1) and a.gyro_r == pytest.approx(1.0)
     assert a.gyro_r_unsigned < 0.0 and a.hips_roll_alike  # still one sign, the other way
+    mirrored = rl.FIG3.copy()
+    mirrored[15] *= -1  # roll alone reversed: no way of mounting a right-handed IMU does that
+    m = rl.jacobian_agreement(_result(rl.FIG3_TABLE, list(range(8)), rl.FIG3_TABLE.cells, fig3=mirrored))
+    assert m is not None and m.gyro_r < 0.99 and all(np.prod(s) == 1 for s in rl.MOUNTINGS)
     swapped = rl.FIG3.copy()
     swapped[:, 0:2], swapped[:, 2:4] = rl.FIG3[:, 2:4], rl.FIG3[:, 0:2]  # L1's hip and knee mixed up
     b = rl.jacobian_agreement(_result(rl.FIG3_TABLE, list(range(8)), rl.FIG3_TABLE.cells, fig3=swapped))
-    assert b is not None and b.gyro_r < 0.9 and not b.hips_roll_alike  # the gyro tells hip from knee:
+    assert b is not None and b.gyro_r < 0.9 and not b.hips_roll_alike  # the gyro tells hip from knee,
     assert b.load_z_r > 0.95  # the load cells do not, the robot's L1 hip and knee load them alike
 
 
@@ -101,7 +105,7 @@ def test_the_rebuilt_quadrupeds_hips_roll_the_body_one_way_as_the_robots_did(as_
     new, old = as_built["quadruped"], as_built["quadruped_yaw_hip"]
     assert new is not None and old is not None
     assert new.hips_roll_alike and not old.hips_roll_alike
-    assert new.load_z_r > 0.6 > 0.2 > old.load_z_r
+    assert new.load_z_r > 0.6 > 0.2 > old.load_z_r and new.load_z_signs > 56 > old.load_z_signs
     assert new.gyro_r > old.gyro_r
 
 
@@ -111,3 +115,19 @@ def test_the_comparison_figures_are_drawn_for_the_layouts_the_paper_has(tmp_path
     assert set(paths) == {"jacobian", "impact"} and all(p.stat().st_size > 10_000 for p in paths.values())
     assert paths["impact"].name == "stand-in_fig4a_against_robot.png"
     assert set(rl.comparison_figures(r, "hexapod", lambda name: tmp_path / name)) == set()
+
+
+def test_the_papers_tables_cannot_be_changed_by_a_reader():
+    with pytest.raises(ValueError):
+        rl.FIG3[0, 0] = 0.0
+
+
+def test_the_rebuilt_quadrupeds_signs_are_the_firmwares_and_the_hexapods_middle_hips_are_not():
+    """The firmware flips eq. (4)-(5)'s signs per limb (changeDirs): the quadruped as built flips
+    where it does; on the hexapod the firmware flips the middle hips against their side's front and
+    rear ones, so the robot's middle hips were turned the other way (horns forward). Turned so on
+    the long body, a middle leg runs into the front one (modkit validate): the shipped hexapod keeps
+    them alike, a difference its docs state (docs/physics.md)."""
+    assert rl.sign_conflicts(compiled("quadruped").limb_map, "quadruped") == ()
+    assert rl.sign_conflicts(compiled("hexapod").limb_map, "hexapod") == (("L2", rl.HIP), ("R2", rl.HIP))
+    assert rl.sign_conflicts(compiled("starfish4").limb_map, "quadruped") == ()  # other limbs: no table
