@@ -135,6 +135,18 @@ def _runtime_model(compiled: CompiledRobot, substeps: int) -> mujoco.MjModel:
     return model
 
 
+def compliance_gains(stall, resolution, compliance) -> tuple[np.ndarray, np.ndarray]:
+    """Per servo (``stall`` torque, N m, and position ``resolution``, rad, each one per servo), the
+    gain kp (N m/rad) and the half-width m (rad) of the two actuators' dead band for its
+    ``compliance`` setting (the module's docstring gives the model): kp = stall / (slope x
+    resolution), the band the margin less the punch's share of it."""
+    stall, resolution = np.asarray(stall, dtype=float), np.asarray(resolution, dtype=float)
+    margin = np.array([c.margin for c in compliance]) * resolution
+    kp = stall / (np.array([c.slope for c in compliance]) * resolution)
+    punch = np.array([c.punch for c in compliance]) / 1023.0 * stall
+    return kp, np.maximum(margin - punch / kp, 0.0)
+
+
 def push_actuator(servo: str) -> str:
     """The name of a servo's second, one-sided actuator (the runtime's own)."""
     return f"{servo}.push"
@@ -331,13 +343,10 @@ class Simulation:
 
     def servo_gains(self, compliance: tuple[ComplianceSetting, ...]) -> tuple[np.ndarray, np.ndarray]:
         """Per servo, the gain kp (N m/rad) and the half-width m (rad) of the actuators' dead
-        band for these compliance settings (the module's docstring gives the model)."""
+        band for these compliance settings (:func:`compliance_gains`)."""
         cached = self._compliance_cache.get(compliance)
         if cached is None:
-            margin = np.array([c.margin for c in compliance]) * self._resolution
-            kp = self._stall / (np.array([c.slope for c in compliance]) * self._resolution)
-            punch = np.array([c.punch for c in compliance]) / 1023.0 * self._stall
-            cached = kp, np.maximum(margin - punch / kp, 0.0)
+            cached = compliance_gains(self._stall, self._resolution, compliance)
             self._compliance_cache[compliance] = cached
         return cached
 

@@ -11,7 +11,7 @@ catalogue's damping, armature and dry friction (``frictionloss``), driven by two
 position actuators made by the same :func:`modkit.export.mjcf.servo_actuator` as the runtime's,
 the compiled one limited to pulling back (force in [-stall, 0]) aimed at goal + m, its twin
 to pushing ([0, stall]) aimed at goal - m, with the gain kp and the narrowed dead band m taken
-from :meth:`modkit.sim.runtime.Simulation.servo_gains` itself (kp = stall torque / (slope x
+from :func:`modkit.sim.runtime.compliance_gains` itself (kp = stall torque / (slope x
 position unit), m = margin - punch / kp). A load-dependent friction, frictionloss +
 load_friction x |motor torque| (arXiv 2410.08650 model M3), is updated every control period
 from the period before, as ``Simulation.actuate`` does. MuJoCo steps as the runtime does:
@@ -37,7 +37,6 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, fields, replace
-from types import SimpleNamespace
 
 import mujoco
 import numpy as np
@@ -47,7 +46,8 @@ from modkit.controller.protocol import CONTROL_PERIOD
 from modkit.controller.servo import ComplianceSetting
 from modkit.errors import ModkitError
 from modkit.export.mjcf import servo_actuator
-from modkit.sim.runtime import Simulation, push_actuator
+from modkit.sim import runtime
+from modkit.sim.runtime import push_actuator
 
 ONSET_UNITS = 2.5  # position units: a move beyond the recorded 1-unit jitter (rounded: 3 units)
 TIMESTEP = 0.002  # s, the runtime's physics step
@@ -189,11 +189,8 @@ class ServoResponse:
 
 def compliance_gains(servo: ServoSpec, compliance: ComplianceSetting) -> tuple[float, float]:
     """The gain kp (N m/rad) and dead-band half-width m (rad) of the runtime's two actuators for
-    ``compliance``: :meth:`Simulation.servo_gains` itself, called on a one-servo stand-in that
-    holds the catalogue numbers it reads."""
-    bench = SimpleNamespace(_compliance_cache={}, _stall=np.array([servo.stall_torque.value]),
-                            _resolution=np.array([servo.resolution.value]))
-    kp, band = Simulation.servo_gains(bench, (compliance,))  # type: ignore[arg-type]
+    ``compliance``: the runtime's own :func:`modkit.sim.runtime.compliance_gains`."""
+    kp, band = runtime.compliance_gains([servo.stall_torque.value], [servo.resolution.value], (compliance,))
     return float(kp[0]), float(band[0])
 
 
