@@ -178,7 +178,7 @@ class JacobianAgreement:
     load_z_r: float
     load_z_signs: int  # of the 64 entries of the z rows
     gyro_r: float
-    gyro_r_unsigned: float  # the same with no sign chosen
+    gyro_r_unsigned: float  # the same as read, through no turn of the IMU
     gyro_signs: tuple[int, int, int]
     hip_roll: tuple[float, ...]  # M1 -, M1 +, M3 -, .. in Fig. 3's order
     knee_roll_max: float
