@@ -167,23 +167,54 @@ def in_fig3_layout(result) -> np.ndarray | None:
     return out
 
 
+# Fig. 3's columns (M1 -, M1 +, ..) of the hips' twitches and of the knees'
+HIP_COLUMNS = tuple(c for k, (_, role) in enumerate(QUADRUPED_MOTORS) if role == HIP
+                    for c in (2 * k, 2 * k + 1))
+KNEE_COLUMNS = tuple(c for c in range(2 * len(QUADRUPED_MOTORS)) if c not in HIP_COLUMNS)
+
+
+def _off_axis(matrix: np.ndarray) -> float:
+    """In a Jacobian of Fig. 3's layout, the larger of the largest knee roll and the largest pitch
+    over the smallest hip roll."""
+    roll, pitch = np.abs(matrix[GYRO.start]), np.abs(matrix[GYRO.start + 1])
+    smallest = float(roll[list(HIP_COLUMNS)].min())
+    largest = max(float(roll[list(KNEE_COLUMNS)].max()), float(pitch.max()))
+    return largest / smallest if smallest > 0 else float("inf")
+
+
+ROBOT_OFF_AXIS = _off_axis(FIG3)  # Fig. 3: knee roll 18 (M2 -) over hip roll 86 (M3 +)
+
+
 @dataclass(frozen=True, eq=False)
 class JacobianAgreement:
-    """A learned quadruped Jacobian against Fig. 3, by limb and role: Pearson r over the four
-    load-cell z rows and how many of their 64 entries have the robot's sign, r over the three
-    gyro rows (read through the IMU mounting ``gyro_signs``, of :data:`MOUNTINGS`, that agrees
-    best), every hip's roll (both directions, on Fig. 3's scale: 100 the gyro group's largest),
-    and the largest knee roll and motor pitch against the smallest hip roll."""
+    """A learned quadruped Jacobian (``matrix``, in Fig. 3's layout) against Fig. 3, by limb and
+    role: Pearson r over the four load-cell z rows and how many of their 64 entries have the
+    robot's sign, r over the three gyro rows (read through the IMU mounting ``gyro_signs``, of
+    :data:`MOUNTINGS`, that agrees best), every hip's roll (both directions, on Fig. 3's scale:
+    100 the gyro group's largest), and the largest knee roll and motor pitch against the
+    smallest hip roll."""
 
     load_z_r: float
     load_z_signs: int  # of the 64 entries of the z rows
     gyro_r: float
     gyro_r_unsigned: float  # the same as read, through no turn of the IMU
     gyro_signs: tuple[int, int, int]
-    hip_roll: tuple[float, ...]  # M1 -, M1 +, M3 -, .. in Fig. 3's order
-    knee_roll_max: float
-    pitch_max: float
     matrix: np.ndarray  # the learned Jacobian in Fig. 3's layout
+
+    @property
+    def hip_roll(self) -> tuple[float, ...]:
+        """Each hip twitch's roll, M1 -, M1 +, M3 -, .. in Fig. 3's order."""
+        return tuple(float(self.matrix[GYRO.start, c]) for c in HIP_COLUMNS)
+
+    @property
+    def knee_roll_max(self) -> float:
+        """The largest roll of a knee twitch, in magnitude."""
+        return float(np.abs(self.matrix[GYRO.start, list(KNEE_COLUMNS)]).max())
+
+    @property
+    def pitch_max(self) -> float:
+        """The largest pitch of any twitch, in magnitude."""
+        return float(np.abs(self.matrix[GYRO.start + 1]).max())
 
     @property
     def hips_roll_alike(self) -> bool:
@@ -194,8 +225,7 @@ class JacobianAgreement:
     def off_axis_ratio(self) -> float:
         """The larger of the largest knee roll and the largest pitch, over the smallest hip roll
         (the robot's, :data:`ROBOT_OFF_AXIS`: 18 / 86)."""
-        smallest = float(np.min(np.abs(self.hip_roll)))
-        return max(self.knee_roll_max, self.pitch_max) / smallest if smallest > 0 else float("inf")
+        return _off_axis(self.matrix)
 
     def to_dict(self) -> dict:
         """The figures as a JSON object (without the matrix)."""
@@ -213,17 +243,12 @@ def jacobian_agreement(result) -> JacobianAgreement | None:
     if ours is None:
         return None
     gyro, paper_gyro = ours[GYRO], FIG3[GYRO]
-    signs = max(MOUNTINGS, key=lambda m: _pearson(gyro * np.asarray(m, dtype=float)[:, None], paper_gyro))
-    hips = [c for k, (_, role) in enumerate(QUADRUPED_MOTORS) if role == HIP for c in (2 * k, 2 * k + 1)]
-    knees = [c for c in range(ours.shape[1]) if c not in hips]
-    roll, pitch = ours[GYRO.start], ours[GYRO.start + 1]
+    read = {m: _pearson(gyro * np.asarray(m, dtype=float)[:, None], paper_gyro) for m in MOUNTINGS}
+    signs = max(MOUNTINGS, key=lambda m: read[m])
     return JacobianAgreement(
         load_z_r=_pearson(ours[list(LOAD_Z)], FIG3[list(LOAD_Z)]),
         load_z_signs=int(np.sum(np.sign(ours[list(LOAD_Z)]) == np.sign(FIG3[list(LOAD_Z)]))),
-        gyro_r=_pearson(gyro * np.asarray(signs, dtype=float)[:, None], paper_gyro),
-        gyro_r_unsigned=_pearson(gyro, paper_gyro), gyro_signs=(signs[0], signs[1], signs[2]),
-        hip_roll=tuple(float(roll[c]) for c in hips), knee_roll_max=float(np.abs(roll[knees]).max()),
-        pitch_max=float(np.abs(pitch).max()), matrix=ours)
+        gyro_r=read[signs], gyro_r_unsigned=read[MOUNTINGS[0]], gyro_signs=signs, matrix=ours)
 
 
 @dataclass(frozen=True, eq=False)
@@ -306,12 +331,3 @@ def comparison_figures(result, robot: str, path_for) -> dict:
             "is assigned to the limb of the cell it moves most.", "eq. (7) impact", signed=False)
     return out
 
-
-def _robot_off_axis() -> float:
-    hips = [c for k, (_, role) in enumerate(QUADRUPED_MOTORS) if role == HIP for c in (2 * k, 2 * k + 1)]
-    knees = [c for c in range(FIG3.shape[1]) if c not in hips]
-    roll, pitch = FIG3[GYRO.start], FIG3[GYRO.start + 1]
-    return max(np.abs(roll[knees]).max(), np.abs(pitch).max()) / np.abs(roll[hips]).min()
-
-
-ROBOT_OFF_AXIS = float(_robot_off_axis())  # Fig. 3: knee roll 18 (M2 -) over hip roll 86 (M3 +)
