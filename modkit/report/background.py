@@ -14,6 +14,7 @@ when it is submitted, into the same files.
 
 from __future__ import annotations
 
+import gc
 import os
 import pickle
 import signal
@@ -71,19 +72,11 @@ def _design_picture(folder, compiled) -> list[str]:
             f"with its name and the paper's index]({name})", ""]
 
 
-def _urdf(folder, compiled) -> bytes:
-    """The compiled robot's URDF document (:attr:`~modkit.export.compiler.CompiledRobot.urdf_bytes`),
-    built in the drawing process, which imports yourdfpy and trimesh for it (0.9 s) while the
-    run's own process twitches."""
-    return compiled.urdf_bytes
-
-
 JOBS: dict[str, Callable[..., Any]] = {
     "learning figures": _learning_figures,  # (LearningResult, feet) -> [fig2a ... fig5]
     "walk figures": _walk_figures,  # (WalkRecord, WalkSummary, feet, Course or None) -> [walk_*.png]
     "directions figure": _directions_figure,  # (Directions) -> [directions.png]
     "design picture": _design_picture,  # (CompiledRobot without its spec) -> markdown lines
-    "urdf": _urdf,  # (CompiledRobot without its spec) -> the URDF's bytes
 }
 
 
@@ -139,6 +132,10 @@ def _receive(stream):
 def serve() -> None:
     """The drawing process: read jobs (folder, job, arguments) on stdin, draw each, and answer
     on stdout with ("done", value, staged files) or ("failed", message), until stdin ends."""
+    # No garbage collection: the process draws one run's figures and ends with it, so its garbage
+    # goes with it; collecting matplotlib's and MuJoCo's 100,000 objects cost it 0.2-0.3 s of CPU
+    # (peak memory 242 MB against 231 MB; measured for issue 28).
+    gc.disable()
     channel = sys.stdout.buffer
     sys.stdout = sys.stderr  # anything a library prints must not mix with the answers
     os.environ.setdefault("MUJOCO_GL", "egl")

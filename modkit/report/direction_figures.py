@@ -29,6 +29,7 @@ from modkit.report.drawing import (
     TICKS,
     Drawn,
     cell_labels,
+    collection_paused,
     colorbar,
     figure,
     finish,
@@ -198,9 +199,11 @@ def _least_crowded(candidates: Sequence, obstacles: Sequence, bounds) -> int:
     return scores.index(min(scores))
 
 
+@collection_paused()
 def directions_figure(directions: Directions, path: Path) -> Path:
     """The directions figure of ``directions`` saved to ``path``: a top view per direction with
-    each limb's swing share as an arrow from its foot, and the shared K (eq. 8)."""
+    each limb's swing share as an arrow from its foot, and the shared K (eq. 8); the garbage
+    collector paused meanwhile (:func:`modkit.report.drawing.collection_paused`)."""
     return save(_draw_directions(directions), path)
 
 

@@ -17,7 +17,11 @@ glyph at a time, and on ticks; so each figure is drawn once, when it is saved:
   glyph outlines each (:func:`cell_labels`), not an artist per number;
 * the title and the caption set onto the page by PIL after the figure is drawn
   (:func:`_set_page_text`), in the figures' font; the figure's own text unhinted
-  (:data:`HINTING`), as measured.
+  (:data:`HINTING`), as measured;
+* the page written as a PNG by :func:`png`, its rows deflated unfiltered, in a third of the
+  time Pillow takes to choose a filter for each row and deflate them, and no larger;
+* Python's cyclic garbage collector paused while a set of figures is made and drawn
+  (:func:`collection_paused`).
 
 The figures are made without pyplot (:func:`figure`): nothing is kept once one is saved.
 """
@@ -25,9 +29,13 @@ The figures are made without pyplot (:func:`figure`): nothing is kept once one i
 from __future__ import annotations
 
 import functools
+import gc
 import io
+import struct
 import textwrap
-from collections.abc import Iterable, Sequence
+import zlib
+from collections.abc import Iterable, Iterator, Mapping, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -40,19 +48,41 @@ from modkit.io.outputs import atomic_path
 
 CAPTION_SIZE = 7.5  # pt
 DPI = 120
-PNG_COMPRESSION = 3  # zlib level: as small as the default 6 for these figures, in half the time
+PNG_COMPRESSION = 3  # zlib level of a PNG's unfiltered rows (:func:`png`)
 HINTING = "no_hinting"  # glyphs as their outlines give them (and as measured); hinted: twice the time
 
 
-def figure(width: float, height: float):
-    """A new figure of ``width`` x ``height`` inches drawn by Agg at :data:`DPI`, not kept by
+def figure(width: float, height: float, dpi: float = DPI):
+    """A new figure of ``width`` x ``height`` inches drawn by Agg at ``dpi``, not kept by
     pyplot: nothing of it outlives its last reference."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    fig = Figure(figsize=(width, height), dpi=DPI)
+    fig = Figure(figsize=(width, height), dpi=dpi)
     FigureCanvasAgg(fig)
     return fig
+
+
+@contextmanager
+def collection_paused() -> Iterator[None]:
+    """Python's cyclic garbage collector paused while the block makes and draws figures, and
+    resumed as it was after it (usable as a decorator too).
+
+    A figure is tens of thousands of objects in reference cycles (each artist and its axes and
+    figure), alive until it is saved. Made while the collector runs, they are traversed by
+    each collection of the generations they age through, and the full collection that at last
+    frees them traverses every object of the process too (matplotlib's and MuJoCo's modules:
+    100,000 objects, 60 ms a time). Paused, the collector meets the block's figures once, in
+    its youngest generation, at its first collection after the block, and frees them there: in
+    a run's drawing process the collections during its jobs took 0.13-0.17 s instead of
+    0.27-0.36 s (three runs of the quadruped's), and it peaked smaller."""
+    running = gc.isenabled()  # not when an enclosing block paused it: that block resumes it
+    gc.disable()
+    try:
+        yield
+    finally:
+        if running:
+            gc.enable()
 
 
 @dataclass(frozen=True, eq=False)
@@ -94,10 +124,10 @@ def save(drawn: Drawn, path: Path) -> Path:
     too; renamed into place when complete. The figure is drawn once, by Agg, onto the whole
     page (its extent is given, not measured); the title and the caption are then set onto the
     page by PIL (:func:`_set_page_text`), a line of text at a time rather than matplotlib's
-    glyph at a time."""
+    glyph at a time, and the page written by :func:`png`."""
     import matplotlib
     from matplotlib.transforms import Bbox
-    from PIL import Image, PngImagePlugin
+    from PIL import Image
 
     fig = drawn.figure
     fig.set_layout_engine(None)  # laid out already: no second drawing pass before the one saved
@@ -112,17 +142,55 @@ def save(drawn: Drawn, path: Path) -> Path:
                            f"pixels of 4 bytes, for the extent {drawn.extent} at {DPI} dpi")
     page = Image.frombuffer("RGBA", size, rgba, "raw", "RGBA", 0, 1).convert("RGB")
     _set_page_text(page, drawn)
-    info = PngImagePlugin.PngInfo()
-    info.add_text("Title", drawn.title)
-    info.add_text("Description", drawn.caption)
+    data = png(np.asarray(page), {"Title": drawn.title, "Description": drawn.caption})
     with atomic_path(path) as tmp:
-        page.save(tmp, format="png", pnginfo=info, compress_level=PNG_COMPRESSION)
+        tmp.write_bytes(data)
     return path
 
 
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+
+
+def png_chunk(kind: bytes, data: bytes) -> bytes:
+    """One PNG chunk: length, type, data and the CRC of type and data."""
+    return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
+
+
+def png(pixels: np.ndarray, texts: Mapping[str, str] | None = None, dpi: float | None = None) -> bytes:
+    """``pixels`` (rows x columns x 3 or 4 bytes: RGB or RGBA, 8 bits a channel) as a PNG: the
+    ``texts`` first (``tEXt`` chunks, or ``iTXt`` in UTF-8 where a text is not Latin-1, as
+    Pillow writes them), the resolution ``dpi`` if given (``pHYs``), then the rows, each with
+    filter type 0 (none), deflated at level :data:`PNG_COMPRESSION` in one ``IDAT``.
+
+    Unfiltered because a figure is mostly flat colour and sharp edges, which deflate well as
+    they are: Pillow's encoder tries the five filters on each row and keeps the best, which
+    took as long as the deflating and gave no smaller a file (a run's ten pictures, medians of
+    7: 945 KiB in 199 ms by Pillow at level 3, 916 KiB in 76 ms unfiltered at level 3)."""
+    pixels = np.ascontiguousarray(pixels, dtype=np.uint8)
+    if pixels.ndim != 3 or pixels.shape[2] not in (3, 4):
+        raise ValueError(f"a PNG's pixels are rows x columns x 3 (RGB) or 4 (RGBA), not {pixels.shape}")
+    height, width, channels = pixels.shape
+    rows = np.zeros((height, 1 + width * channels), dtype=np.uint8)  # a row: its filter type (0), its bytes
+    rows[:, 1:] = pixels.reshape(height, -1)
+    colour = 2 if channels == 3 else 6  # truecolour, or with alpha
+    chunks = [png_chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, colour, 0, 0, 0))]
+    for key, value in (texts or {}).items():
+        name = key.encode("latin-1") + b"\x00"
+        try:
+            chunks.append(png_chunk(b"tEXt", name + value.encode("latin-1")))
+        except UnicodeEncodeError:  # uncompressed (two zero flags), no language nor translated key
+            chunks.append(png_chunk(b"iTXt", name + b"\x00\x00\x00\x00" + value.encode("utf-8")))
+    if dpi is not None:
+        per_metre = int(dpi / 0.0254 + 0.5)
+        chunks.append(png_chunk(b"pHYs", struct.pack(">IIB", per_metre, per_metre, 1)))
+    chunks.append(png_chunk(b"IDAT", zlib.compress(rows.data, PNG_COMPRESSION)))
+    return PNG_SIGNATURE + b"".join(chunks) + png_chunk(b"IEND", b"")
+
+
+@functools.lru_cache(maxsize=8)
 def page_font(size: float):
     """The figures' font (matplotlib's, ``findfont``) at ``size`` pt on a page of :data:`DPI`,
-    for PIL."""
+    for PIL (read once a size)."""
     from matplotlib.font_manager import FontProperties, findfont
     from PIL import ImageFont
 

@@ -38,6 +38,7 @@ from modkit.report.drawing import (
     TICKS,
     Drawn,
     cell_labels,
+    collection_paused,
     colorbar,
     figure,
     finish,
@@ -528,9 +529,11 @@ def write_learning(result, folder: OutputFolder, figures: bool = True, feet=None
     return paths + (learning_figures(result, folder, feet) if figures else [])
 
 
+@collection_paused()
 def learning_figures(result, folder: OutputFolder, feet=None) -> list[Path]:
     """Fig. 2a, 2b, 3, 4 and 5/6 of a :class:`~modkit.sim.learning.LearningResult`, as PNGs
-    into ``folder``; returns their paths."""
+    into ``folder`` (the garbage collector paused meanwhile: :func:`collection_paused`);
+    returns their paths."""
     return [
         twitch_signals(result, folder.path_for("fig2a_twitch.png"), feet),
         weight_convergence(result, folder.path_for("fig2b_convergence.png"), feet),

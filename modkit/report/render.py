@@ -1,7 +1,8 @@
 """Still pictures of a design at its neutral pose, to see what a YAML file made before running it.
 
 One PNG of three panels, rendered offscreen by MuJoCo (EGL or OSMesa, no shadows) and annotated
-with matplotlib:
+with matplotlib (without pyplot: a figure of :func:`modkit.report.drawing.figure`, written by
+:func:`modkit.report.drawing.png`):
 
 * **perspective**, from the front right and above, on the floor;
 * **top**, orthographic, forward to the right and left upwards, in cm from the body's centre;
@@ -19,13 +20,10 @@ from __future__ import annotations
 
 import copy
 import hashlib
-import io
 import math
 import os
-import struct
 import time
-import zlib
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -36,6 +34,7 @@ from modkit.design.graph import Role
 from modkit.errors import ModkitError
 from modkit.export.compiler import CompiledRobot  # first: modkit.export picks MuJoCo's GL backend
 from modkit.io.outputs import OutputRefused, atomic_path
+from modkit.report.drawing import PNG_SIGNATURE, collection_paused, figure, png, png_chunk
 from modkit.report.gl import missing_backend
 from modkit.signals import signals_held
 
@@ -45,7 +44,6 @@ if TYPE_CHECKING:
 PANEL = (400, 300)  # px, width and height of each rendered panel (the model's offscreen buffer is 640 x 480)
 DPI = 100
 SOFTWARE = f"modkit {__version__} render"  # the PNG's Software text: how a picture of modkit's is known
-PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 SEAL = b"modkit-sha256"  # the key of a picture's last text chunk: the SHA-256 of every byte before it
 MAX_PICTURE = 64 << 20  # bytes: a larger file is not a picture of modkit's
 PERSPECTIVE = {"elevation": -30.0, "from_front": 0.55, "from_right": 0.85}  # camera direction
@@ -105,13 +103,10 @@ class DesignPicture:
 
 
 @dataclass(frozen=True)
-class _View:
-    """A rendered panel and how world points map to its pixels: the camera (the mean of
-    MuJoCo's two eyes), orthographic or perspective, and the half height of its frustum."""
+class _Projection:
+    """How world points map to the pixels of a panel: the camera (the mean of MuJoCo's two
+    eyes), orthographic or perspective, and the half height of its frustum."""
 
-    name: str
-    image: np.ndarray  # RGB, or RGBA with a transparent background (orthographic)
-    segmentation: np.ndarray  # the geom id drawn at each pixel, -1 for none
     pos: np.ndarray
     forward: np.ndarray
     up: np.ndarray
@@ -136,13 +131,14 @@ class _View:
                                 (self.half_height - y) / (2 * self.half_height) * h])
 
 
-def _plt():
-    import matplotlib
+@dataclass(frozen=True)
+class _View(_Projection):
+    """A rendered panel ``name``, its image and the geom at each of its pixels, with its
+    projection."""
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
+    name: str
+    image: np.ndarray  # RGB, or RGBA with a transparent background (orthographic)
+    segmentation: np.ndarray  # the geom id drawn at each pixel, -1 for none
 
 
 def _heading_deg(v: np.ndarray) -> float:
@@ -204,10 +200,10 @@ class _Camera:
                                "MUJOCO_GL=egl or MUJOCO_GL=osmesa (Debian libosmesa6)")
             raise NoPicture(_GL_FAILURE[0]) from None
 
-    def view(self, name: str, lookat, azimuth: float, elevation: float, distance: float,
-             ortho_height: float | None = None) -> _View:
-        """Render panel ``name`` from a free camera; orthographic when ``ortho_height`` (m) is given,
-        with the floor hidden and the background transparent (an RGBA image)."""
+    def projection(self, lookat, azimuth: float, elevation: float, distance: float,
+                   ortho_height: float | None = None) -> _Projection:
+        """Set the scene from a free camera, nothing rendered yet, and return how it projects;
+        orthographic when ``ortho_height`` (m) is given, with the floor hidden."""
         import mujoco
 
         cam = mujoco.MjvCamera()
@@ -222,6 +218,19 @@ class _Camera:
             self._frame_orthographic(cam, option, ortho_height)
         else:
             r.update_scene(self.data, cam, scene_option=option)
+        left, right = r.scene.camera[0], r.scene.camera[1]  # the two eyes; a mono image is their mean
+        pos = (np.array(left.pos) + np.array(right.pos)) / 2
+        return _Projection(pos, np.array(left.forward), np.array(left.up), bool(left.orthographic),
+                           (left.frustum_top - left.frustum_bottom) / 2, float(left.frustum_near),
+                           self.size)
+
+    def view(self, name: str, lookat, azimuth: float, elevation: float, distance: float,
+             ortho_height: float | None = None) -> _View:
+        """Render panel ``name`` from a free camera (:meth:`projection`); orthographic when
+        ``ortho_height`` (m) is given, with the floor hidden and the background transparent (an
+        RGBA image)."""
+        frame = self.projection(lookat, azimuth, elevation, distance, ortho_height)
+        r = self.renderer
         image = r.render().copy()
         r.enable_segmentation_rendering()
         try:
@@ -230,11 +239,8 @@ class _Camera:
             r.disable_segmentation_rendering()
         if ortho_height is not None:
             image = np.dstack([image, np.where(segmentation < 0, 0, 255).astype(np.uint8)])
-        left, right = r.scene.camera[0], r.scene.camera[1]  # the two eyes; a mono image is their mean
-        pos = (np.array(left.pos) + np.array(right.pos)) / 2
-        return _View(name, image, segmentation, pos, np.array(left.forward), np.array(left.up),
-                     bool(left.orthographic), (left.frustum_top - left.frustum_bottom) / 2,
-                     float(left.frustum_near), self.size)
+        return _View(name=name, image=image, segmentation=segmentation,
+                     **{f.name: getattr(frame, f.name) for f in fields(_Projection)})
 
     def _frame_orthographic(self, cam, option, height: float) -> None:
         """Update the scene from the orthographic ``cam`` with a frustum ``height`` m high.
@@ -265,9 +271,11 @@ class _Camera:
         del self.renderer
 
 
+@collection_paused()
 def render_design(compiled: CompiledRobot, panel: tuple[int, int] = PANEL) -> DesignPicture:
     """The picture of ``compiled`` at its neutral pose: perspective, top and side panels of
-    ``panel`` pixels each, annotated (see the module docstring). Raise :class:`NoPicture`
+    ``panel`` pixels each, annotated (see the module docstring), the garbage collector paused
+    meanwhile (:func:`modkit.report.drawing.collection_paused`). Raise :class:`NoPicture`
     without an offscreen OpenGL backend."""
     start = time.perf_counter()
     m = compiled.limb_map
@@ -332,10 +340,10 @@ def _perspective(camera: _Camera, box, centre, f, left) -> _View:
     radius = max(float(np.linalg.norm(points - lookat, axis=1).max()), MIN_RADIUS)
     half_fov = math.radians(camera.model.vis.global_.fovy) / 2
     distance = sphere = radius / math.sin(half_fov)  # the whole bounding sphere in view
-    for _ in range(2):  # closer, towards the tightest fit of the box's corners
-        view = camera.view("perspective", lookat, azimuth, p["elevation"], distance)
-        px = view.pixels(points)
-        w, h = view.size
+    for _ in range(2):  # closer, towards the tightest fit of the box's corners (nothing rendered)
+        frame = camera.projection(lookat, azimuth, p["elevation"], distance)
+        px = frame.pixels(points)
+        w, h = frame.size
         spread = max(np.abs(px[:, 0] - w / 2).max() / (w / 2), np.abs(px[:, 1] - h / 2).max() / (h / 2))
         # apparent size goes as 1 / distance: aim at 85 % of the panel, never nearer than half
         # the sphere's distance (where the near corners would pass the camera)
@@ -389,58 +397,51 @@ def _points(compiled: CompiledRobot, data: mujoco.MjData) -> _Points:
 def _annotate(compiled: CompiledRobot, views: list[_View], points: _Points, arrow, origin, f,
               ambiguous: set) -> tuple[bytes, list[PictureLabel], tuple[int, int]]:
     """The panels as one figure with labels, markers, the forward arrow and a legend; the PNG,
-    what was drawn, and the figure's size in pixels."""
-    plt = _plt()
+    what was drawn, and the figure's size in pixels. The figure is drawn once by Agg and its
+    pixels (opaque: RGB) written by :func:`modkit.report.drawing.png`, with the picture's text
+    and resolution."""
     from matplotlib.lines import Line2D
 
     w, h = views[0].size
     width_in, height_in = 3 * w / DPI + 1.2, h / DPI + 1.3
-    fig, axes = plt.subplots(1, 3, figsize=(width_in, height_in), dpi=DPI)
+    fig = figure(width_in, height_in, dpi=DPI)
+    axes = fig.subplots(1, 3)
     fig.subplots_adjust(left=0.04, right=0.99, top=0.82, bottom=0.2, wspace=0.18)
     labels: list[PictureLabel] = []
-    try:
-        for ax, view in zip(axes, views):
-            _panel(ax, view, points, arrow, origin, f, ambiguous, labels)
-        m = compiled.limb_map
-        cells = len(points.cells)
-        fig.suptitle(f"{m.robot}: {_count(len(m.limbs), 'limb')}, {_count(len(m.servos), 'servo')}, "
-                     f"{_count(cells, 'load cell')}, {m.mass:.2f} kg, at the neutral pose (every "
-                     "servo at 0)", fontsize=10)
-        shown = [r for r in ROLE_STYLE if r is not Role.BODY or any(s.role is r for s in m.servos)]
-        handles = [Line2D([], [], ls="", marker=ROLE_STYLE[r][0], color=ROLE_STYLE[r][1],
-                          markeredgecolor="white", markersize=7, label=ROLE_STYLE[r][2]) for r in shown]
-        handles.append(Line2D([], [], ls="", marker=CELL_STYLE[0], color=CELL_STYLE[1],
-                              markeredgecolor="white", markersize=7, label=CELL_STYLE[2]))
-        if ambiguous:
-            handles.append(Line2D([], [], ls="", marker="o", markerfacecolor="none",
-                                  markeredgecolor="red", markersize=11,
-                                  label="role ambiguous (modkit validate says why)"))
-        handles.append(Line2D([], [], color="k", lw=1.5, label="forward"))
-        fig.legend(handles=handles, loc="lower center", ncol=len(handles), fontsize=8, frameon=False,
-                   title="limb label (paper index: counter-clockwise from the rear, seen from above)",
-                   title_fontsize=8)
-        buffer = io.BytesIO()
-        fig.savefig(buffer, format="png", dpi=DPI,
-                    metadata={"Software": SOFTWARE, "Comment": picture_comment(compiled)})
-        size = (int(round(width_in * DPI)), int(round(height_in * DPI)))
-    finally:
-        plt.close(fig)
-    return _sealed(buffer.getvalue()), labels, size
-
-
-def _chunk(kind: bytes, data: bytes) -> bytes:
-    """One PNG chunk: length, type, data and the CRC of type and data."""
-    return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
+    for ax, view in zip(axes, views):
+        _panel(ax, view, points, arrow, origin, f, ambiguous, labels)
+    m = compiled.limb_map
+    cells = len(points.cells)
+    fig.suptitle(f"{m.robot}: {_count(len(m.limbs), 'limb')}, {_count(len(m.servos), 'servo')}, "
+                 f"{_count(cells, 'load cell')}, {m.mass:.2f} kg, at the neutral pose (every "
+                 "servo at 0)", fontsize=10)
+    shown = [r for r in ROLE_STYLE if r is not Role.BODY or any(s.role is r for s in m.servos)]
+    handles = [Line2D([], [], ls="", marker=ROLE_STYLE[r][0], color=ROLE_STYLE[r][1],
+                      markeredgecolor="white", markersize=7, label=ROLE_STYLE[r][2]) for r in shown]
+    handles.append(Line2D([], [], ls="", marker=CELL_STYLE[0], color=CELL_STYLE[1],
+                          markeredgecolor="white", markersize=7, label=CELL_STYLE[2]))
+    if ambiguous:
+        handles.append(Line2D([], [], ls="", marker="o", markerfacecolor="none",
+                              markeredgecolor="red", markersize=11,
+                              label="role ambiguous (modkit validate says why)"))
+    handles.append(Line2D([], [], color="k", lw=1.5, label="forward"))
+    fig.legend(handles=handles, loc="lower center", ncol=len(handles), fontsize=8, frameon=False,
+               title="limb label (paper index: counter-clockwise from the rear, seen from above)",
+               title_fontsize=8)
+    fig.canvas.draw()
+    pixels = np.asarray(fig.canvas.buffer_rgba())[..., :3]
+    text = {"Software": SOFTWARE, "Comment": picture_comment(compiled)}
+    return _sealed(png(pixels, text, dpi=DPI)), labels, (pixels.shape[1], pixels.shape[0])
 
 
 def _seal_chunk(body: bytes) -> bytes:
-    return _chunk(b"tEXt", SEAL + b"\x00" + hashlib.sha256(body).hexdigest().encode("ascii"))
+    return png_chunk(b"tEXt", SEAL + b"\x00" + hashlib.sha256(body).hexdigest().encode("ascii"))
 
 
-def _sealed(png: bytes) -> bytes:
-    """``png`` with a last text chunk, before IEND, holding the SHA-256 of all that comes before
-    it: what tells a picture modkit wrote from one an editor saved again, text chunks and all."""
-    body, end = png[:-12], png[-12:]
+def _sealed(data: bytes) -> bytes:
+    """The PNG ``data`` with a last text chunk, before IEND, holding the SHA-256 of all that comes
+    before it: what tells a picture modkit wrote from one an editor saved again, text chunks and all."""
+    body, end = data[:-12], data[-12:]
     if end[4:8] != b"IEND":
         raise ValueError("not a whole PNG: it does not end with IEND")
     return body + _seal_chunk(body) + end
@@ -598,7 +599,7 @@ def picture_text(path: str | Path) -> dict[str, str]:
     if path.is_symlink() or not path.is_file():
         return {}
     with open(path, "rb") as file:
-        data = file.read(1 << 16)  # matplotlib writes its text before the image data
+        data = file.read(1 << 16)  # modkit writes its text before the image data
     if not data.startswith(PNG_SIGNATURE):
         return {}
     texts, at = {}, len(PNG_SIGNATURE)

@@ -21,6 +21,7 @@ from modkit.report.drawing import (
     TITLE_SIZE,
     Drawn,
     cell_labels,
+    collection_paused,
     figure,
     finish,
     legend_height,
@@ -498,9 +499,11 @@ def _draw_forces_plot(record, feet=None) -> Drawn:
     return finish(fig, title, caption)
 
 
+@collection_paused()
 def walk_figures(record, summary, folder, prefix: str = "walk", feet=None,
                  course: Course | None = None) -> list[Path]:
-    """The walk's figures into ``folder`` (a :class:`modkit.io.outputs.OutputFolder`);
+    """The walk's figures into ``folder`` (a :class:`modkit.io.outputs.OutputFolder`; the
+    garbage collector paused meanwhile: :func:`modkit.report.drawing.collection_paused`);
     ``feet`` (:func:`modkit.report.figures.foot_layout`) places the limbs in the top views; a
     ``course`` (:class:`Course`) is drawn on the path as what the walk was commanded to do."""
     return [

@@ -109,6 +109,33 @@ def test_a_pictures_digest_follows_what_it_shows_and_nothing_else(tmp_path):
         assert (render.picture_digest(compile_design(path, load_catalogue(parts))) == digest) is same
 
 
+def test_the_picture_is_drawn_without_pyplot_and_each_panel_rendered_once(monkeypatch):
+    """Issue 28: pyplot's import and its figure manager are none of the picture's business (the
+    drawing kit's figure is drawn by Agg alone), and the perspective camera is framed from its
+    projection, not from two renders thrown away: one image and one segmentation a panel."""
+    import io
+    import sys
+
+    import mujoco
+    from PIL import Image
+
+    monkeypatch.setitem(sys.modules, "matplotlib.pyplot", None)  # importing it now fails
+    renders = []
+    real = mujoco.Renderer.render
+
+    def counted(self, *args, **kwargs):
+        renders.append(1)
+        return real(self, *args, **kwargs)
+
+    monkeypatch.setattr(mujoco.Renderer, "render", counted)
+    pic = render_design(compiled("quadruped"))
+    assert pic.panels == PANELS and len(renders) == 2 * len(PANELS)
+    with Image.open(io.BytesIO(pic.png)) as image:  # opaque: RGB, at the figure's resolution
+        assert image.mode == "RGB" and image.size == (pic.width, pic.height)
+        assert image.info["dpi"] == pytest.approx((render.DPI, render.DPI), abs=0.01)
+        assert image.text["Software"] == render.SOFTWARE
+
+
 def test_pictures_of_different_designs_differ(quadruped_picture):
     hexapod = render_design(compiled("hexapod"))
     assert hexapod.png != quadruped_picture.png
