@@ -123,6 +123,12 @@ class TwitchRoutine:
         """Whether every twitch has been made and recorded."""
         return self._tick >= self._total_ticks
 
+    @property
+    def current_twitch(self) -> tuple[int, int] | None:
+        """(motor, direction +-1) of the twitch whose period the last :meth:`step` was in (its
+        hold, ramp, return or recentring), None while the robot settles and before the first step."""
+        return None if self._previous is None else self._schedule[self._previous[0]]
+
     def _where(self, tick: int) -> tuple[int, int] | None:
         """(twitch index, sample within its period) for a tick of a twitch, else None."""
         if tick < self._settle or tick >= self._total_ticks:

@@ -35,6 +35,21 @@ def design_name(request) -> str:
     return request.param
 
 
+@pytest.fixture(scope="session")
+def run_folder(tmp_path_factory) -> Path:
+    """``modkit run quadruped --duration 4 --no-video`` into a folder of its own, once per session
+    (the view's tests replay it)."""
+    import contextlib
+    import io
+
+    from modkit.cli.commands import main
+
+    folder = tmp_path_factory.mktemp("view") / "quadruped"
+    with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+        assert main(["run", "quadruped", "--duration", "4", "--no-video", "-q", "-o", str(folder)]) == 0
+    return folder
+
+
 # A one-legged probe design and its two-legged variant, for the tests of messages, outputs,
 # stability and hostile input.
 LEG = """\

@@ -10,6 +10,7 @@ from modkit._version import __version__
 from modkit.cli.design_commands import cmd_compile, cmd_designs, cmd_parts, cmd_render, cmd_show, cmd_validate
 from modkit.cli.options import add_cycles, add_duration, add_seed, add_workers
 from modkit.cli.run_commands import cmd_experiment_entry, cmd_learn, cmd_reproduce, cmd_run, cmd_walk
+from modkit.cli.view import add_view, add_view_options
 from modkit.io import options as opt
 from modkit.io.options import number
 
@@ -58,7 +59,7 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--version", action="version", version=f"modkit {__version__}")
     parents = _parents()
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    for add in (_add_design_commands, _add_learn, _add_walk_and_run, _add_many_walks,
+    for add in (_add_design_commands, add_view, _add_learn, _add_walk_and_run, _add_many_walks,
                 _add_catalogue_commands):
         add(sub, parents)
     return p
@@ -129,6 +130,10 @@ def _walk_options() -> argparse.ArgumentParser:
     add_seed(walk_opts)
     walk_opts.add_argument("-o", "--output", metavar="DIR", help="run folder (default runs/<name>)")
     walk_opts.add_argument("--no-video", action="store_true", help="skip the MP4")
+    walk_opts.add_argument("--view", action="store_true", help="watch the run in the browser as it runs "
+                           "(MuJoCo's web viewer; see --view-speed, --host, --port); `modkit view "
+                           "RUN_FOLDER` replays it afterwards")
+    add_view_options(walk_opts, live=True)
     walk_opts.add_argument("--energy", action="store_true",
                            help="add up the servos' mechanical work at every physics step: the "
                            "summary gives the cost of transport (as modkit search measures it)")

@@ -166,6 +166,7 @@ def _run(args, out: Console, kind: str, with_model: bool) -> int:
     """``walk`` and ``run``: the request read and checked, the run folder claimed, the run
     executed into it (:func:`modkit.runs.pipeline.execute`) and what came out said; exit 1 if
     the walk failed (the summary and report say what happened, and when)."""
+    from modkit.cli.view import live_view
     from modkit.report.background import Drawing, DrawingProcesses
     from modkit.runs.pipeline import RUN_FILES, execute
     from modkit.sim.settling import design_checks
@@ -174,6 +175,10 @@ def _run(args, out: Console, kind: str, with_model: bool) -> int:
     # now, while the design compiles (1.6 s against 2.0 s for a 60 s walk). One that learns
     # hides that start-up behind the twitching, and starting it earlier only competed with the
     # compile (2.9 s against 2.8 s for `modkit run quadruped`).
+    if args.view:  # a --host the viewer cannot bind is refused before the run folder is claimed
+        from modkit.view.server import check_host
+
+        check_host(args.host)
     learns = not args.fixed and args.coefficients == "learned"
     with contextlib.nullcontext(None) if learns else DrawingProcesses() as started:
         compiled = compiled_robot(args)
@@ -182,10 +187,12 @@ def _run(args, out: Console, kind: str, with_model: bool) -> int:
         for w in checks.stability_warnings():  # a foot of no weight; a hard-coded gait's tripod
             out.error(str(w))
         with OutputFolder.claim(run_folder(args, compiled), kind, force=args.force,
-                                writes=RUN_FILES) as folder, Drawing(folder, started=started) as drawing:
+                                writes=RUN_FILES) as folder, Drawing(folder, started=started) as drawing, \
+                live_view(args, compiled, out) as watcher:
             outcome = execute(request, compiled, folder, progress=not args.quiet, drawing=drawing,
                               model=with_model, on_learning=lambda learning: _say_learned_for_walk(
-                                  out, compiled, request, learning))
+                                  out, compiled, request, learning),
+                              watchers=(watcher,) if watcher is not None else ())
     return _say_walked(args, out, outcome, folder.path / "report.md")
 
 

@@ -74,8 +74,8 @@ class CompiledRobot:
 
     @cached_property
     def urdf_bytes(self) -> bytes:
-        """The URDF document, built the first time it is asked for: yourdfpy, and with it trimesh
-        and scipy (0.35 s), are imported only where a URDF is written."""
+        """The URDF document (:mod:`modkit.export.urdf`, written with lxml), built the first time
+        it is asked for: 5-10 ms of CPU for the quadruped."""
         return urdf_xml(build_urdf(self.robot, MESH_DIR), MESH_DIR)
 
     @property
@@ -100,24 +100,16 @@ class CompiledRobot:
         """The names of the outputs besides ``meshes/``: the MJCF, the URDF and ``maps.json``."""
         return {"mjcf": f"{self.name}.xml", "urdf": f"{self.name}.urdf", "maps": "maps.json"}
 
-    def write_into(self, folder: OutputFolder, under: str = "", urdf: bool = True) -> dict[str, Path]:
-        """Write every output into ``folder``, below its subfolder ``under`` if given; the URDF
-        only if ``urdf`` (else :meth:`write_urdf` writes it, e.g. with bytes built elsewhere)."""
+    def write_into(self, folder: OutputFolder, under: str = "") -> dict[str, Path]:
+        """Write every output into ``folder``, below its subfolder ``under`` if given."""
         at = (under + "/") if under else ""
         for name, data in self.meshes.items():
             folder.write_bytes(f"{at}{MESH_DIR}/{name}.stl", data)
         names = self.files
         paths = {"mjcf": folder.write_text(at + names["mjcf"], self.mjcf_xml()),
-                 "maps": folder.write_json(at + names["maps"], self.maps_document())}
-        if urdf:
-            paths["urdf"] = self.write_urdf(folder, under)
+                 "maps": folder.write_json(at + names["maps"], self.maps_document()),
+                 "urdf": folder.write_bytes(at + names["urdf"], self.urdf_bytes)}
         return {**paths, "meshes": folder.path / f"{at}{MESH_DIR}"}
-
-    def write_urdf(self, folder: OutputFolder, under: str = "", data: bytes | None = None) -> Path:
-        """Write the URDF into ``folder`` (below ``under``): ``data``, the bytes of
-        :attr:`urdf_bytes` built in another process, or built here."""
-        return folder.write_bytes(((under + "/") if under else "") + self.files["urdf"],
-                                  self.urdf_bytes if data is None else data)
 
     def maps_document(self) -> dict:
         """The content of ``maps.json``: the limb map with its model addresses, the modkit and

@@ -28,8 +28,9 @@ ROBOT = "modkit-robot/1"  # robot.json: a design as the real robot's bus sees it
 ROBOT_WALK = "modkit-robot-walk/1"  # robot-walk.json: a walk on the bus (modkit.runs.robot_session)
 SEARCH = "modkit-search/1"  # search.json: a design search's space, objectives and trials (modkit.runs.search)
 SEARCH_RUN = "modkit-search-run/1"  # runs/<key>.json: one member evaluated by a search
+REPLAY = "modkit-replay/1"  # replay.npz: a run's body and joint states at the control rate (read_replay)
 FORMATS = (LEARNING, WALK, MAPS, EXPERIMENT, SWEEP, SWEEP_RUN, MANIFEST, DERIVED_BODIES, ROBOT, ROBOT_WALK,
-           SEARCH, SEARCH_RUN)
+           SEARCH, SEARCH_RUN, REPLAY)
 
 
 class DocumentError(ValueError):
@@ -135,3 +136,111 @@ def walk_numbers(doc: dict) -> dict:
         if key in out:
             out[key] = rounded(out[key], INPUT_DIGITS)
     return out
+
+
+# replay.npz (REPLAY): NumPy's .npz, read without pickles. Its arrays, by name; T ticks of each stage:
+REPLAY_ARRAYS = {
+    "format": "the format's name and version (0-d text)",
+    "design": "the robot's name (0-d text)",
+    "limbs": "(n,) text: the limbs' labels, in the paper's ccw order",
+    "servos": "(m,) text: the servos, in actuator order",
+    "learning_time": "(T,) s: simulated time of each twitching tick (none when the run did not learn)",
+    "learning_qpos": "(T, nq) float32: MuJoCo's qpos after each twitching tick",
+    "learning_twitch": "(T, 2) int8: the servo twitching (actuator index) and its direction (+-1); "
+                       "-1, 0 between twitches",
+    "walking_time": "(T,) s: simulated time of each walking tick",
+    "walking_qpos": "(T, nq) float32: qpos after each walking tick",
+    "walking_phases": "(T, n) float32: the limbs' phases (rad, eq. 3)",
+    "walking_stance": "(T, n) bool: each limb's foot in stance (its load cell's normal force above "
+                      "modkit.sim.walking.stance_threshold)",
+    "waypoints": "(k, 2) m: the commanded waypoints on the floor (k = 0 without)",
+}
+REPLAY_MAX_BYTES = 200_000_000  # a replay of a 60 s walk is about 0.2 MB, a 241 s twitching 1 MB
+
+
+def replay_bytes(arrays: dict) -> bytes:
+    """``arrays`` (the names of :data:`REPLAY_ARRAYS`, without ``format``) as the bytes of a
+    ``replay.npz``: NumPy's archive, compressed, its members in name order and dated 1980-01-01,
+    so that the same run writes the same bytes."""
+    import io
+    import zipfile
+
+    import numpy as np
+
+    unknown = set(arrays) - set(REPLAY_ARRAYS)
+    if unknown:
+        raise ValueError(f"not arrays of a replay: {sorted(unknown)}")
+    named: dict[str, Any] = {"format": np.array(REPLAY)} | {k: np.asarray(v) for k, v in arrays.items()}
+    buffer = io.BytesIO()
+    with zipfile.ZipFile(buffer, "w", zipfile.ZIP_DEFLATED) as archive:
+        for name in sorted(named):
+            member = zipfile.ZipInfo(f"{name}.npy", date_time=(1980, 1, 1, 0, 0, 0))
+            member.compress_type = zipfile.ZIP_DEFLATED
+            with archive.open(member, "w", force_zip64=True) as f:
+                np.lib.format.write_array(f, named[name], allow_pickle=False)
+    return buffer.getvalue()
+
+
+def read_replay(path: Path) -> dict[str, Any]:
+    """The arrays of the ``replay.npz`` at ``path`` (:data:`REPLAY_ARRAYS`; pickled objects are
+    refused); DocumentError for a file that is not one, or whose arrays do not fit together."""
+    import zipfile
+
+    import numpy as np
+
+    try:
+        size = path.stat().st_size
+        if size > REPLAY_MAX_BYTES:
+            raise DocumentError(path, REPLAY, f"more than {REPLAY_MAX_BYTES} bytes")
+        with np.load(path, allow_pickle=False) as npz:
+            names = set(npz.files)
+            if "format" not in names:
+                raise DocumentError(path, REPLAY, "no format array")
+            arrays = {k: npz[k] for k in names if k in REPLAY_ARRAYS}
+    except DocumentError:
+        raise
+    except OSError as exc:
+        raise DocumentError(path, REPLAY, exc.strerror or "no readable file") from None
+    except (ValueError, zipfile.BadZipFile, EOFError, KeyError) as exc:
+        raise DocumentError(path, REPLAY, f"not an archive of plain arrays ({exc})") from None
+    found = arrays["format"]
+    if found.shape != () or str(found) != REPLAY:
+        raise DocumentError(path, REPLAY, f"format {str(found)[:60]!r}")
+    problem = _replay_problem(arrays)
+    if problem:
+        raise DocumentError(path, REPLAY, problem)
+    return arrays
+
+
+def _replay_problem(a: dict) -> str | None:
+    """What does not fit together in a replay's arrays, or None."""
+    for name in ("limbs", "servos", "walking_time", "walking_qpos", "walking_phases", "walking_stance"):
+        if name not in a:
+            return f"no {name} array"
+    n, ticks = len(a["limbs"]), len(a["walking_time"])
+    nq = a["walking_qpos"].shape[1] if a["walking_qpos"].ndim == 2 else -1
+    shapes = {"walking_qpos": (ticks, nq), "walking_phases": (ticks, n), "walking_stance": (ticks, n)}
+    if "learning_time" in a:
+        t = len(a["learning_time"])
+        shapes |= {"learning_qpos": (t, nq), "learning_twitch": (t, 2)}
+    for name, shape in shapes.items():
+        if name not in a or a[name].shape != shape:
+            return f"{name} of shape {a[name].shape if name in a else None}, expected {shape}"
+    for name in ("walking_time", "learning_time"):
+        times = a.get(name)
+        if times is not None and (times.ndim != 1 or times.dtype.kind != "f"
+                                  or (len(times) > 1 and not (times[1:] >= times[:-1]).all())):
+            return f"{name} is not one increasing run of times"
+    for name in ("walking_qpos", "learning_qpos", "walking_phases"):
+        if name in a and (a[name].dtype.kind != "f" or not _finite(a[name])):
+            return f"{name} holds numbers that are not finite"
+    if "waypoints" in a and (a["waypoints"].ndim != 2 or a["waypoints"].shape[1:] != (2,)):
+        return f"waypoints of shape {a['waypoints'].shape}, expected (k, 2)"
+    return None
+
+
+def _finite(x) -> bool:
+    """Whether every number of the array ``x`` is finite."""
+    import numpy as np
+
+    return bool(np.isfinite(x).all())

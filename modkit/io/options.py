@@ -42,6 +42,10 @@ BATCH = Range(1, 1000)
 SAMPLERS = ("auto", "tpe", "nsga2", "cmaes", "random")
 MASS = Range(0.01, 100.0, "kg")  # a search's limit on a member's mass
 SERVOS = Range(1, 1000)
+# modkit view and run --view (modkit.view)
+PORT = Range(0, 65535)  # 0: the first free one from 8080
+REPLAY_SPEED = Range(0.01, 100.0, "times real time")
+VIEW_SPEED = Range(0.0, 100.0, "times real time")  # 0: as fast as the run steps
 
 
 def _range_text(valid: Range, kind) -> str:

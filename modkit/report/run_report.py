@@ -560,6 +560,7 @@ def write_report(folder: OutputFolder, compiled: CompiledRobot, learning: Learni
         lines += [f"Video: [{video.name}]({video.name})", ""]
     else:
         lines += [f"No video: {no_video_reason}", ""]
+    lines += _replay_line(folder.path)
     lines += _figures(walk_figs)
     if learning is not None:
         lines += ["## Learning by twitching", "", *learned, "", *_figures(learn_figs)]
@@ -567,6 +568,19 @@ def write_report(folder: OutputFolder, compiled: CompiledRobot, learning: Learni
               json.dumps({"settings": doc["settings"], "initial_phases": doc["initial_phases"],
                           "versions": doc["versions"]}, indent=1), "```", ""]
     return folder.write_text("report.md", "\n".join(lines))
+
+
+def _replay_line(path: Path) -> list[str]:
+    """How to watch the run again in the browser, where its folder holds its replay and model."""
+    import shlex
+
+    if not (path / "replay.npz").is_file():
+        return []
+    if not (path / "model" / "maps.json").is_file():
+        return ["Replay: this folder has no `model/` (`modkit walk` writes none), so `modkit view` "
+                "cannot show it; `modkit run` writes both.", ""]
+    return [f"Replay in the browser (the twitching, then the walk; play, pause, speed, scrub): "
+            f"`modkit view {shlex.quote(str(path))}` (`--walk` starts at the walk).", ""]
 
 
 def _emerged(doc: dict, results: list[str] | None = None) -> list[str]:

@@ -11,7 +11,6 @@ request gives the same walk to the last bit whichever of them asked for it.
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
 import hashlib
 import time
@@ -30,8 +29,9 @@ from modkit.io.schema import excerpt
 from modkit.runs.request import Coefficients, Command, RunError, RunRequest
 from modkit.sim.learning import LearningResult, learn, versions
 from modkit.sim.walking import WalkRecord, WalkSummary, judged, walk
+from modkit.sim.watching import StateLog, Watcher
 
-RUN_FILES = ("summary.json", "report.md", "design.png")  # what every walk and run writes
+RUN_FILES = ("summary.json", "report.md", "design.png", "replay.npz")  # what every walk and run writes
 
 
 @dataclass(frozen=True, eq=False)
@@ -81,18 +81,21 @@ def compiled_for(request: RunRequest) -> CompiledRobot:
     return compile_design(design, catalogue)
 
 
-def learned(request: RunRequest, compiled: CompiledRobot, progress: bool = False) -> LearningResult:
+def learned(request: RunRequest, compiled: CompiledRobot, progress: bool = False,
+            watchers: tuple[Watcher, ...] = ()) -> LearningResult:
     """Twitch every servo of ``compiled`` as the request's learning settings say (paper III-B)
-    and learn the Jacobian, the limb assignment and K (eq. 6-8)."""
+    and learn the Jacobian, the limb assignment and K (eq. 6-8); the ``watchers`` hear of every
+    tick (:mod:`modkit.sim.watching`)."""
     s = request.learning
     return learn(compiled, seed=request.seed, protocol=s.protocol, progress=progress,
-                 record_history=s.history, soft=s.soft)
+                 record_history=s.history, soft=s.soft, watchers=watchers)
 
 
 def walked(request: RunRequest, compiled: CompiledRobot, coefficients: Coefficients | None,
-           progress: bool = False) -> tuple[WalkRecord, object | None]:
+           progress: bool = False, watchers: tuple[Watcher, ...] = ()) -> tuple[WalkRecord, object | None]:
     """Walk ``compiled`` as the request says, with ``coefficients`` (eq. 3-5; None: the request's
-    hard-coded gait): (the record, the navigator of its waypoints or None)."""
+    hard-coded gait), the ``watchers`` told of every tick: (the record, the navigator of its
+    waypoints or None)."""
     n = len(compiled.limb_map.limbs)
     phases, settings = request.initial_phases(n), request.walk_settings
     if phases.shape != (n,):
@@ -100,7 +103,7 @@ def walked(request: RunRequest, compiled: CompiledRobot, coefficients: Coefficie
     if request.gait is not None:
         return walk(compiled, None, 0.0, phases, settings, mode="fixed", fixed_offsets=phases,
                     progress=progress, keep_qpos=request.frames, events=request.events,
-                    energy=request.energy), None
+                    energy=request.energy, watchers=watchers), None
     if coefficients is None:
         raise RunError("a walk with the Tegotae controller needs coefficients")
     command, jacobian = request.command, coefficients.jacobian
@@ -114,36 +117,40 @@ def walked(request: RunRequest, compiled: CompiledRobot, coefficients: Coefficie
     body = None if request.hold_body else coefficients.body_coupling
     record = walk(compiled, coefficients.k, coefficients.sigma, phases, settings, mode=coefficients.label,
                   progress=progress, keep_qpos=request.frames, events=request.events,
-                  swing_drive=drive, navigator=navigator, body_coupling=body, energy=request.energy)
+                  swing_drive=drive, navigator=navigator, body_coupling=body, energy=request.energy,
+                  watchers=watchers)
     return record, navigator
 
 
 def execute(request: RunRequest, compiled: CompiledRobot | None = None, folder: OutputFolder | None = None,
-            *, progress: bool = False, drawing=None, model: bool = False, on_learning=None) -> RunOutcome:
+            *, progress: bool = False, drawing=None, model: bool = False, on_learning=None,
+            watchers: tuple[Watcher, ...] = ()) -> RunOutcome:
     """Run ``request``: compile its design (unless ``compiled`` is given), learn by twitching if
     it has no coefficients, walk, judge the walk and make its ``summary.json`` document;
-    ``on_learning`` hears of what the twitching learned before the walk begins. With a
-    ``folder``, write the run into it as it goes (:class:`modkit.runs.run_files.RunFiles`):
-    ``model/`` when ``model``, ``learning.json``, the figures (drawn by ``drawing``, a
+    ``on_learning`` hears of what the twitching learned before the walk begins, the ``watchers``
+    of every tick (:mod:`modkit.sim.watching`: ``modkit run --view``). With a ``folder``, write
+    the run into it as it goes (:class:`modkit.runs.run_files.RunFiles`): ``model/`` when
+    ``model``, ``learning.json``, the figures (drawn by ``drawing``, a
     :class:`modkit.report.background.Drawing`; none given: drawn here, one after another), the
-    video, ``summary.json`` and ``report.md``; a run that an error or an interrupt stops leaves a
-    summary that says so."""
+    video, ``replay.npz``, ``summary.json`` and ``report.md``; a run that an error or an interrupt
+    stops leaves a summary that says so."""
     if compiled is None:
         compiled = compiled_for(request)
     if folder is None:
-        return _execute(request, compiled, progress, on_learning=on_learning)
+        return _execute(request, compiled, progress, on_learning=on_learning, watchers=watchers)
     if drawing is None:
         from modkit.report.background import Drawing
 
         with Drawing(folder, background=False) as here:
-            return _execute_into(request, compiled, folder, here, progress, model, on_learning)
-    return _execute_into(request, compiled, folder, drawing, progress, model, on_learning)
+            return _execute_into(request, compiled, folder, here, progress, model, on_learning, watchers)
+    return _execute_into(request, compiled, folder, drawing, progress, model, on_learning, watchers)
 
 
 def _execute(request: RunRequest, compiled: CompiledRobot, progress: bool, on_stage=None,
-             on_learning=None) -> RunOutcome:
+             on_learning=None, watchers: tuple[Watcher, ...] = ()) -> RunOutcome:
     """Learn if need be, walk and judge: the run without files. ``on_stage`` hears of each
-    stage as it begins, ``on_learning`` of what the twitching learned before the walk begins."""
+    stage as it begins, ``on_learning`` of what the twitching learned before the walk begins,
+    the ``watchers`` of every tick."""
     wall: dict[str, float] = {}
     start = time.perf_counter()
     learning = None
@@ -151,7 +158,7 @@ def _execute(request: RunRequest, compiled: CompiledRobot, progress: bool, on_st
     if request.learns:
         if on_stage is not None:
             on_stage("learning by twitching")
-        learning = learned(request, compiled, progress)
+        learning = learned(request, compiled, progress, watchers)
         coefficients = Coefficients.learned(learning)
         wall["learning"] = time.perf_counter() - start
         if on_learning is not None:
@@ -159,7 +166,7 @@ def _execute(request: RunRequest, compiled: CompiledRobot, progress: bool, on_st
     if on_stage is not None:
         on_stage("walking")
     walk_start = time.perf_counter()
-    record, navigator = walked(request, compiled, coefficients, progress)
+    record, navigator = walked(request, compiled, coefficients, progress, watchers)
     summary, failure = judged(record)
     label = request.gait.label if request.gait is not None else coefficients.label  # type: ignore[union-attr]
     doc = walk_document(record, summary, label, failure, request.command, navigator)
@@ -169,13 +176,15 @@ def _execute(request: RunRequest, compiled: CompiledRobot, progress: bool, on_st
 
 
 def _execute_into(request: RunRequest, compiled: CompiledRobot, folder: OutputFolder, drawing,
-                  progress: bool, model: bool, on_learning=None) -> RunOutcome:
+                  progress: bool, model: bool, on_learning=None,
+                  watchers: tuple[Watcher, ...] = ()) -> RunOutcome:
     """:func:`_execute` with its files written into ``folder`` as the stages go
     (:mod:`modkit.runs.run_files`; imported here: a sweep's worker writes no files, nor
-    imports what writes them)."""
+    imports what writes them), every tick's state kept for ``replay.npz``."""
     from modkit.runs.run_files import RunFiles
 
     files = RunFiles(folder, drawing, compiled, progress)
+    log = StateLog()
     stages = ["writing the model"]
 
     def learning_done(learning: LearningResult) -> None:
@@ -185,16 +194,13 @@ def _execute_into(request: RunRequest, compiled: CompiledRobot, folder: OutputFo
 
     try:
         files.start(model)
-        outcome = _execute(request, compiled, progress, stages.append, learning_done)
-        files.finish(outcome)
+        outcome = _execute(request, compiled, progress, stages.append, learning_done, (log, *watchers))
+        files.finish(outcome, log)
         return outcome
     except BaseException as exc:
         if folder.status is not Status.RUNNING:  # it had finished: its summary stands
             raise
         status = Status.INTERRUPTED if isinstance(exc, KeyboardInterrupt) else Status.FAILED
-        if isinstance(exc, ModkitError):  # the model stays whole: its URDF as well
-            with contextlib.suppress(ModkitError):
-                files.write_model()
         summary = folder.write_json("summary.json", stopped_document(compiled, status.value, stages[-1], exc),
                                     finite=False)
         if isinstance(exc, ModkitError):  # e.g. the robot fell while twitching
@@ -233,9 +239,22 @@ def walk_document(record: WalkRecord, summary: WalkSummary | None, coefficient_l
         "initial_phases": record.initial_phases.tolist(),
         "settings": dataclasses.asdict(record.settings),
         "simulated_time": float(record.times[-1]) if len(record.times) else 0.0,
+        "body_path": body_path(record),
         "wall_time": record.wall_time,
         "versions": versions(),
     })
+
+
+BODY_DECIMALS = 4  # m: the body's start and end in summary.json, to a tenth of a millimetre
+
+
+def body_path(record: WalkRecord) -> dict | None:
+    """Where the body (its root's origin, in the world, m) was at the walk's first and last
+    ticks; None for a walk of no tick."""
+    if not len(record.body):
+        return None
+    return {"start": [round(float(x), BODY_DECIMALS) + 0.0 for x in record.body[0]],  # + 0.0: no -0.0
+            "end": [round(float(x), BODY_DECIMALS) + 0.0 for x in record.body[-1]]}
 
 
 def stopped_document(compiled: CompiledRobot, status: str, stage: str, exc: BaseException) -> dict:

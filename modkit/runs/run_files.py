@@ -11,12 +11,14 @@ import math
 from pathlib import Path
 
 from modkit.export.compiler import CompiledRobot
+from modkit.io import documents
 from modkit.io.outputs import OutputFolder, OutputRefused, Status
 from modkit.report.figures import foot_layout
 from modkit.report.run_report import write_report
 from modkit.runs.request import Command
 from modkit.sim.learning import LearningResult
 from modkit.sim.walking import WalkRecord
+from modkit.sim.watching import StateLog
 
 
 class RunFiles:
@@ -25,37 +27,26 @@ class RunFiles:
 
     def __init__(self, folder: OutputFolder, drawing, compiled: CompiledRobot, progress: bool = False):
         self.folder, self.drawing, self.compiled, self.progress = folder, drawing, compiled, progress
-        self._picture = self._learning_figures = self._urdf = None
+        self._picture = self._learning_figures = None
 
     def start(self, model: bool) -> None:
         """The design's picture (drawn meanwhile), and the compiled model when ``model``: its
-        meshes, MJCF and maps now, its URDF built meanwhile by the drawing process (yourdfpy's and
-        trimesh's imports, 0.9 s, off the run's own path) and written by :meth:`write_model`."""
-        unspecified = dataclasses.replace(self.compiled, spec=None)
-        self._picture = self.drawing.submit("design picture", unspecified)
+        meshes, MJCF, URDF (10 ms: :mod:`modkit.export.urdf` imports no mesh library) and maps."""
+        self._picture = self.drawing.submit("design picture", dataclasses.replace(self.compiled, spec=None))
         if model:
-            self.compiled.write_into(self.folder, "model", urdf=False)
-            self._urdf = self.drawing.submit("urdf", unspecified)
-
-    def write_model(self) -> None:
-        """The model's URDF, once the drawing process has built it (nothing to do without a
-        model, or once written)."""
-        if self._urdf is not None:
-            pending, self._urdf = self._urdf, None
-            self.compiled.write_urdf(self.folder, "model", self.drawing.result(pending))
+            self.compiled.write_into(self.folder, "model")
 
     def write_learning(self, learning: LearningResult) -> None:
-        """``learning.json`` and the model's URDF now, and the learning's figures drawn meanwhile."""
+        """``learning.json`` now, and the learning's figures drawn meanwhile."""
         self.folder.write_json("learning.json", learning.to_dict(), finite=False)
-        self.write_model()
         self._learning_figures = self.drawing.submit("learning figures", learning, foot_layout(self.compiled))
 
-    def finish(self, outcome) -> None:
+    def finish(self, outcome, log: StateLog | None = None) -> None:
         """After the walk (a :class:`modkit.runs.pipeline.RunOutcome`): its figures (of a failed
         walk too, up to where it stopped, so that how it failed can be seen without the video),
-        the video, ``summary.json`` (with the video's name or why there is none) and
+        the video, ``replay.npz`` from the states of ``log`` (what ``modkit view`` replays),
+        ``summary.json`` (with the video's name or why there is none) and
         ``report.md``; the folder finished as complete, or failed if the walk failed."""
-        self.write_model()
         record, doc, navigator = outcome.record, outcome.document, outcome.navigator
         command = outcome.request.command
         walk_figs = (self.drawing.submit("walk figures", record, outcome.summary, foot_layout(self.compiled),
@@ -68,6 +59,8 @@ class RunFiles:
                       make_video(self.compiled, record, self.folder, self.progress, navigator))
         doc["video"] = video.name if video else None
         doc["no_video_reason"] = why or None
+        if log is not None:
+            self.folder.write_bytes(REPLAY, replay_bytes(self.compiled, record, log, navigator))
         figs = [*(self.drawing.result(walk_figs) if walk_figs else []),
                 *(self.drawing.result(direction_figs) if direction_figs else [])]
         learning_figs: list[Path] = (self.drawing.result(self._learning_figures)
@@ -77,6 +70,28 @@ class RunFiles:
         write_report(self.folder, self.compiled, outcome.learning, doc, figs, learning_figs, video, why,
                      picture)
         self.folder.finish(Status.FAILED if outcome.failure else Status.COMPLETE)
+
+
+REPLAY = "replay.npz"
+
+
+def replay_bytes(compiled: CompiledRobot, record: WalkRecord, log: StateLog, navigator=None) -> bytes:
+    """The bytes of a run's ``replay.npz`` (:data:`modkit.io.documents.REPLAY_ARRAYS`): the
+    states of ``log``, a foot in stance where the walk's video and gait diagram say so
+    (:func:`modkit.sim.walking.stance_threshold`), and the ``navigator``'s waypoints."""
+    import numpy as np
+
+    from modkit.sim.walking import stance_threshold
+
+    m = compiled.limb_map
+    threshold = stance_threshold(record.normal_forces) if len(record.normal_forces) else 0.0
+    targets = getattr(navigator, "targets", None)
+    arrays = log.arrays(len(m.limbs), compiled.model.nq, threshold) | {
+        "design": np.array(compiled.name), "limbs": np.array([l.label for l in m.limbs]),
+        "servos": np.array([s.name for s in m.servos]),
+        "waypoints": (np.asarray(targets, dtype=float).reshape(-1, 2) if targets is not None
+                      else np.zeros((0, 2)))}
+    return documents.replay_bytes(arrays)
 
 
 def make_video(compiled: CompiledRobot, record: WalkRecord, folder: OutputFolder,

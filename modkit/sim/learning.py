@@ -31,6 +31,7 @@ from modkit.export.compiler import CompiledRobot
 from modkit.io import documents
 from modkit.progress import Progress
 from modkit.sim.runtime import RuntimeSettings, Simulation
+from modkit.sim.watching import Watcher
 
 LEARNING_FLOOR_FRICTION = 2.0  # estimate: rubber feet on anti-slip rubber mats
 # MuJoCo's friction impedance ratio while twitching. The paper needs the twitch to "progress
@@ -197,10 +198,11 @@ def learning_settings(protocol: TwitchProtocol = TwitchProtocol(), seed: int = 0
                            impratio=LEARNING_IMPRATIO, seed=seed)
 
 
-def _twitch_all(sim: Simulation, routine: TwitchRoutine, progress: bool) -> np.ndarray:
-    """Run the twitching ``routine`` on ``sim`` to its end; return the slip: how far each foot
-    moved (m, in the floor's plane) from where it stood when the first twitch began, seen at
-    the neutral pose before each twitch and after the last."""
+def _twitch_all(sim: Simulation, routine: TwitchRoutine, progress: bool,
+                watchers: tuple[Watcher, ...] = ()) -> np.ndarray:
+    """Run the twitching ``routine`` on ``sim`` to its end, the ``watchers`` told of every tick;
+    return the slip: how far each foot moved (m, in the floor's plane) from where it stood when
+    the first twitch began, seen at the neutral pose before each twitch and after the last."""
     bar = Progress(routine.total_ticks, "twitching", progress)
     frame = sim.reset()
     at_rest = set(routine.ramp_start_ticks)
@@ -211,6 +213,8 @@ def _twitch_all(sim: Simulation, routine: TwitchRoutine, progress: bool) -> np.n
             feet_at_rest.append(sim.foot_positions)
         targets = routine.step(frame)
         frame = sim.step(targets, routine.settings)
+        for w in watchers:
+            w.learning_tick(sim, routine.current_twitch)
         tick += 1
         if tick % 25 == 0:
             bar.update(tick)
@@ -270,8 +274,10 @@ def _learning_parameters(protocol: TwitchProtocol, settings: RuntimeSettings,
 
 def learn(compiled: CompiledRobot, seed: int = 0, protocol: TwitchProtocol = TwitchProtocol(),
           settings: RuntimeSettings | None = None, progress: bool = False,
-          record_history: bool = True, soft: ComplianceSetting = TWITCH_SOFT) -> LearningResult:
-    """Twitch every servo of ``compiled`` in simulation and learn from it.
+          record_history: bool = True, soft: ComplianceSetting = TWITCH_SOFT,
+          watchers: tuple[Watcher, ...] = ()) -> LearningResult:
+    """Twitch every servo of ``compiled`` in simulation and learn from it; the ``watchers``
+    (:mod:`modkit.sim.watching`) hear of every tick.
 
     ``settings`` replaces the learning runtime as a whole: without it, the floor friction and
     impratio above and the control period of ``protocol``. ``soft`` is the compliance of the
@@ -281,7 +287,7 @@ def learn(compiled: CompiledRobot, seed: int = 0, protocol: TwitchProtocol = Twi
     sim = Simulation(compiled, settings)  # refuses a limb without lift, swing or load cell
     m = compiled.limb_map
     routine = TwitchRoutine(protocol, sim.n_motors, soft)
-    foot_drift = _twitch_all(sim, routine, progress)
+    foot_drift = _twitch_all(sim, routine, progress, watchers)
     return learned_from(routine, m, protocol, foot_drift, seed=seed,
                         parameters=_learning_parameters(protocol, settings, soft, sim),
                         simulated_time=sim.time, started=start, record_history=record_history)

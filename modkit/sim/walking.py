@@ -26,6 +26,7 @@ from modkit.io.options import WALK_SECONDS
 from modkit.progress import Progress
 from modkit.sim.events import EventSchedule
 from modkit.sim.runtime import RuntimeSettings, Simulation, SimulationError, require_ready
+from modkit.sim.watching import Watcher
 
 
 @dataclass(frozen=True)
@@ -147,7 +148,8 @@ def walk(compiled: CompiledRobot, k: np.ndarray | None, sigma: float, initial_ph
          fixed_offsets=None, progress: bool = False, keep_qpos: bool = False,
          runtime: RuntimeSettings | None = None, events=(),
          swing_drive: np.ndarray | None = None, navigator=None,
-         body_coupling: np.ndarray | None = None, energy: bool = False) -> WalkRecord:
+         body_coupling: np.ndarray | None = None, energy: bool = False,
+         watchers: tuple[Watcher, ...] = ()) -> WalkRecord:
     """Walk for ``settings.duration``; with ``fixed_offsets`` the hard-coded baseline;
     ``events`` (:mod:`modkit.sim.events`) perturb the walk; ``swing_drive`` (one signed share
     per limb, :mod:`modkit.sim.steering`) sends it in a commanded direction; a ``navigator``
@@ -155,7 +157,8 @@ def walk(compiled: CompiledRobot, k: np.ndarray | None, sigma: float, initial_ph
     when the last is reached; ``body_coupling`` (a row per body servo, in motor order:
     :mod:`controller.body`) drives the servos of no limb (a spine) from the phases, which are
     otherwise held at 0; with ``energy`` the servos' mechanical work is added up at every physics
-    step and recorded every tick (:attr:`Simulation.work`), for the cost of transport."""
+    step and recorded every tick (:attr:`Simulation.work`), for the cost of transport; the
+    ``watchers`` (:mod:`modkit.sim.watching`) hear of every tick."""
     start = time.perf_counter()
     sim = Simulation(compiled, runtime or RuntimeSettings(seed=settings.seed))
     n = len(compiled.limb_map.limbs)
@@ -191,6 +194,8 @@ def walk(compiled: CompiledRobot, k: np.ndarray | None, sigma: float, initial_ph
             targets = schedule.act(walker.advance(schedule.sense_normal_forces(forces)), sim.time)
             forces = sim.step_normal_forces(targets)
             log.record(tick, sim.time, forces, walker.phases, sim)
+            for w in watchers:
+                w.walking_tick(sim, walker.phases, forces)
             if energy:
                 log.work[tick] = sim.work
             done = tick + 1

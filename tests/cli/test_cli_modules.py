@@ -57,7 +57,7 @@ def test_the_arguments_name_the_family_member_and_the_run_folder():
 def test_the_parser_has_every_command_and_each_design_argument_says_what_it_takes():
     p = parser()
     sub = next(a for a in p._actions if a.dest == "command")
-    assert list(sub.choices) == ["compile", "render", "validate", "show", "learn", "walk", "run",
+    assert list(sub.choices) == ["compile", "render", "validate", "show", "view", "learn", "walk", "run",
                                  "experiment", "reproduce", "sweep", "robot", "export", "search", "parts",
                                  "designs"]
     for name in ("show", "learn", "walk", "run"):

@@ -58,13 +58,14 @@ def test_json_prints_one_document_and_nothing_else(command, tmp_path, capfd):
 
 
 def test_every_command_with_json_is_covered():
-    """A new command that takes --json gets its case above (reproduce is in test_experiments)."""
+    """A new command that takes --json gets its case above (reproduce is in test_experiments, view,
+    which serves until it is stopped, in tests/view/test_view_browser.py)."""
     from modkit.cli.commands import parser
 
     sub = next(a for a in parser()._actions if a.dest == "command")
     takes_json = {name for name, p in sub.choices.items()
                   if any("--json" in a.option_strings for a in p._actions)}
-    assert takes_json == set(COMMANDS) | {"reproduce"}
+    assert takes_json == set(COMMANDS) | {"reproduce", "view"}
 
 
 @pytest.mark.parametrize("argv", [

@@ -55,7 +55,7 @@ def test_the_run_writes_its_model_learning_figures_summary_and_report_and_names_
     written = sorted(p.relative_to(path).as_posix() for p in path.rglob("*") if p.is_file())
     top = sorted(p for p in written if "/" not in p)
     assert top == sorted(["design.png", "directions.png", *LEARNING_FIGURES, "learning.json",
-                          "modkit-manifest.json", "report.md", "summary.json", *WALK_FIGURES])
+                          "modkit-manifest.json", "replay.npz", "report.md", "summary.json", *WALK_FIGURES])
     assert {"model/quadruped.xml", "model/quadruped.urdf", "model/maps.json"} <= set(written)
     assert any(p.startswith("model/meshes/") and p.endswith(".stl") for p in written)
     doc = manifest(path)
@@ -69,9 +69,9 @@ def test_the_run_writes_its_model_learning_figures_summary_and_report_and_names_
     assert "No video: --no-video was given" in report
 
 
-def test_the_models_urdf_built_by_the_drawing_process_is_the_compiled_robots(run):
-    """Issue 28: the URDF (yourdfpy's and trimesh's imports, 0.9 s) is built by the drawing
-    process while the run twitches; what the run writes is the compile's own, to the byte."""
+def test_the_models_urdf_is_the_compiled_robots(run):
+    """The run writes its model's URDF itself (issue 28: no yourdfpy, no trimesh, 10 ms), the
+    compile's own to the byte."""
     _, path = run
     assert (path / "model" / "quadruped.urdf").read_bytes() == compiled("quadruped").urdf_bytes
 
@@ -123,7 +123,7 @@ def test_a_walk_with_given_coefficients_writes_no_learning(run, tmp_path):
     again = executed(tmp_path / "walk", request)
     assert again.learning is None
     files = sorted(p.name for p in (tmp_path / "walk").iterdir())
-    assert files == sorted(["design.png", "modkit-manifest.json", "report.md", "summary.json",
+    assert files == sorted(["design.png", "modkit-manifest.json", "replay.npz", "report.md", "summary.json",
                             *WALK_FIGURES])  # no learning.json, no learning figures, no directions
     assert np.allclose(json.loads((tmp_path / "walk" / "summary.json").read_text())["k"],
                        outcome.learning.k, atol=1e-5)
