@@ -121,7 +121,7 @@ def live_view(args, compiled, out: Console):
 
     @contextlib.contextmanager
     def watching():
-        panel = ModkitPanel(ViewScene.of(model, compiled.limb_map), compiled.limb_map)
+        panel = ModkitPanel(ViewScene.of(model, compiled.limb_map), compiled.limb_map, follow=True)
         with serving(model, [StudioApp(studio_config()), panel], [OneModel()], title=compiled.name,
                      host=args.host, port=args.port, verbose=bool(args.verbose)) as served:
             out.info(f"modkit run --view: {compiled.name} at {served.url}, live until the run ends")

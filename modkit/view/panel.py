@@ -55,12 +55,19 @@ def limb_rows(limb_map: LimbMap) -> list[tuple[str, ...]]:
 
 class ModkitPanel(plugin.ViewerPlugin):
     """The marks of ``scene`` on the shown pose, and the panel of ``limb_map`` (with a replay's
-    timeline when the simulation side plays one: it sends :class:`ReplayStatus`)."""
+    timeline when the simulation side plays one: it sends :class:`ReplayStatus`); with
+    ``follow``, the camera tracks the robot's body (a walk leaves the free camera's view)."""
 
-    def __init__(self, scene: ViewScene, limb_map: LimbMap, note: str | None = None, labels: bool = True):
+    def __init__(self, scene: ViewScene, limb_map: LimbMap, note: str | None = None, labels: bool = True,
+                 follow: bool = False):
         self.scene, self.rows, self.note = scene, limb_rows(limb_map), note
         self.status: ReplayStatus | None = None
-        self.labels = labels
+        self.labels, self.follow = labels, follow
+        self.app: studio_app.App | None = None
+
+    @messages.handler
+    def _on_app(self, event: studio_app.InitEvent) -> None:
+        self.app = event.app
 
     def remark(self) -> None:
         """The marks again, on the viewer's present pose."""
@@ -71,9 +78,16 @@ class ModkitPanel(plugin.ViewerPlugin):
     def _on_state(self, _: messages.StateSnapshot) -> None:
         self.remark()  # after the viewer's own handler has set the pose (CRITICAL)
 
-    @messages.handler(priority=messages.Priority.LIBRARY)
+    @messages.handler(priority=messages.Priority.LOWEST)
     def _on_post_model(self, _: messages.PostModelEvent) -> None:
+        """After the Studio's own (which aligns its camera on the model)."""
         self.viewer.vis_options.label = int(mujoco.mjtLabel.mjLABEL_SELECTION)  # geoms' own labels: ours
+        if self.follow:
+            camera = self.viewer.camera
+            camera.type = int(mujoco.mjtCamera.mjCAMERA_TRACKING)
+            camera.trackbodyid, camera.fixedcamid = self.scene.root_body, -1
+            if self.app is not None:
+                self.app.ux_state.camera_index = ux.TRACKING_CAMERA_IDX
         self.remark()
 
     @messages.handler

@@ -32,7 +32,8 @@ def view(target: ViewTarget, *, host: str = "localhost", port: int = 0, speed: f
     again and again with ``loop``; a
     design at its neutral pose; the marks with their text when ``labels``. ``on_ready`` hears of
     the viewer's address once it listens."""
-    panel = ModkitPanel(target.scene, target.limb_map, target.no_replay, labels)
+    panel = ModkitPanel(target.scene, target.limb_map, target.no_replay, labels,
+                        follow=target.replay is not None)
     if target.replay is not None:
         start = target.replay.walk_start if at_walk else None
         sim_plugins: list = [OneModel(), ReplayPlayer(target.replay, speed, not paused, start, loop)]
