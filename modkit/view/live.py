@@ -32,6 +32,7 @@ class LiveView:
         self._wall_start = time.monotonic()
         self._last_shown = -math.inf
         self._early: list[float] = []  # the walk's total load over its first ticks (N)
+        self.gone: str | None = None  # why the viewer stopped showing the run, once it has
 
     def learning_tick(self, sim, twitch: tuple[int, int] | None) -> None:
         """Show a twitching tick, its twitching servo named."""
@@ -65,10 +66,16 @@ class LiveView:
         if now - self._last_shown < FRAME_PERIOD and not begins:  # a stage's first tick is always shown
             return
         self._last_shown = now
-        handle = self.handle
-        if not handle.is_running():  # the viewer has gone: the run goes on unwatched
+        if self.gone is not None:
             return
-        handle.data.qpos[:] = sim.data.qpos
-        handle.send_to_viewer(ReplayStatus(0, clock, 0.0, clock, True, self.speed,
-                                           f"{STAGES[stage]} {sim.time:.2f} s: {caption}", moment, live=True))
-        handle.sync()
+        handle = self.handle
+        try:
+            if not handle.is_running():
+                raise RuntimeError("the viewer closed")
+            handle.data.qpos[:] = sim.data.qpos
+            handle.send_to_viewer(ReplayStatus(0, clock, 0.0, clock, True, self.speed,
+                                               f"{STAGES[stage]} {sim.time:.2f} s: {caption}", moment,
+                                               live=True))
+            handle.sync()
+        except Exception as exc:  # noqa: BLE001 - the viewer failed or went: the run goes on unwatched
+            self.gone = str(exc) or type(exc).__name__

@@ -124,3 +124,19 @@ def test_a_looping_replay_from_its_walk_plays_the_walk_again_and_again(run_folde
     assert player.playing and player.clock == pytest.approx(walk + 0.5)
     player._on_reset(messages.ResetEvent())
     assert player.clock == walk
+
+
+def test_a_viewer_that_fails_leaves_the_run_to_go_on_unwatched(run_folder):
+    class Failing(FakeHandle):
+        def sync(self):
+            raise RuntimeError("the browser's socket broke")
+
+    from conftest import compiled
+
+    robot = compiled("quadruped")
+    served = type("Served", (), {"handle": Failing(robot.model)})()
+    live = LiveView(served, ("s",) * 8, ("R2", "R1", "L1", "L2"))
+    sim = type("Sim", (), {"time": 0.02, "data": mujoco.MjData(robot.model)})()
+    live.learning_tick(sim, None)
+    assert live.gone == "the browser's socket broke"
+    live.learning_tick(sim, (0, 1))  # nothing more is tried, nothing raised
