@@ -31,6 +31,7 @@ def add_view_options(s, live: bool) -> None:
         s.add_argument("--paused", action="store_true", help="start the replay paused")
         s.add_argument("--walk", action="store_true",
                        help="start the replay at the walk (after the twitching)")
+        s.add_argument("--open", action="store_true", help="open the address in this machine's web browser")
         s.add_argument("--loop", action="store_true", help="play the replay again from where it started, "
                        "again and again")
         s.add_argument("--no-labels", action="store_true", help="the marks without their text (the panel's "
@@ -86,6 +87,8 @@ def cmd_view(args, out: Console) -> int:
         if public:
             out.warning(f"warning: --host {args.host}: the viewer listens on every interface, without a "
                         "password: anyone who can reach this machine's port can watch and steer it")
+        if args.open and not open_browser(served.url):
+            out.warning(f"--open: no web browser found on this machine; open {served.url} in one")
 
     if stdout is not None:
         sys.stdout.flush()
@@ -99,6 +102,16 @@ def cmd_view(args, out: Console) -> int:
             os.dup2(stdout.fileno(), 1)
             stdout.close()
     return 0
+
+
+def open_browser(url: str) -> bool:
+    """Open ``url`` in this machine's web browser (Python's ``webbrowser``); False when it has none."""
+    import webbrowser
+
+    try:
+        return webbrowser.open(url)
+    except webbrowser.Error:
+        return False
 
 
 def live_view(args, compiled, out: Console):

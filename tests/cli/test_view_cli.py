@@ -33,3 +33,18 @@ def test_the_view_options_are_checked_numbers():
         except (argparse.ArgumentError, SystemExit):
             continue
         raise AssertionError(f"{bad} was accepted")
+
+
+def test_open_without_a_browser_says_so(monkeypatch):
+    import webbrowser
+
+    from modkit.cli.view import open_browser
+
+    monkeypatch.setattr(webbrowser, "open", lambda url: False)
+    assert open_browser("http://localhost:8080/") is False
+
+    def broken(url):
+        raise webbrowser.Error("could not locate runnable browser")
+
+    monkeypatch.setattr(webbrowser, "open", broken)
+    assert open_browser("http://localhost:8080/") is False

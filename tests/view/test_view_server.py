@@ -84,3 +84,15 @@ def test_the_panels_limb_table_is_the_limb_maps():
     signs = {s.name: s.sign for s in robot.limb_map.servos}
     lift = robot.limb_map.limbs[0].lift
     assert rows[0][2] == f"{lift} {'+' if signs[lift] > 0 else '-'}"
+
+
+def test_a_mujoco_without_the_web_viewer_is_one_message(monkeypatch):
+    import sys
+
+    for name in ("mujoco.studio", "mujoco.studio.launch_thread", "mujoco.studio.viewer_protocol",
+                 "mujoco.studio.web_viewer"):
+        monkeypatch.setitem(sys.modules, name, None)  # as MuJoCo 4.0, which has no mujoco.studio
+    robot = compiled("quadruped")
+    with pytest.raises(ViewerUnavailable, match="has no web viewer .*needs MuJoCo 4.2"):
+        with serving(robot.model, [], [], title="quadruped"):
+            pass
