@@ -192,6 +192,10 @@ def read_replay(path: Path) -> dict[str, Any]:
         size = path.stat().st_size
         if size > REPLAY_MAX_BYTES:
             raise DocumentError(path, REPLAY, f"more than {REPLAY_MAX_BYTES} bytes")
+        with zipfile.ZipFile(path) as archive:  # what it would unpack to, before it is unpacked
+            unpacked = sum(member.file_size for member in archive.infolist())
+        if unpacked > REPLAY_MAX_BYTES:
+            raise DocumentError(path, REPLAY, f"arrays of more than {REPLAY_MAX_BYTES} bytes unpacked")
         with np.load(path, allow_pickle=False) as npz:
             names = set(npz.files)
             if "format" not in names:
@@ -234,6 +238,14 @@ def _replay_problem(a: dict) -> str | None:
     for name in ("walking_qpos", "learning_qpos", "walking_phases"):
         if name in a and (a[name].dtype.kind != "f" or not _finite(a[name])):
             return f"{name} holds numbers that are not finite"
+    if a["walking_stance"].dtype.kind != "b":
+        return "walking_stance is not true or false"
+    if "learning_twitch" in a:
+        twitch = a["learning_twitch"]
+        motor, direction = twitch[:, 0], twitch[:, 1]
+        known = ((motor >= -1) & (motor < len(a["servos"])) & (direction >= -1) & (direction <= 1)).all()
+        if twitch.dtype.kind not in "iu" or not known:
+            return f"learning_twitch names a servo or direction it does not have ({len(a['servos'])} servos)"
     if "waypoints" in a and (a["waypoints"].ndim != 2 or a["waypoints"].shape[1:] != (2,)):
         return f"waypoints of shape {a['waypoints'].shape}, expected (k, 2)"
     return None

@@ -156,6 +156,22 @@ def test_a_replay_with_times_going_back_or_states_not_finite_is_refused(forged):
     _refused(forged, "walking_qpos holds numbers that are not finite")
 
 
+def test_a_replay_naming_a_servo_it_lacks_or_unpacking_to_too_much_is_refused(forged):
+    with np.load(forged / "replay.npz", allow_pickle=False) as npz:
+        twitch = npz["learning_twitch"].copy()
+    twitch[100, 0] = 99
+    _rewrite_replay(forged, learning_twitch=twitch)
+    _refused(forged, "learning_twitch names a servo or direction it does not have")
+    _rewrite_replay(forged, learning_twitch=twitch.astype(float))
+    _refused(forged, "learning_twitch names")
+    twitch[100, 0] = 0
+    _rewrite_replay(forged, learning_twitch=twitch, walking_stance=np.zeros((2, 4)))
+    _refused(forged, "walking_stance of shape")
+    with zipfile.ZipFile(forged / "replay.npz", "w", zipfile.ZIP_DEFLATED) as z:  # a zip bomb
+        z.writestr("format.npy", b"\0" * (documents.REPLAY_MAX_BYTES + 1))
+    _refused(forged, "arrays of more than", "unpacked")
+
+
 def test_a_replay_with_a_pickled_object_or_no_archive_is_refused_unread(forged):
     _rewrite_replay(forged, limbs=np.array([{"evil": 1}, "R1"], dtype=object))
     _refused(forged, "not a replay this modkit reads", "not an archive of plain arrays")
