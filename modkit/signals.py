@@ -19,8 +19,39 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 
 HELD = (signal.SIGINT, signal.SIGTERM)
+_STOPS: list[int] = []  # the stop signals the command line's handler has raised (note_stop)
 # what a command stopped by Ctrl-C before its own handlers are in place says (exit 130)
 INTERRUPTED_STARTING = "modkit: interrupted (SIGINT) while starting; nothing was done"
+
+
+class Interrupted(KeyboardInterrupt):
+    """A KeyboardInterrupt that keeps its signal (SIGTERM, raised by the handler the command line
+    installs), so that the exit code is 128 + the signal."""
+
+    def __init__(self, signum: int = signal.SIGINT):
+        super().__init__(signal.Signals(signum).name)
+        self.signum = signum
+
+
+def note_stop(signum: int) -> None:
+    """The command line's handler is raising :class:`Interrupted` for ``signum``. An extension can
+    lose that exception: MuJoCo's bindings, converting a call's arguments when it is raised, take
+    it for arguments that do not fit and try the call's next form (the command ran on to exit 0)
+    or raise a TypeError in its place (an internal error). What is noted here stays: the output
+    folder does not commit a complete output after it, and the command line takes an error that
+    follows it for the interrupt (:func:`stop_noted`). Code that deals with an interrupt itself,
+    and does not raise it on, forgets it (:func:`forget_stops`)."""
+    _STOPS.append(signum)
+
+
+def stop_noted() -> int | None:
+    """The first stop signal noted since :func:`forget_stops`, or None."""
+    return _STOPS[0] if _STOPS else None
+
+
+def forget_stops() -> None:
+    """A command begins or has ended, or has dealt with its interrupt: no stop is noted."""
+    _STOPS.clear()
 
 
 @contextmanager

@@ -22,7 +22,14 @@ from modkit.cli.parser import parser
 from modkit.errors import ModkitError, ProblemsFound, deduplicated, summarised
 from modkit.io.schema import excerpt, quote
 from modkit.progress import clear_stage_times, stage_times
-from modkit.signals import INTERRUPTED_STARTING, imports_held
+from modkit.signals import (
+    INTERRUPTED_STARTING,
+    Interrupted,
+    forget_stops,
+    imports_held,
+    note_stop,
+    stop_noted,
+)
 
 TIMED = ("compile", "render", "learn", "walk", "run", "experiment", "reproduce",
          "sweep")  # end on their wall time
@@ -61,17 +68,10 @@ def _stop_on(signum, frame) -> None:
     """SIGTERM ends a run as Ctrl-C does: temporary files removed, the run marked interrupted.
     SIGINT comes here too, not to Python's own handler: a KeyboardInterrupt that one raises
     inside an extension's import (MuJoCo's) made Python end by SIGINT after modkit had handled it
-    (exit -2, not 130)."""
+    (exit -2, not 130). The signal is noted too, in case a library loses the exception
+    (:func:`modkit.signals.note_stop`)."""
+    note_stop(signum)
     raise Interrupted(signum)
-
-
-class Interrupted(KeyboardInterrupt):
-    """A KeyboardInterrupt that keeps its signal (SIGTERM, raised by the handler :func:`main`
-    installs), so that the exit code is 128 + the signal."""
-
-    def __init__(self, signum: int = signal.SIGINT):
-        super().__init__(signal.Signals(signum).name)
-        self.signum = signum
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -86,6 +86,7 @@ def main(argv: list[str] | None = None) -> int:
     out = Console(-1 if args.quiet else args.verbose, document_mode=getattr(args, "json", False))
     in_main_thread = threading.current_thread() is threading.main_thread()
     previous = {s: signal.getsignal(s) for s in STOPPING} if in_main_thread else {}
+    forget_stops()
     for s in previous:
         signal.signal(s, _stop_on)
     try:
@@ -102,6 +103,7 @@ def main(argv: list[str] | None = None) -> int:
     finally:
         for s, handler in previous.items():
             signal.signal(s, handler if handler is not None else signal.SIG_DFL)
+        forget_stops()
 
 
 NEGATIVE = re.compile(r"-[0-9.]\S*")  # a value that starts with a minus: -6.28,0,0,0 or -90
@@ -147,6 +149,11 @@ def _dispatch(args, out: Console) -> int:
     clear_stage_times()
     try:
         code = args.func(args, out)
+        lost = stop_noted()
+        if lost is not None:  # a library lost the interrupt, after the command's output was kept
+            name = signal.Signals(lost)
+            out.error(f"modkit {args.command}: interrupted ({name.name}) after its work was done")
+            return EXIT_INTERRUPTED[name]
         if args.command in TIMED:  # on stderr under --json
             out.info(wall_time_line(args.command, time.perf_counter() - start, stage_times()))
         return code
@@ -169,6 +176,12 @@ def _dispatch(args, out: Console) -> int:
         out.error(f"{where if len(where) <= 200 else where[:197] + '...'}: {exc.strerror or exc}")
         return 1
     except Exception as exc:  # a bug: one line for the user, the traceback with -v
+        lost = stop_noted()
+        if lost is not None:  # the interrupt, which a library turned into an error of its own
+            name = signal.Signals(lost)
+            out.error(f"modkit {args.command}: interrupted ({name.name})"
+                      + WHAT_AN_INTERRUPT_LEAVES.get(args.command, ""))
+            return EXIT_INTERRUPTED[name]
         if isinstance(exc, (RuntimeError, ImportError)) and "MUJOCO_GL" in str(exc):  # at import
             gl = excerpt(os.environ.get("MUJOCO_GL", ""))
             out.error(f"MUJOCO_GL={gl}: MuJoCo could not start this OpenGL backend "

@@ -15,6 +15,7 @@ import signal
 from pathlib import Path
 
 from modkit.cli.console import Console
+from modkit.signals import forget_stops
 
 ACTIONS = ("check", "learn", "walk", "stop")
 EMULATED = "emulated"
@@ -162,6 +163,7 @@ def _session(args, out: Console, compiled, manifest, coefficients, folder) -> in
                 out.document(doc)
         return 0
     except KeyboardInterrupt as exc:
+        forget_stops()  # dealt with here: the robot was made safe, and the command says so
         signum = getattr(exc, "signum", signal.SIGINT)
         out.error(f"modkit robot {args.action}: interrupted ({signal.Signals(signum).name}); "
                   f"{getattr(exc, 'robot_safe', 'the servos were not driven')}")

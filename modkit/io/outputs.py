@@ -41,6 +41,7 @@ from pathlib import Path
 from modkit._version import __version__
 from modkit.errors import ModkitError, one_line
 from modkit.io import documents
+from modkit.signals import Interrupted, stop_noted
 
 MANIFEST = "modkit-manifest.json"
 MANIFEST_FORMAT = documents.MANIFEST  # /1 listed no inode and time: its files are not provably ours
@@ -443,6 +444,13 @@ class OutputFolder:
     def __exit__(self, kind, exc, tb) -> None:
         if self.status is not Status.RUNNING:
             return
+        lost = stop_noted() if exc is None else None
+        if lost is not None:  # a stop that a library lost (modkit.signals.note_stop): not complete
+            if self._transactional:
+                self.rollback()
+            else:
+                self.finish(Status.INTERRUPTED)
+            raise Interrupted(lost)
         if exc is None:
             self.finish(Status.COMPLETE)
         elif self._transactional:
