@@ -128,6 +128,13 @@ class ServoBus:
         """Close the port."""
         self.port.closePort()
 
+    def abandon_transfer(self) -> None:
+        """Give up a transfer that an interrupt (Ctrl-C, SIGTERM) cut short: the SDK marks its port
+        in use for the length of a transfer and would refuse every later one as busy; what came
+        back of it, unread, is thrown away."""
+        self.port.is_using = False
+        self.port.clearPort()
+
     def _check(self, servo_id: int | None, request: str, result: int, error: int = 0) -> None:
         if result != 0:
             raise BusError(servo_id, request, result, RESULTS.get(result, f"SDK result {result}"))

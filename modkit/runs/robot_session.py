@@ -324,6 +324,7 @@ class RobotLink:
         lost servo cannot stop the others being released). Broadcast and SYNC_WRITEs only, so
         that no servo's silence stops it; a second Ctrl-C or SIGTERM meanwhile is ignored."""
         with _signals_ignored():
+            self.bus.abandon_transfer()  # the one an interrupt may have cut short
             try:
                 setting = self.manifest.setting("recentring")
                 self.bus.set_compliances({i: setting for i in self.manifest.ids})

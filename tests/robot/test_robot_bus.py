@@ -115,3 +115,16 @@ def test_the_emulated_port_has_the_sdk_ports_methods():
     sdk_methods = {n for n in vars(dynamixel_sdk.PortHandler) if not n.startswith("_")}
     ours = {n for n in dir(EmulatedPort) if not n.startswith("_")}
     assert sdk_methods - {"setupPort", "getCFlagBaud"} <= ours
+
+
+def test_a_transfer_an_interrupt_cut_short_is_abandoned_and_the_next_goes_through(bus, robot, port):
+    """A Ctrl-C in the middle of a transfer left the SDK's port in use: the recentring that follows
+    was refused as busy (the servos were not released: the flaky
+    test_a_signal_ends_the_walk_recentred_and_released)."""
+    bus.set_torque(SERVO_IDS, True)
+    port.is_using = True  # as a KeyboardInterrupt inside the SDK's txRxPacket leaves it
+    with pytest.raises(BusError, match="the port is busy"):
+        bus.release_all()
+    bus.abandon_transfer()
+    bus.release_all()
+    assert [control_table(robot, i)["torque enable"] for i in SERVO_IDS] == [0] * len(SERVO_IDS)
