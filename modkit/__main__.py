@@ -1,5 +1,5 @@
 import sys
 
-from modkit.cli import main
+from modkit.cli import program
 
-sys.exit(main())
+sys.exit(program())

@@ -3,9 +3,12 @@ exits with the command's code."""
 
 from __future__ import annotations
 
+import signal
 import sys
 
 import pytest
+
+from modkit.cli import exit_at_once
 
 
 @pytest.mark.parametrize("argv, code, stream, text", [
@@ -16,7 +19,15 @@ def test_python_m_modkit_runs_the_command_and_exits_with_its_code(monkeypatch, c
                                                                   stream, text):
     monkeypatch.setattr(sys, "argv", ["modkit", *argv])
     monkeypatch.delitem(sys.modules, "modkit.__main__", raising=False)
-    with pytest.raises(SystemExit) as info:
-        import modkit.__main__  # noqa: F401
+    previous = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        with pytest.raises(SystemExit) as info:
+            import modkit.__main__  # noqa: F401
+        # the command has ended: a signal as Python shuts down ends it at once (an exit hook of
+        # OpenGL's printed a traceback for one)
+        assert signal.getsignal(signal.SIGINT) is signal.getsignal(signal.SIGTERM) is exit_at_once
+    finally:
+        for s, handler in previous.items():  # not in the test's process beyond this test
+            signal.signal(s, handler)
     assert info.value.code == code
     assert text in getattr(capsys.readouterr(), stream)

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import sys
 
-__all__ = ["Interrupted", "main"]
+__all__ = ["Interrupted", "exit_at_once", "main", "program"]
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -21,6 +21,29 @@ def main(argv: list[str] | None = None) -> int:
         print(INTERRUPTED_STARTING, file=sys.stderr)
         return 130
     return run(argv)
+
+
+def program() -> int:
+    """The ``modkit`` program (its console script and ``python -m modkit``): :func:`main`, and then,
+    while Python shuts down, a Ctrl-C or SIGTERM ends the process at once with 128 + the signal
+    and one line (:func:`exit_at_once`): one there was raised inside an exit hook (OpenGL's
+    context clean-up) and printed a traceback."""
+    import signal
+
+    code = main()
+    for s in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(s, exit_at_once)
+    return code
+
+
+def exit_at_once(signum, frame) -> None:
+    """A signal once the command has ended: its work is done; the process ends now (no exit hook)."""
+    import os
+    import signal
+
+    name = signal.Signals(signum).name
+    os.write(2, f"modkit: interrupted ({name}) as it exited, its work done\n".encode())
+    os._exit(128 + signum)
 
 
 def __getattr__(name: str):

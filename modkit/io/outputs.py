@@ -41,7 +41,7 @@ from pathlib import Path
 from modkit._version import __version__
 from modkit.errors import ModkitError, one_line
 from modkit.io import documents
-from modkit.signals import Interrupted, stop_noted
+from modkit.signals import Interrupted, signals_held, stop_noted
 
 MANIFEST = "modkit-manifest.json"
 MANIFEST_FORMAT = documents.MANIFEST  # /1 listed no inode and time: its files are not provably ours
@@ -480,19 +480,24 @@ def atomic_path(target: Path) -> Iterator[Path]:
     :meth:`OutputFolder.path_for`, after its folder's manifest notes it); when it fails, removed."""
     tmp = None
     try:
-        fd, name = tempfile.mkstemp(prefix=TMP_PREFIX, suffix=target.suffix, dir=target.parent)
-        tmp = Path(name)
-        os.fchmod(fd, 0o666 & ~_umask())  # as an ordinary new file, not mkstemp's 0600
-        os.close(fd)
+        # Ctrl-C and SIGTERM held while the file is made and named here, and while it is put in
+        # place: one raised between the two (a temporary file made, not yet named) left it behind
+        with signals_held():
+            fd, name = tempfile.mkstemp(prefix=TMP_PREFIX, suffix=target.suffix, dir=target.parent)
+            tmp = Path(name)
+            os.fchmod(fd, 0o666 & ~_umask())  # as an ordinary new file, not mkstemp's 0600
+            os.close(fd)
         yield tmp
-        owner = _PENDING.pop(target, None)
-        if owner is None:
-            os.replace(tmp, target)
-        else:
-            owner[0]._place(owner[1], tmp, target)
+        with signals_held():
+            owner = _PENDING.pop(target, None)
+            if owner is None:
+                os.replace(tmp, target)
+            else:
+                owner[0]._place(owner[1], tmp, target)
     except BaseException:
         if tmp is not None:
-            tmp.unlink(missing_ok=True)
+            with signals_held():
+                tmp.unlink(missing_ok=True)
         raise
 
 

@@ -466,7 +466,9 @@ def test_modkits_own_leftovers_are_still_removed(tmp_path):
 def test_a_compile_stopped_while_its_libraries_load_is_interrupted(tmp_path, signum):
     """A signal at any moment of a compile's first second, while trimesh and MuJoCo load
     (trimesh swallowed a Ctrl-C there and the compile ran on to exit 0; a SIGTERM failed
-    MuJoCo's import): the command is interrupted, says so in one line, and leaves nothing
+    MuJoCo's import; MuJoCo's bindings lost it, or made a TypeError of it: exit 0, exit 70): the
+    command is interrupted, says so in one line, and leaves nothing, or, where the signal came
+    after the compile had put its output in place (it takes about 0.7 s), that output whole
     (issue 32, item 8). Offsets from the start, spread by a seeded draw."""
     import random
 
@@ -477,12 +479,17 @@ def test_a_compile_stopped_while_its_libraries_load_is_interrupted(tmp_path, sig
         proc = subprocess.Popen([sys.executable, "-m", "modkit", "compile", "quadruped", "-o", str(out)],
                                 env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         time.sleep(at)
+        if proc.poll() is not None:  # it had ended before the signal: nothing to interrupt
+            assert proc.returncode == 0 and manifest(out)["status"] == "complete", at
+            continue
         proc.send_signal(signum)
         _, err = proc.communicate(timeout=60)
         # killed by the signal before Python could handle it counts too: a shell shows 128 + signal
         assert proc.returncode in (128 + signum, -signum), (at, proc.returncode, err)
         assert "Traceback" not in err, (at, err)
-        assert not out.exists(), at
+        if out.exists():  # the signal came once the output was in place: it is whole, and kept
+            assert manifest(out)["status"] == "complete" and (out / "quadruped.urdf").is_file(), at
+            assert proc.returncode == -signum or "interrupted" in err, (at, err)  # -signum: as it exited
 
 
 @pytest.mark.parametrize("command, name", [
@@ -501,3 +508,26 @@ def test_force_beside_a_users_file_of_modkits_name_is_refused_before_any_work(tm
     assert f"{name}: modkit writes a file of this name here, and the one there is not modkit's" in err
     assert "twitching" not in err and "walking" not in err  # nothing ran
     assert sorted(p.name for p in out.iterdir()) == [name] and (out / name).read_text() == "mine"
+
+
+def test_a_signal_as_a_temporary_file_is_made_leaves_no_file_behind(tmp_path, monkeypatch):
+    """Ctrl-C between the temporary file's making and its naming left it behind (in CI-like
+    runs: ``meshes/.modkit-tmp-*.stl`` in a compile's folder said to be 'as it was'): the making
+    holds the signal, and the file is removed when it is raised."""
+    import tempfile as tempfiles
+
+    from modkit.io.outputs import atomic_path
+
+    made = tempfiles.mkstemp
+
+    def interrupted_mkstemp(*args, **kwargs):
+        fd, name = made(*args, **kwargs)
+        signal.raise_signal(signal.SIGINT)  # Python's own handler: a KeyboardInterrupt, here or later
+        return fd, name
+
+    monkeypatch.setattr(tempfiles, "mkstemp", interrupted_mkstemp)
+    target = tmp_path / "figure.png"
+    with pytest.raises(KeyboardInterrupt):
+        with atomic_path(target) as tmp:
+            tmp.write_bytes(b"never")
+    assert list(tmp_path.iterdir()) == []
