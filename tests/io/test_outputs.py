@@ -484,6 +484,9 @@ def test_a_compile_stopped_while_its_libraries_load_is_interrupted(tmp_path, sig
             continue
         proc.send_signal(signum)
         _, err = proc.communicate(timeout=60)
+        if proc.returncode == 0:  # the signal came after Python's last step: the compile had ended
+            assert manifest(out)["status"] == "complete", at  # (a lost one mid-compile exits 128 + s)
+            continue
         # killed by the signal before Python could handle it counts too: a shell shows 128 + signal
         assert proc.returncode in (128 + signum, -signum), (at, proc.returncode, err)
         assert "Traceback" not in err, (at, err)
