@@ -11,7 +11,6 @@ draws over the model and labels in the browser.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import mujoco
@@ -184,9 +183,3 @@ def _sphere(pos, radius: float, rgba, text: str) -> mujoco.MjvGeom:
     g.label = text
     return g
 
-
-def heading_degrees(scene: ViewScene, data: mujoco.MjData) -> float:
-    """The forward axis's heading in the world (degrees from +x), at the pose of ``data``."""
-    R = data.xmat[scene.root_body].reshape(3, 3)
-    ahead = R @ np.asarray(scene.forward_in_body)
-    return math.degrees(math.atan2(float(ahead[1]), float(ahead[0])))

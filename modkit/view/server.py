@@ -119,5 +119,6 @@ def run_until_closed(served: Served) -> None:
 
 
 def threads_left() -> list[str]:
-    """The names of the viewer's threads still running (none once :func:`serving` has ended)."""
+    """The names of the threads besides the main one still running: the viewer's are among them
+    while :func:`serving` serves, and gone once it has ended (its tests compare before and after)."""
     return [t.name for t in threading.enumerate() if t is not threading.main_thread() and t.is_alive()]
