@@ -84,6 +84,7 @@ def cmd_view(args, out: Console) -> int:
             finally:
                 sys.stdout = shown
         out.info(f"modkit view: {what} at {served.url} (Ctrl-C ends it)")
+        sys.stdout.flush()  # the address now, also through a pipe
         if public:
             out.warning(f"warning: --host {args.host}: the viewer listens on every interface, without a "
                         "password: anyone who can reach this machine's port can watch and steer it")

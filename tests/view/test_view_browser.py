@@ -57,8 +57,13 @@ class Server:
             self.lines.put(line)
 
     def wait_for(self, words: str, timeout: float = START) -> str:
+        """The first line of either stream that holds ``words``, said already or within ``timeout`` s
+        (stdout and stderr are read apart, so their lines may come in either order)."""
         deadline = time.monotonic() + timeout
         while True:
+            said = next((line for line in list(self.output) if words in line), None)
+            if said is not None:
+                return said
             try:
                 line = self.lines.get(timeout=max(0.1, deadline - time.monotonic()))
             except queue.Empty:
