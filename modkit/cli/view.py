@@ -86,8 +86,7 @@ def cmd_view(args, out: Console) -> int:
         out.info(f"modkit view: {what} at {served.url} (Ctrl-C ends it)")
         sys.stdout.flush()  # the address now, also through a pipe
         if public:
-            out.warning(f"warning: --host {args.host}: the viewer listens on every interface, without a "
-                        "password: anyone who can reach this machine's port can watch and steer it")
+            out.warning(every_interface(args.host))
         if args.open and not open_browser(served.url):
             out.warning(f"--open: no web browser found on this machine; open {served.url} in one")
 
@@ -116,34 +115,30 @@ def open_browser(url: str) -> bool:
 
 
 def live_view(args, compiled, out: Console):
-    """The context of ``modkit run --view``: the compiled robot served, and a
-    :class:`~modkit.view.live.LiveView` watcher to hand the run (None without ``--view``)."""
+    """The context of ``modkit run --view``: the compiled robot served
+    (:func:`modkit.view.show.watching`), and the watcher to hand the run (None without ``--view``)."""
     import contextlib
-    import copy
 
     if not getattr(args, "view", False):
         return contextlib.nullcontext(None)
-    from modkit.view.live import LiveView
-    from modkit.view.panel import ModkitPanel, StudioApp
-    from modkit.view.player import OneModel
-    from modkit.view.scene import ViewScene
-    from modkit.view.server import check_host, serving
-    from modkit.view.show import studio_config
+    from modkit.view.server import check_host
+    from modkit.view.show import watching
 
     public = check_host(args.host)
-    model = copy.deepcopy(compiled.model)  # the viewer's own: the run's is never touched
 
     @contextlib.contextmanager
-    def watching():
-        panel = ModkitPanel(ViewScene.of(model, compiled.limb_map), compiled.limb_map, follow=True)
-        with serving(model, [StudioApp(studio_config()), panel], [OneModel()], title=compiled.name,
-                     host=args.host, port=args.port, verbose=bool(args.verbose)) as served:
+    def shown():
+        with watching(compiled, host=args.host, port=args.port, speed=args.view_speed,
+                      verbose=bool(args.verbose)) as (served, live):
             out.info(f"modkit run --view: {compiled.name} at {served.url}, live until the run ends")
             if public:
-                out.warning(f"warning: --host {args.host}: the viewer listens on every interface, "
-                            "without a password")
-            m = compiled.limb_map
-            yield LiveView(served, tuple(s.name for s in m.servos), tuple(l.label for l in m.limbs),
-                           args.view_speed)
+                out.warning(every_interface(args.host))
+            yield live
 
-    return watching()
+    return shown()
+
+
+def every_interface(host: str) -> str:
+    """The warning of a viewer that ``--host`` opened to every interface."""
+    return (f"warning: --host {host}: the viewer listens on every interface, without a password: "
+            "anyone who can reach this machine's port can watch and steer it")

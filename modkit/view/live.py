@@ -12,7 +12,7 @@ import time
 import numpy as np
 
 from modkit.view.player import FRAME_PERIOD, ReplayStatus
-from modkit.view.replay import STAGES, TWITCHING, WALKING
+from modkit.view.replay import STAGES, TWITCHING, WALKING, phase_words, twitch_words
 from modkit.view.scene import Moment
 
 EARLY_TICKS = 300  # the walk's first ticks, whose mean load sets the live stance threshold
@@ -36,8 +36,7 @@ class LiveView:
 
     def learning_tick(self, sim, twitch: tuple[int, int] | None) -> None:
         """Show a twitching tick, its twitching servo named."""
-        caption = ("settling" if twitch is None
-                   else f"{self.servos[twitch[0]]} {'+' if twitch[1] > 0 else '-'}")
+        caption = twitch_words(self.servos, twitch)
         self._show(sim, TWITCHING, caption, Moment(twitch=twitch))
 
     def walking_tick(self, sim, phases: np.ndarray, normal_forces: np.ndarray) -> None:
@@ -48,9 +47,7 @@ class LiveView:
             self._early.append(float(own.sum()))
         threshold = 0.05 * float(np.mean(self._early)) / n  # as modkit.sim.walking.stance_threshold
         stance = tuple(bool(f > threshold) for f in own)
-        relative = [round(math.degrees(float(p - phases[0]))) % 360 for p in phases]
-        caption = "  ".join(f"{l} {d}" for l, d in zip(self.limbs, relative))
-        self._show(sim, WALKING, caption, Moment(stance=stance))
+        self._show(sim, WALKING, phase_words(self.limbs, phases), Moment(stance=stance))
 
     def _show(self, sim, stage: int, caption: str, moment: Moment) -> None:
         begins = stage != self._stage

@@ -17,6 +17,18 @@ TWITCHING, WALKING = 0, 1  # a frame's stage
 STAGES = ("twitching", "walking")
 
 
+def twitch_words(servos: tuple[str, ...], twitch: tuple[int, int] | None) -> str:
+    """The twitching servo and its direction (``leg_fl.hip -``), or "settling" for none."""
+    if twitch is None or twitch[0] < 0:
+        return "settling"
+    return f"{servos[twitch[0]]} {'+' if twitch[1] > 0 else '-'}"
+
+
+def phase_words(limbs: tuple[str, ...], phases) -> str:
+    """Each limb's phase from the first limb's, in degrees (``R2 0  R1 174 ...``)."""
+    return "  ".join(f"{l} {round(math.degrees(float(p - phases[0]))) % 360}" for l, p in zip(limbs, phases))
+
+
 @dataclass(frozen=True, eq=False)
 class Replay:
     """F frames of one run: ``clock`` (s from the replay's start: the twitching's simulated
@@ -93,13 +105,9 @@ class Replay:
         head = f"{STAGES[stage]} {self.time[i]:.2f} s"
         if stage == TWITCHING:
             motor, direction = (int(x) for x in self.twitch[i])
-            return head + (f": {self.servos[motor]} {'+' if direction > 0 else '-'}" if motor >= 0
-                           else ": settling")
-        phases = self.phases[i]
-        relative = [round(math.degrees(float(p - phases[0]))) % 360 for p in phases]
-        down = [l for l, s in zip(self.limbs, self.stance[i]) if s]
-        return head + ": " + "  ".join(f"{l} {d}" for l, d in zip(self.limbs, relative)) + \
-            f"; stance {' '.join(down) if down else 'none'}"
+            return f"{head}: {twitch_words(self.servos, (motor, direction))}"
+        down = " ".join(l for l, s in zip(self.limbs, self.stance[i]) if s) or "none"
+        return f"{head}: {phase_words(self.limbs, self.phases[i])}; stance {down}"
 
     def body_path(self, root_qpos: int = 0) -> tuple[np.ndarray, np.ndarray]:
         """The body's position (m) at the walk's first and last frames (its free joint's

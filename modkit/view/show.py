@@ -7,13 +7,18 @@ angle. A run folder is replayed (:class:`~modkit.view.player.ReplayPlayer`).
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import contextlib
+import copy
+from collections.abc import Callable, Iterator
 
 from mujoco.studio import app as studio_app
 from mujoco.studio import messages, sim, sim_history, step_control
 
+from modkit.export.compiler import CompiledRobot
+from modkit.view.live import LiveView
 from modkit.view.panel import PANEL, ModkitPanel, StudioApp
 from modkit.view.player import OneModel, ReplayPlayer
+from modkit.view.scene import ViewScene
 from modkit.view.server import Served, run_until_closed, serving
 from modkit.view.target import ViewTarget
 
@@ -49,3 +54,18 @@ def view(target: ViewTarget, *, host: str = "localhost", port: int = 0, speed: f
         if on_ready is not None:
             on_ready(served)
         run_until_closed(served)
+
+
+@contextlib.contextmanager
+def watching(compiled: CompiledRobot, *, host: str = "localhost", port: int = 0, speed: float = 1.0,
+             verbose: bool = False) -> Iterator[tuple[Served, LiveView]]:
+    """``compiled`` served while the block runs, and the :class:`~modkit.view.live.LiveView`
+    watcher that shows a run of it there at ``speed`` times real time (``modkit run --view``). The
+    viewer has its own copy of the model: the run's is never touched."""
+    model = copy.deepcopy(compiled.model)
+    m = compiled.limb_map
+    panel = ModkitPanel(ViewScene.of(model, m), m, follow=True)
+    with serving(model, [StudioApp(studio_config()), panel], [OneModel()], title=compiled.name,
+                 host=host, port=port, verbose=verbose) as served:
+        servos, limbs = tuple(s.name for s in m.servos), tuple(l.label for l in m.limbs)
+        yield served, LiveView(served, servos, limbs, speed)
