@@ -166,21 +166,23 @@ def _run(args, out: Console, kind: str, with_model: bool) -> int:
     """``walk`` and ``run``: the request read and checked, the run folder claimed, the run
     executed into it (:func:`modkit.runs.pipeline.execute`) and what came out said; exit 1 if
     the walk failed (the summary and report say what happened, and when)."""
-    from modkit.cli.view import live_view
-    from modkit.report.background import Drawing, DrawingProcesses
-    from modkit.runs.pipeline import RUN_FILES, execute
-    from modkit.sim.settling import design_checks
+    from modkit.report.background import Drawing, DrawingProcess
 
     # A walk that does not learn first waits for its figures at once: its drawing process starts
-    # now, while the design compiles (1.6 s against 2.0 s for a 60 s walk). One that learns
-    # hides that start-up behind the twitching, and starting it earlier only competed with the
-    # compile (2.9 s against 2.8 s for `modkit run quadruped`).
+    # before anything else, so that its imports (0.7 s) go on beside this process's own and the
+    # compile (a 60 s walk's whole process 1.6 s against 2.0 s when it started after the
+    # compile). One that learns hides that start-up behind the twitching, and starting it
+    # earlier only competed with the compile (2.9 s against 2.8 s for `modkit run quadruped`).
     if args.view:  # a --host the viewer cannot bind is refused before the run folder is claimed
         from modkit.view.server import check_host
 
         check_host(args.host)
     learns = not args.fixed and args.coefficients == "learned"
-    with contextlib.nullcontext(None) if learns else DrawingProcesses() as started:
+    with contextlib.nullcontext(None) if learns else DrawingProcess() as started:
+        from modkit.cli.view import live_view
+        from modkit.runs.pipeline import RUN_FILES, execute
+        from modkit.sim.settling import design_checks
+
         compiled = compiled_robot(args)
         checks = design_checks(compiled)  # validate's: can it learn and walk, stand and step?
         request = _walk_request(args, compiled, checks)  # refuses a design that cannot

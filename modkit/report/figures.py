@@ -529,15 +529,20 @@ def write_learning(result, folder: OutputFolder, figures: bool = True, feet=None
     return paths + (learning_figures(result, folder, feet) if figures else [])
 
 
+# A learning's figures, (file name, figure(result, path, feet) -> path): each drawn on its own, so
+# that a drawing process can draw them on several cores (modkit.report.jobs)
+LEARNING_FIGURES: tuple[tuple[str, Any], ...] = (
+    ("fig2a_twitch.png", lambda result, path, feet: twitch_signals(result, path, feet)),
+    ("fig2b_convergence.png", lambda result, path, feet: weight_convergence(result, path, feet)),
+    ("fig3_jacobian.png", lambda result, path, feet: jacobian(result, path)),
+    ("fig4_limb_assignment.png", lambda result, path, feet: limb_assignment(result, path, feet)),
+    ("fig5_tegotae.png", lambda result, path, feet: tegotae_matrix(result, path, feet)),
+)
+
+
 @collection_paused()
 def learning_figures(result, folder: OutputFolder, feet=None) -> list[Path]:
-    """Fig. 2a, 2b, 3, 4 and 5/6 of a :class:`~modkit.sim.learning.LearningResult`, as PNGs
-    into ``folder`` (the garbage collector paused meanwhile: :func:`collection_paused`);
-    returns their paths."""
-    return [
-        twitch_signals(result, folder.path_for("fig2a_twitch.png"), feet),
-        weight_convergence(result, folder.path_for("fig2b_convergence.png"), feet),
-        jacobian(result, folder.path_for("fig3_jacobian.png")),
-        limb_assignment(result, folder.path_for("fig4_limb_assignment.png"), feet),
-        tegotae_matrix(result, folder.path_for("fig5_tegotae.png"), feet),
-    ]
+    """Fig. 2a, 2b, 3, 4 and 5/6 of a :class:`~modkit.sim.learning.LearningResult`
+    (:data:`LEARNING_FIGURES`), as PNGs into ``folder`` (the garbage collector paused meanwhile:
+    :func:`collection_paused`); returns their paths."""
+    return [figure(result, folder.path_for(name), feet) for name, figure in LEARNING_FIGURES]

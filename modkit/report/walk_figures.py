@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -499,19 +500,27 @@ def _draw_forces_plot(record, feet=None) -> Drawn:
     return finish(fig, title, caption)
 
 
+# A walk's figures, (name, figure(record, summary, path, feet, course) -> path): each drawn on its
+# own, so that a drawing process can draw them on several cores (modkit.report.jobs)
+WALK_FIGURES: tuple[tuple[str, Any], ...] = (
+    ("phases", lambda record, summary, path, feet, course: phase_plot(record, summary, path, feet)),
+    ("gait_diagram", lambda record, summary, path, feet, course: gait_diagram(record, summary, path,
+                                                                               feet=feet)),
+    ("path", lambda record, summary, path, feet, course: path_plot(record, summary, path, course)),
+    ("forces", lambda record, summary, path, feet, course: forces_plot(record, path, feet)),
+)
+
+
 @collection_paused()
 def walk_figures(record, summary, folder, prefix: str = "walk", feet=None,
                  course: Course | None = None) -> list[Path]:
-    """The walk's figures into ``folder`` (a :class:`modkit.io.outputs.OutputFolder`; the
-    garbage collector paused meanwhile: :func:`modkit.report.drawing.collection_paused`);
-    ``feet`` (:func:`modkit.report.figures.foot_layout`) places the limbs in the top views; a
-    ``course`` (:class:`Course`) is drawn on the path as what the walk was commanded to do."""
-    return [
-        phase_plot(record, summary, folder.path_for(f"{prefix}_phases.png"), feet),
-        gait_diagram(record, summary, folder.path_for(f"{prefix}_gait_diagram.png"), feet=feet),
-        path_plot(record, summary, folder.path_for(f"{prefix}_path.png"), course),
-        forces_plot(record, folder.path_for(f"{prefix}_forces.png"), feet),
-    ]
+    """The walk's figures (:data:`WALK_FIGURES`) into ``folder`` (a
+    :class:`modkit.io.outputs.OutputFolder`; the garbage collector paused meanwhile:
+    :func:`modkit.report.drawing.collection_paused`), as ``<prefix>_<name>.png``; ``feet``
+    (:func:`modkit.report.figures.foot_layout`) places the limbs in the top views; a ``course``
+    (:class:`Course`) is drawn on the path as what the walk was commanded to do."""
+    return [figure(record, summary, folder.path_for(f"{prefix}_{name}.png"), feet, course)
+            for name, figure in WALK_FIGURES]
 
 
 def experiment_figure(outcome, path: Path, span: float = 8.0) -> Path:

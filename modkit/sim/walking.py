@@ -182,7 +182,7 @@ def walk(compiled: CompiledRobot, k: np.ndarray | None, sigma: float, initial_ph
                              compiled.limb_map)
     schedule.validate()
     ticks = round(settings.duration / config.dt)
-    log = _WalkLog(ticks, n, cells, sim.model.nq if keep_qpos else 0, energy)
+    log = _WalkLog(sim, ticks, n, cells, keep_qpos, energy)
     sim.measure_work = energy
     # the controller reads the load cells' normal forces alone (eq. 3): no frame of every sensor
     forces = sim.reset().normal_forces
@@ -193,7 +193,7 @@ def walk(compiled: CompiledRobot, k: np.ndarray | None, sigma: float, initial_ph
         for tick in range(ticks):
             targets = schedule.act(walker.advance(schedule.sense_normal_forces(forces)), sim.time)
             forces = sim.step_normal_forces(targets)
-            log.record(tick, sim.time, forces, walker.phases, sim)
+            log.record(tick, sim.time, forces, walker.phases)
             for w in watchers:
                 w.walking_tick(sim, walker.phases, forces)
             if energy:
@@ -225,32 +225,37 @@ def walk(compiled: CompiledRobot, k: np.ndarray | None, sigma: float, initial_ph
 
 
 class _WalkLog:
-    """What a walk records each tick, in arrays allocated once for every tick of the walk."""
+    """What a walk of ``sim`` records each tick, in arrays allocated once for every tick of the
+    walk, ground truth read through views of MuJoCo's arrays made once."""
 
-    def __init__(self, ticks: int, n_limbs: int, n_cells: int, nq: int, energy: bool = False) -> None:
+    def __init__(self, sim: Simulation, ticks: int, n_limbs: int, n_cells: int, keep_qpos: bool = False,
+                 energy: bool = False) -> None:
         self.times = np.empty(ticks)
         self.phases = np.empty((ticks, n_limbs))
         self.forces = np.empty((ticks, n_cells))  # each limb's own cell first (LimbMap.load_cells)
         self.body = np.empty((ticks, 3))
         self.heading = np.empty(ticks)
         self.tilt = np.empty(ticks)
-        self.qpos = np.empty((ticks, nq))
+        self.qpos = np.empty((ticks, sim.model.nq if keep_qpos else 0))
         self.work = np.empty(ticks if energy else 0)  # J since the start
-        self._keep_qpos = nq > 0
+        self._keep_qpos = keep_qpos
+        root = sim.root_body
+        self._position = sim.data.xpos[root]  # the body's origin in the world, a view
+        self._rotation = sim.data.xmat[root]  # its rotation, row-major 3x3, a view
+        self._state = sim.data.qpos
 
-    def record(self, tick: int, time: float, normal_forces: np.ndarray, phases: np.ndarray,
-               sim: Simulation) -> None:
+    def record(self, tick: int, time: float, normal_forces: np.ndarray, phases: np.ndarray) -> None:
         """Row ``tick``: the time (s) and the cells' normal forces (N) sensed, the phases, and
         ground truth."""
         self.times[tick] = time
         self.phases[tick] = phases
         self.forces[tick] = normal_forces
-        self.body[tick] = sim.data.xpos[sim.root_body]
-        R = sim.data.xmat[sim.root_body]  # row-major 3x3
+        self.body[tick] = self._position
+        R = self._rotation
         self.heading[tick] = math.atan2(R[3], R[0])
         self.tilt[tick] = math.acos(max(-1.0, min(1.0, R[8])))
         if self._keep_qpos:
-            self.qpos[tick] = sim.data.qpos
+            self.qpos[tick] = self._state
 
 
 
