@@ -11,7 +11,10 @@ comparison each stage is also measured against "standing": the same model steppe
 with the servos held at the neutral pose, which is cheaper physics (no contacts made and
 broken): the reference of the issue that asked for this benchmark.
 
-Rows, each the median of ``--repeat`` runs, measured and replayed in turn:
+Rows, each the median of ``--repeat`` runs, measured and replayed in turn; each ratio is the
+median of the repeats' own ratios, a run over the bare physics stepped just before or after it
+(the project's VM changes speed by a quarter and more within minutes: that cancels out of a pair
+measured seconds apart, not out of two medians measured minutes apart):
 
 * ``learn``: twitch learning (the robots' protocol) against its replay;
 * ``walk``: a 60 s walk with the learned K from phases 0 against its replay;
@@ -21,7 +24,8 @@ Rows, each the median of ``--repeat`` runs, measured and replayed in turn:
   :class:`modkit.runs.worker.Worker`, on one thread and on ``--threads``, against that many
   times the replay of the seed-0 run (learn + walk);
 * with ``--revolve2-python`` (a Python with revolve2 installed, never a dependency of modkit),
-  revolve2's spider through ``benchmarks/revolve2_spider.py`` beside modkit's quadruped.
+  revolve2's spider through ``benchmarks/revolve2_spider.py`` beside modkit's quadruped; the
+  whole processes (revolve2's spider, ``modkit walk`` of 60 s) run in turn, pair by pair.
 
 Not a test: nothing asserts on time. About 15 minutes with the defaults on 2 cores; run it on
 an idle machine (``--runs 10`` for a quicker look).
@@ -121,28 +125,45 @@ def measure_stage(name, compiled, settings, run, repeat: int) -> dict:
         replays.append(seconds)
         stands.append(standing(compiled, settings, len(controls)))
     return {"stage": name, "ticks": len(controls), "run": statistics.median(runs),
-            "bare": statistics.median(replays), "standing": statistics.median(stands)}
+            "bare": statistics.median(replays), "standing": statistics.median(stands),
+            "ratio": paired(runs, replays), "standing_ratio": paired(runs, stands),
+            "replay": lambda: replay(compiled, settings, controls)[0]}
 
 
-def process_seconds(argv: list[str], repeat: int) -> float:
+def paired(seconds: list[float], bare: list[float]) -> float:
+    """The median of each repeat's own ratio, a run over the bare physics measured just before or
+    after it: the VM's speed drifts by a quarter and more within minutes, and cancels out of a
+    pair measured seconds apart, not out of two medians."""
+    return statistics.median(a / b for a, b in zip(seconds, bare))
+
+
+def process_seconds(argv: list[str], repeat: int, bare=None, warm_up: bool = True) -> dict:
     """Median seconds of ``python -m modkit ARGV --no-video --quiet -o TMP`` as a new process,
-    into a new temporary folder each time."""
+    into a new temporary folder each time; with ``bare`` (a callable that steps the process's
+    bare physics and returns its seconds), each process measured right after its bare physics,
+    and the median of their ratios. ``warm_up``: a first process, not counted, writes the
+    bytecode."""
     # as an installed modkit starts, from compiled bytecode: a checkout run with
     # PYTHONDONTWRITEBYTECODE set compiles every module again in every process (0.2 s)
     env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
-    times = []
-    for _ in range(repeat + 1):  # the first writes the bytecode, and is not counted
+    times, bares = [], []
+    first = 1 if warm_up else 0
+    for i in range(repeat + first):
+        if bare is not None and i >= first:
+            bares.append(bare())
         with tempfile.TemporaryDirectory() as tmp:
             start = time.perf_counter()
             subprocess.run([sys.executable, "-m", "modkit", *argv, "--no-video", "--quiet",
                             "-o", str(Path(tmp) / "out")], check=True, stdout=subprocess.DEVNULL, env=env)
             times.append(time.perf_counter() - start)
-    return statistics.median(times[1:])
+    times = times[first:]
+    return {"seconds": statistics.median(times), "times": times,
+            **({"bare": statistics.median(bares), "ratio": paired(times, bares)} if bares else {})}
 
 
-def whole_process(design: str, repeat: int) -> float:
-    """Median seconds of ``modkit run DESIGN --no-video`` as a new process."""
-    return process_seconds(["run", design], repeat)
+def whole_process(design: str, repeat: int, bare) -> dict:
+    """``modkit run DESIGN --no-video`` as a new process, each against ``bare()`` just before it."""
+    return process_seconds(["run", design], repeat, bare)
 
 
 def worker_runs(design: str, runs: int, threads: int) -> float:
@@ -152,32 +173,39 @@ def worker_runs(design: str, runs: int, threads: int) -> float:
     return timed(lambda: worker.run_many(requests, threads=threads))[0]
 
 
-def revolve2(python: str, repeat: int) -> dict:
-    """revolve2's spider measured by benchmarks/revolve2_spider.py under ``python``."""
+def revolve2(python: str, repeat: int, coefficients: Path, design: str) -> dict:
+    """revolve2's spider measured by benchmarks/revolve2_spider.py under ``python``, and its
+    whole process side by side with modkit's ``modkit walk DESIGN --coefficients FILE
+    --no-video`` (60 s): the two processes in turn, ``repeat`` times, with the median of each
+    pair's ratio (revolve2's over modkit's)."""
     script = str(Path(__file__).with_name("revolve2_spider.py"))
     doc = json.loads(subprocess.run([python, script, "--repeat", str(repeat)], check=True,
                                     capture_output=True, text=True).stdout)
-    processes = []
+    theirs, mine = [], []
     for _ in range(repeat):
         start = time.perf_counter()
         subprocess.run([python, script, "--whole-process"], check=True, capture_output=True)
-        processes.append(time.perf_counter() - start)
-    doc["whole_process"] = statistics.median(processes)
+        theirs.append(time.perf_counter() - start)
+        mine.append(process_seconds(["walk", design, "--coefficients", str(coefficients)], 1,
+                                    warm_up=False)["seconds"])
+    doc["whole_process"] = statistics.median(theirs)
+    doc["modkit_whole_process"] = statistics.median(mine)
+    doc["whole_process_ratio"] = paired(theirs, mine)
     return doc
-
-
-def modkit_walk_process(design: str, coefficients: Path, repeat: int) -> float:
-    """Median seconds of ``modkit walk DESIGN --coefficients FILE --no-video`` (60 s)."""
-    return process_seconds(["walk", design, "--coefficients", str(coefficients)], repeat)
 
 
 def rows_of(args) -> list[list[str]]:
     designs = modkit.shipped.shipped_designs()
     rows: list[list[str]] = []
 
-    def row(what, seconds, bare, standing=None, bar=None):
-        rows.append([what, f"{seconds:.2f}", f"{bare:.2f}", f"{seconds / bare:.2f}",
-                     "" if standing is None else f"{seconds / standing:.2f}", bar or ""])
+    def row(what, seconds, bare, standing=None, bar=None, ratio=None, standing_ratio=None):
+        """A row; ``ratio`` (and ``standing_ratio``): the median of the repeats' own ratios, where
+        each was measured beside its bare physics."""
+        ratio = seconds / bare if ratio is None else ratio
+        if standing is not None and standing_ratio is None:
+            standing_ratio = seconds / standing
+        rows.append([what, f"{seconds:.2f}", f"{bare:.2f}", f"{ratio:.2f}",
+                     "" if standing_ratio is None else f"{standing_ratio:.2f}", bar or ""])
         print(" | ".join(rows[-1]), flush=True)
 
     first = None
@@ -188,17 +216,18 @@ def rows_of(args) -> list[list[str]]:
         stage = measure_stage(f"{name} learn", compiled, learning_settings(),
                               lambda: learn(compiled, record_history=False), args.repeat)
         row(f"{name}: learning, {learned.simulated_time:.0f} s simulated", stage["run"], stage["bare"],
-            stage["standing"], "<= 1.1")
+            stage["standing"], "<= 1.1", stage["ratio"], stage["standing_ratio"])
         phases = np.zeros(len(learned.limbs))
         walked = measure_stage(f"{name} walk", compiled, RuntimeSettings(),
                                lambda: walk(compiled, learned.k, learned.sigma, phases,
                                             WalkSettings(duration=WALK_SECONDS)), args.repeat)
         row(f"{name}: walk, {WALK_SECONDS:.0f} s", walked["run"], walked["bare"], walked["standing"],
-            "<= 1.2")
+            "<= 1.2", walked["ratio"], walked["standing_ratio"])
         bare_run = stage["bare"] + walked["bare"]
-        process = whole_process(path, args.repeat)
-        row(f"{name}: `modkit run --no-video`, whole process", process, bare_run,
-            stage["standing"] + walked["standing"], "<= 1.6" if name == "quadruped" else None)
+        process = whole_process(path, args.repeat, lambda s=stage, w=walked: s["replay"]() + w["replay"]())
+        row(f"{name}: `modkit run --no-video`, whole process", process["seconds"], process["bare"],
+            stage["standing"] + walked["standing"], "<= 1.6" if name == "quadruped" else None,
+            process["ratio"])
         if first is None:
             first = (name, path, bare_run, walked, learned, compiled)
     assert first is not None
@@ -209,12 +238,11 @@ def rows_of(args) -> list[list[str]]:
             row(f"{name}: {args.runs} runs in one worker, {threads} thread{'s' * (threads > 1)}",
                 seconds, args.runs * bare_run, None, "<= 1.2")
     if args.revolve2_python:
-        r2 = revolve2(args.revolve2_python, args.repeat)
         with tempfile.TemporaryDirectory() as tmp:
             coefficients = Path(tmp) / "k.json"
             coefficients.write_text(json.dumps({"k": learned.k.tolist(), "sigma": learned.sigma,
                                                 "limbs": list(learned.limbs)}))
-            walk_process = modkit_walk_process(path, coefficients, args.repeat)
+            r2 = revolve2(args.revolve2_python, args.repeat, coefficients, path)
         design = load_design(path)
         modkit.compile_design(design)
         compile_warm = statistics.median(timed(lambda: modkit.compile_design(design))[0]
@@ -226,14 +254,15 @@ def rows_of(args) -> list[list[str]]:
               f"{1000 * runtime.Simulation(compiled).model.opt.timestep:g} ms steps, 50 Hz)")
         comparison = [
             ("60 s walk, simulation only", walked["run"], r2["simulate"]),
-            ("60 s walk, whole process", walk_process, r2["whole_process"]),
+            ("60 s walk, whole process", r2["modkit_whole_process"], r2["whole_process"],
+             r2["whole_process_ratio"]),
             ("design to MuJoCo model, warm", compile_warm, r2["to_model"]),
         ]
-        for what, mine, theirs in comparison:
+        for what, mine, theirs, *ratio in comparison:
             rows.append([f"vs revolve2: {what}", f"{mine:.3f}", f"{theirs:.3f}",
-                         f"{theirs / mine:.2f}x", "", "revolve2 / modkit"])
+                         f"{ratio[0] if ratio else theirs / mine:.2f}x", "", "revolve2 / modkit"])
             print(" | ".join(rows[-1]), flush=True)
-        loops = walked["run"] / walked["bare"]
+        loops = walked["ratio"]
         rows.append(["vs revolve2: the loop over its own bare stepping", f"{loops:.2f}",
                      f"{r2['simulate_over_bare']:.2f}", "", "", "modkit, revolve2"])
         print(" | ".join(rows[-1]), flush=True)

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import sys
 
-__all__ = ["Interrupted", "exit_at_once", "main", "program"]
+__all__ = ["Interrupted", "end_without_tear_down", "exit_at_once", "main", "program"]
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -23,17 +23,43 @@ def main(argv: list[str] | None = None) -> int:
     return run(argv)
 
 
+_ENDED: dict[str, int] = {}  # the code main() returned, once it has
+
+
 def program() -> int:
     """The ``modkit`` program (its console script and ``python -m modkit``): :func:`main`, and then,
     while Python shuts down, a Ctrl-C or SIGTERM ends the process at once with 128 + the signal
     and one line (:func:`exit_at_once`): one there was raised inside an exit hook (OpenGL's
-    context clean-up) and printed a traceback."""
+    context clean-up) and printed a traceback. Once every exit hook has run, the process ends
+    without the interpreter's tear-down (:func:`end_without_tear_down`)."""
+    import atexit
     import signal
 
+    atexit.register(end_without_tear_down)  # registered first, so run last (hooks run in reverse)
     code = main()
     for s in (signal.SIGINT, signal.SIGTERM):
         signal.signal(s, exit_at_once)
+    _ENDED["code"] = code
     return code
+
+
+def end_without_tear_down() -> None:
+    """The program's last exit hook: after the command's threads have ended and every other exit
+    hook has run (Ray's, logging's, temporary folders'), stdout and stderr are flushed and the
+    process ends with the command's exit code, skipping the interpreter's tear-down of its
+    objects and modules, which writes nothing and took 0.11-0.19 s after a ``modkit run``
+    (MuJoCo's models and every module freed one by one), against 0.02 s. A command that raised,
+    or a stream that cannot be flushed (its reader gone), ends the usual way."""
+    import os
+
+    if "code" not in _ENDED:
+        return
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):
+            return
+    os._exit(_ENDED["code"] & 0xFF)
 
 
 def exit_at_once(signum, frame) -> None:
