@@ -9,6 +9,7 @@ import dataclasses
 import math
 from pathlib import Path
 
+from modkit.cli import long_lived
 from modkit.cli.common import compiled_robot, run_folder
 from modkit.cli.console import Console
 from modkit.errors import DesignError
@@ -179,9 +180,11 @@ def _run(args, out: Console, kind: str, with_model: bool) -> int:
         check_host(args.host)
     learns = not args.fixed and args.coefficients == "learned"
     with contextlib.nullcontext(None) if learns else DrawingProcess() as started:
-        from modkit.cli.view import live_view
-        from modkit.runs.pipeline import RUN_FILES, execute
-        from modkit.sim.settling import design_checks
+        with long_lived():  # the simulator, the compiler, the run's files: imported for good
+            from modkit.cli.view import live_view
+            from modkit.runs.pipeline import RUN_FILES, execute
+            from modkit.runs.run_files import RunFiles  # noqa: F401 - what writes the run
+            from modkit.sim.settling import design_checks
 
         compiled = compiled_robot(args)
         checks = design_checks(compiled)  # validate's: can it learn and walk, stand and step?
