@@ -9,9 +9,9 @@ import dataclasses
 import math
 from pathlib import Path
 
-from modkit.cli import long_lived
 from modkit.cli.common import compiled_robot, run_folder
 from modkit.cli.console import Console
+from modkit.cli.process import long_lived
 from modkit.errors import DesignError
 from modkit.io.outputs import OutputFolder
 from modkit.report.tables import text_table
