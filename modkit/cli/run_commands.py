@@ -171,9 +171,10 @@ def _run(args, out: Console, kind: str, with_model: bool) -> int:
 
     # A walk that does not learn first waits for its figures at once: its drawing process starts
     # before anything else, so that its imports (0.7 s) go on beside this process's own and the
-    # compile (a 60 s walk's whole process 1.6 s against 2.0 s when it started after the
-    # compile). One that learns hides that start-up behind the twitching, and starting it
-    # earlier only competed with the compile (2.9 s against 2.8 s for `modkit run quadruped`).
+    # compile (a 60 s walk's whole process: 1.66 s against 1.88 s when it started after this
+    # process's imports, medians of 8 runs in turn). One that learns hides that start-up behind
+    # the twitching, and starting it earlier only competed with the compile (2.9 s against 2.8 s
+    # for `modkit run quadruped`).
     if args.view:  # a --host the viewer cannot bind is refused before the run folder is claimed
         from modkit.view.server import check_host
 
