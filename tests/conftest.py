@@ -36,6 +36,23 @@ def design_name(request) -> str:
 
 
 @pytest.fixture(scope="session")
+def short_walk():
+    """A 6 s walk of the quadruped on the simple Tegotae K from phases 0, once per session:
+    (its record, its summary, the feet's layout), what the walk's figures are drawn from."""
+    import numpy as np
+
+    from modkit import controller
+    from modkit.report.figures import foot_layout
+    from modkit.sim.walking import WalkSettings, summarize, walk
+
+    robot = compiled("quadruped")
+    k = controller.simple_tegotae(4)
+    record = walk(robot, k, controller.sigma_from_k(k, np.pi, robot.limb_map.weight), np.zeros(4),
+                  WalkSettings(duration=6.0))
+    return record, summarize(record), foot_layout(robot)
+
+
+@pytest.fixture(scope="session")
 def run_folder(tmp_path_factory) -> Path:
     """``modkit run quadruped --duration 4 --no-video`` into a folder of its own, once per session
     (the view's tests replay it)."""

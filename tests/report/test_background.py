@@ -8,25 +8,11 @@ import signal
 import time
 from pathlib import Path
 
-import numpy as np
 import pytest
-from conftest import compiled
 
-from modkit import controller
 from modkit.io.outputs import TMP_PREFIX, OutputFolder
 from modkit.report import drawing_process
 from modkit.report.background import Drawing, DrawingError, DrawingProcess
-from modkit.report.figures import foot_layout
-from modkit.sim.walking import WalkSettings, summarize, walk
-
-
-@pytest.fixture(scope="module")
-def short_walk():
-    robot = compiled("quadruped")
-    k = controller.simple_tegotae(4)
-    record = walk(robot, k, controller.sigma_from_k(k, np.pi, robot.limb_map.weight), np.zeros(4),
-                  WalkSettings(duration=6.0))
-    return record, summarize(record), foot_layout(robot)
 
 
 def temporaries(folder) -> list[str]:

@@ -5,25 +5,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import numpy as np
 import pytest
-from conftest import compiled
 
-from modkit import controller
 from modkit.io.outputs import OutputFolder
 from modkit.report import jobs
 from modkit.report import walk_figures as WF
-from modkit.report.figures import LEARNING_FIGURES, foot_layout
-from modkit.sim.walking import WalkSettings, summarize, walk
-
-
-@pytest.fixture(scope="module")
-def short_walk():
-    robot = compiled("quadruped")
-    k = controller.simple_tegotae(4)
-    record = walk(robot, k, controller.sigma_from_k(k, np.pi, robot.limb_map.weight), np.zeros(4),
-                  WalkSettings(duration=4.0))
-    return record, summarize(record), foot_layout(robot)
+from modkit.report.figures import LEARNING_FIGURES
 
 
 def test_a_job_has_a_part_for_each_figure_of_its_kind():
